@@ -1,0 +1,228 @@
+"""Constraint equations of the Cartesian planar formulation, batched.
+
+For bodies with coordinates ``q = (x, y, phi)`` per body (DESIGN.md):
+
+* revolute ``i``–``j``:      ``r_i + A_i s_i - r_j - A_j s_j = 0``          (2 rows)
+* prismatic ``i``–``j``:     ``phi_j - phi_i = 0`` and ``n_i · d = 0``      (2 rows)
+* pin-in-slot ``i``–``j``:   ``n_i · d = 0``                               (1 row)
+* angle driver:            ``phi_j - phi_i + offset - f(t) = 0``          (1 row)
+* travel driver:           ``u_i · d - f(t) = 0``                         (1 row)
+
+with ``d = r_j + A_j s_j - r_i - A_i s_i`` and ``n_i``, ``u_i`` the slide
+normal and axis turned with body ``i``.  For each element we give the
+residual, its Jacobian blocks for the two bodies, and ``gamma``, the part of
+the second time derivative that does not multiply the accelerations, so
+that ``Phi_q q'' = gamma`` (``nu`` and ``gamma`` carry the drivers'
+``f'`` and ``f''``).  Every array may have any leading batch shape.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import UnsupportedError
+from ..model.mechanism import (
+    AngleDriver,
+    Cam,
+    Gear,
+    Mechanism,
+    PinInSlot,
+    Prismatic,
+    Revolute,
+    TravelDriver,
+)
+
+
+def rotate(c, s, v):
+    """``A(phi) v`` for ``c = cos(phi)``, ``s = sin(phi)``; ``v`` shape (2,) or (..., 2)."""
+    vx, vy = v[..., 0], v[..., 1]
+    return np.stack((c * vx - s * vy, s * vx + c * vy), axis=-1)
+
+
+def perp(v):
+    """Vector turned +90°: ``(-vy, vx)``; equals ``B(phi) s`` for ``v = A(phi) s``."""
+    return np.stack((-v[..., 1], v[..., 0]), axis=-1)
+
+
+def dot(a, b):
+    return a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1]
+
+
+def cross(a, b):
+    return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+
+
+class BodyStates:
+    """Poses and rates of every body plus the ground (index -1), batched.
+
+    Parameters
+    ----------
+    q, qd : ndarray, shape (..., nq)
+        Coordinates and velocities (``qd`` may be None).
+    """
+
+    def __init__(self, q, qd=None):
+        q = np.asarray(q, dtype=float)
+        batch = q.shape[:-1]
+        ext = np.zeros(batch + (q.shape[-1] // 3 + 1, 3))
+        ext[..., :-1, :] = q.reshape(batch + (-1, 3))
+        self.r = ext[..., :2]
+        self.phi = ext[..., 2]
+        self.c, self.s = np.cos(self.phi), np.sin(self.phi)
+        if qd is not None:
+            extd = np.zeros_like(ext)
+            extd[..., :-1, :] = np.asarray(qd, dtype=float).reshape(batch + (-1, 3))
+            self.rd = extd[..., :2]
+            self.w = extd[..., 2]
+        else:
+            self.rd = self.w = None
+        self.batch = batch
+
+    def A(self, b, v):
+        """Body vector ``v`` of body ``b`` in global axes."""
+        return rotate(self.c[..., b], self.s[..., b], np.asarray(v, dtype=float))
+
+    def point(self, b, v):
+        return self.r[..., b, :] + self.A(b, v)
+
+
+def element_rows(el, st: BodyStates, t=None, need_gamma=False):
+    """Residual, Jacobian blocks and gamma of one joint or driver.
+
+    Returns
+    -------
+    phi : ndarray, shape (..., k)
+    jac_i, jac_j : ndarray, shape (..., k, 3)
+        Derivatives with respect to ``(x, y, phi)`` of bodies ``el.i`` and ``el.j``.
+    nu, gamma : ndarray, shape (..., k)
+        Right-hand sides of the velocity and acceleration equations
+        (``gamma`` is None unless requested; needs velocities in *st*).
+    """
+    i, j = el.i, el.j
+    batch = st.batch
+    if isinstance(el, (Gear, Cam)):
+        raise UnsupportedError(
+            f"joint {el.name!r} is a {type(el).__name__.lower()} joint; the planar solver does not solve "
+            f"{type(el).__name__.lower()} joints yet (they are declared for the "
+            f"{'gears' if isinstance(el, Gear) else 'cams'} module)"
+        )
+    if isinstance(el, AngleDriver):
+        f, fd, fdd = el.motion.evaluate(np.broadcast_to(t, batch))
+        phi = (st.phi[..., j] - st.phi[..., i] + el.offset - f)[..., None]
+        ji = np.zeros(batch + (1, 3)); ji[..., 0, 2] = -1.0
+        jj = np.zeros(batch + (1, 3)); jj[..., 0, 2] = 1.0
+        return phi, ji, jj, fd[..., None], (fdd[..., None] if need_gamma else None)
+
+    Asi = st.A(i, el.s_i)
+    Asj = st.A(j, el.s_j)
+    if isinstance(el, Revolute):
+        phi = st.r[..., i, :] + Asi - st.r[..., j, :] - Asj
+        ji = np.zeros(batch + (2, 3)); jj = np.zeros(batch + (2, 3))
+        ji[..., 0, 0] = ji[..., 1, 1] = 1.0
+        jj[..., 0, 0] = jj[..., 1, 1] = -1.0
+        ji[..., :, 2] = perp(Asi)
+        jj[..., :, 2] = -perp(Asj)
+        gamma = None
+        if need_gamma:
+            gamma = Asi * st.w[..., i, None] ** 2 - Asj * st.w[..., j, None] ** 2
+        return phi, ji, jj, np.zeros(batch + (2,)), gamma
+
+    # projection rows: (A_i v) . d, with v the slide normal (or the axis for travel)
+    axis = np.asarray(el.axis)
+    v = axis if isinstance(el, TravelDriver) else np.array([-axis[1], axis[0]])
+    n = st.A(i, v)
+    d = st.r[..., j, :] + Asj - st.r[..., i, :] - Asi
+    proj = dot(n, d)
+    pj_i = np.zeros(batch + (3,)); pj_j = np.zeros(batch + (3,))
+    pj_i[..., :2] = -n
+    pj_i[..., 2] = dot(perp(n), d) - dot(n, perp(Asi))
+    pj_j[..., :2] = n
+    pj_j[..., 2] = dot(n, perp(Asj))
+    pg = None
+    if need_gamma:
+        wi, wj = st.w[..., i], st.w[..., j]
+        dd = st.rd[..., j, :] + wj[..., None] * perp(Asj) - st.rd[..., i, :] - wi[..., None] * perp(Asi)
+        pg = wi ** 2 * proj - 2 * wi * dot(perp(n), dd) + dot(n, wj[..., None] ** 2 * Asj - wi[..., None] ** 2 * Asi)
+
+    if isinstance(el, PinInSlot):
+        return proj[..., None], pj_i[..., None, :], pj_j[..., None, :], np.zeros(batch + (1,)), (
+            pg[..., None] if need_gamma else None)
+    if isinstance(el, TravelDriver):
+        f, fd, fdd = el.motion.evaluate(np.broadcast_to(t, batch))
+        return ((proj - f)[..., None], pj_i[..., None, :], pj_j[..., None, :], fd[..., None],
+                ((pg + fdd)[..., None] if need_gamma else None))
+    if isinstance(el, Prismatic):
+        phi = np.stack((st.phi[..., j] - st.phi[..., i], proj), axis=-1)
+        ji = np.zeros(batch + (2, 3)); jj = np.zeros(batch + (2, 3))
+        ji[..., 0, 2] = -1.0
+        jj[..., 0, 2] = 1.0
+        ji[..., 1, :] = pj_i
+        jj[..., 1, :] = pj_j
+        gamma = np.stack((np.zeros(batch), pg), axis=-1) if need_gamma else None
+        return phi, ji, jj, np.zeros(batch + (2,)), gamma
+    raise TypeError(f"unknown element {el!r}")  # unreachable: the model admits only the types above
+
+
+def row_labels(mech: Mechanism, include_drivers=True) -> list[str]:
+    """A name for each constraint row, e.g. ``"joint A (x)"``, for messages."""
+    labels = []
+    for el in mech.joints:
+        pair = f"{mech.body_name(el.i)}–{mech.body_name(el.j)}"
+        if isinstance(el, Revolute):
+            labels += [f"joint {el.name} ({pair}, x)", f"joint {el.name} ({pair}, y)"]
+        elif isinstance(el, Prismatic):
+            labels += [f"joint {el.name} ({pair}, rotation)", f"joint {el.name} ({pair}, normal)"]
+        else:
+            labels += [f"joint {el.name} ({pair})"]
+    if include_drivers:
+        labels += [f"driver {d.name}" for d in mech.drivers]
+    return labels
+
+
+def evaluate(mech: Mechanism, q, t=None, qd=None, *, drivers=True, need_jac=True, need_gamma=False):
+    """Stack the constraint equations of a whole mechanism.
+
+    Parameters
+    ----------
+    mech : Mechanism
+    q : array_like, shape (..., nq)
+    t : array_like, shape (...), optional
+        Time, s (needed when drivers are included).
+    qd : array_like, shape (..., nq), optional
+        Velocities (needed for gamma).
+    drivers : bool
+        Include the driver rows after the joint rows.
+
+    Returns
+    -------
+    phi : ndarray, shape (..., m)
+    jac : ndarray, shape (..., m, nq) or None
+    nu : ndarray, shape (..., m)
+    gamma : ndarray, shape (..., m) or None
+    """
+    st = BodyStates(q, qd)
+    batch = st.batch
+    els = list(mech.joints) + (list(mech.drivers) if drivers else [])
+    if t is None:
+        t = np.zeros(batch)
+    m = sum(e.n_equations for e in els)
+    nb1 = mech.n_bodies + 1
+    phi = np.empty(batch + (m,))
+    nu = np.empty(batch + (m,))
+    gamma = np.empty(batch + (m,)) if need_gamma else None
+    jac = np.zeros(batch + (m, nb1, 3)) if need_jac else None
+    row = 0
+    for el in els:
+        p, ji, jj, n_, g = element_rows(el, st, t, need_gamma)
+        k = p.shape[-1]
+        phi[..., row:row + k] = p
+        nu[..., row:row + k] = n_
+        if need_gamma:
+            gamma[..., row:row + k] = g
+        if need_jac:
+            jac[..., row:row + k, el.i, :] += ji
+            jac[..., row:row + k, el.j, :] += jj
+        row += k
+    if need_jac:
+        jac = jac[..., :-1, :].reshape(batch + (m, 3 * mech.n_bodies))
+    return phi, jac, nu, gamma

@@ -1,0 +1,177 @@
+"""Result objects of the kinematic solvers: plain frozen containers of arrays."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..model.mechanism import GROUND, Mechanism
+from .constraints import perp, rotate
+
+#: per-sample status codes
+OK = 0
+NEAR_SINGULAR = 1
+NOT_ASSEMBLED = 2
+NOT_CONVERGED = 3
+STATUS_NAMES = {OK: "ok", NEAR_SINGULAR: "near singular", NOT_ASSEMBLED: "cannot assemble",
+                NOT_CONVERGED: "Newton did not converge"}
+
+
+@dataclass(frozen=True)
+class KinematicResult:
+    """Positions, velocities and accelerations of a mechanism over samples.
+
+    Attributes
+    ----------
+    mechanism : Mechanism
+    t : ndarray, shape (n,)
+        Times, s.
+    q, qd, qdd : ndarray, shape (n, nq)
+        Body coordinates ``(x, y, phi)`` per body (m, rad) and their first and
+        second time derivatives; ``phi`` is the rotation from the sketch.
+        NaN where a sample failed.
+    inputs, input_rates, input_rates2 : ndarray, shape (n, n_drivers)
+        Driver values (rad or m) and their time derivatives.
+    status : ndarray of int8, shape (n,)
+        ``OK``, ``NEAR_SINGULAR``, ``NOT_ASSEMBLED`` or ``NOT_CONVERGED``.
+    singularity : ndarray, shape (n,)
+        A measure in [0, 1] of distance from a singular (toggle) pose; 0 is singular.
+    assembly : dict
+        Assembly mode of each dyad, keyed by its middle joint:
+        ``"as_sketched"`` or ``"mirrored"``.
+    method : str
+        ``"dyads"`` (closed-form Assur groups) or ``"newton"``.
+    message : str
+    """
+
+    mechanism: Mechanism
+    t: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+    inputs: np.ndarray
+    input_rates: np.ndarray
+    input_rates2: np.ndarray
+    status: np.ndarray
+    singularity: np.ndarray
+    assembly: dict = field(default_factory=dict)
+    method: str = ""
+    message: str = ""
+
+    @property
+    def success(self) -> bool:
+        """True when every sample assembled."""
+        return bool(np.all(self.status <= NEAR_SINGULAR))
+
+    @property
+    def n_samples(self) -> int:
+        return len(self.t)
+
+    def body_state(self, name: str) -> dict[str, np.ndarray]:
+        """Arrays of shape (n,) for one body.
+
+        Keys: ``x, y`` (m), ``angle`` (rad, the link angle: rotation from the
+        sketch plus the sketch angle of the line from its first joint to its
+        second), ``vx, vy`` (m/s), ``omega`` (rad/s), ``ax, ay`` (m/s²),
+        ``alpha`` (rad/s²).
+        """
+        b = self.mechanism.body_index(name)
+        if b == GROUND:
+            z = np.zeros(self.n_samples)
+            return {k: z for k in ("x", "y", "angle", "vx", "vy", "omega", "ax", "ay", "alpha")}
+        ref = self.mechanism.bodies[b].reference_angle
+        sl = slice(3 * b, 3 * b + 3)
+        x, y, phi = self.q[:, sl].T
+        vx, vy, w = self.qd[:, sl].T
+        ax, ay, al = self.qdd[:, sl].T
+        return {"x": x, "y": y, "angle": phi + ref, "vx": vx, "vy": vy, "omega": w,
+                "ax": ax, "ay": ay, "alpha": al}
+
+    def point_state(self, name: str):
+        """Position (m), velocity (m/s) and acceleration (m/s²) of a named point.
+
+        Returns
+        -------
+        p, v, a : ndarray, shape (n, 2)
+        """
+        pt = self.mechanism.point(name)
+        return point_kinematics(self.q, self.qd, self.qdd, pt.body, pt.local)
+
+    def failed_ranges(self):
+        """Contiguous runs of failed samples.
+
+        Returns
+        -------
+        list of (start, stop, status)
+            Sample index ranges ``[start, stop]`` (inclusive) and their status.
+        """
+        bad = self.status >= NOT_ASSEMBLED
+        out, k, n = [], 0, len(bad)
+        while k < n:
+            if bad[k]:
+                s = k
+                while k + 1 < n and bad[k + 1]:
+                    k += 1
+                out.append((s, k, int(self.status[s])))
+            k += 1
+        return out
+
+    def columns(self) -> dict[str, np.ndarray]:
+        """Every output as a named column (SI units in the names), for tables."""
+        cols = {"t [s]": self.t}
+        for n, d in enumerate(self.mechanism.drivers):
+            u = "rad" if d.kind == "angle" else "m"
+            cols[f"{d.name} [{u}]"] = self.inputs[:, n]
+            cols[f"{d.name} rate [{u}/s]"] = self.input_rates[:, n]
+            cols[f"{d.name} rate2 [{u}/s^2]"] = self.input_rates2[:, n]
+        units = {"x": "m", "y": "m", "angle": "rad", "vx": "m/s", "vy": "m/s", "omega": "rad/s",
+                 "ax": "m/s^2", "ay": "m/s^2", "alpha": "rad/s^2"}
+        for b in self.mechanism.bodies:
+            for k, v in self.body_state(b.name).items():
+                cols[f"{b.name}.{k} [{units[k]}]"] = v
+        for pt in self.mechanism.points:
+            p, v, a = self.point_state(pt.name)
+            for lab, arr, u in (("", p, "m"), ("v", v, "m/s"), ("a", a, "m/s^2")):
+                cols[f"{pt.name}.{lab}x [{u}]"] = arr[:, 0]
+                cols[f"{pt.name}.{lab}y [{u}]"] = arr[:, 1]
+        cols["status"] = self.status.astype(np.int64)
+        cols["singularity"] = self.singularity
+        return cols
+
+    def to_dataframe(self):
+        """The :meth:`columns` as a pandas DataFrame (needs pandas)."""
+        import pandas as pd
+
+        return pd.DataFrame(self.columns())
+
+
+def point_kinematics(q, qd, qdd, body, local):
+    """Position, velocity and acceleration of a body-fixed point, batched.
+
+    Parameters
+    ----------
+    q, qd, qdd : ndarray, shape (..., nq)
+    body : int
+        Body index (``GROUND`` for a fixed point).
+    local : (2,) array_like
+        Point in body coordinates, m.
+
+    Returns
+    -------
+    p, v, a : ndarray, shape (..., 2)
+    """
+    local = np.asarray(local, dtype=float)
+    batch = np.shape(q)[:-1]
+    if body == GROUND:
+        p = np.broadcast_to(local, batch + (2,)).copy()
+        z = np.zeros(batch + (2,))
+        return p, z, z.copy()
+    sl = slice(3 * body, 3 * body + 3)
+    x, xd, xdd = q[..., sl], qd[..., sl], qdd[..., sl]
+    As = rotate(np.cos(x[..., 2]), np.sin(x[..., 2]), local)
+    w, al = xd[..., 2:3], xdd[..., 2:3]
+    p = x[..., :2] + As
+    v = xd[..., :2] + w * perp(As)
+    a = xdd[..., :2] + al * perp(As) - w * w * As
+    return p, v, a

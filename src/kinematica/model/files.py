@@ -1,0 +1,244 @@
+"""Mechanism files: YAML or JSON, with units, read with line numbers.
+
+Errors name the file, the line, the field, what was expected and what was
+found, and list every problem at once (:class:`~kinematica.errors.MechanismFileError`).
+"""
+
+from __future__ import annotations
+
+import difflib
+import io
+import json
+import os
+import tempfile
+from pathlib import Path
+
+import pydantic
+from ruamel.yaml import YAML
+from ruamel.yaml.comments import CommentedMap, CommentedSeq
+from ruamel.yaml.error import MarkedYAMLError, YAMLError
+
+from ..errors import MechanismFileError, ModelError, Problem
+from .mechanism import Mechanism, compile_mechanism
+from .spec import MechanismSpec
+
+
+def _plain(node, path=(), lines=None):
+    """Convert ruamel's round-trip nodes to plain data, recording path -> line."""
+    if isinstance(node, CommentedMap):
+        out = {}
+        for k, v in node.items():
+            try:
+                lines[(*path, k)] = node.lc.key(k)[0] + 1
+            except (KeyError, TypeError, AttributeError):
+                pass
+            out[k] = _plain(v, (*path, k), lines)
+        return out
+    if isinstance(node, CommentedSeq):
+        out = []
+        for n, v in enumerate(node):
+            try:
+                lines[(*path, n)] = node.lc.item(n)[0] + 1
+            except (KeyError, TypeError, AttributeError, IndexError):
+                pass
+            out.append(_plain(v, (*path, n), lines))
+        return out
+    if isinstance(node, str):
+        return str(node)
+    if isinstance(node, bool):
+        return bool(node)
+    if isinstance(node, int):
+        return int(node)
+    if isinstance(node, float):
+        return float(node)
+    return node
+
+
+def _locate(data, loc, lines):
+    """Map a pydantic error location onto the data path, skipping union tags."""
+    node, path = data, []
+    for part in loc:
+        if isinstance(node, dict) and part in node:
+            node = node[part]
+            path.append(part)
+        elif isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node):
+            node = node[part]
+            path.append(part)
+        # else: a discriminator tag or validator name — not part of the data
+    line = None
+    for k in range(len(path), -1, -1):
+        if tuple(path[:k]) in lines:
+            line = lines[tuple(path[:k])]
+            break
+    return tuple(path), line, node
+
+
+_FIELD_HINTS = {
+    "MechanismSpec": ["name", "description", "units", "bodies", "joints", "points", "drivers", "analysis"],
+}
+
+
+def _problems_from_validation(exc: pydantic.ValidationError, data, lines) -> list[Problem]:
+    problems = []
+    for err in exc.errors(include_url=False):
+        path, line, node = _locate(data, err["loc"], lines)
+        typ, msg = err["type"], err["msg"]
+        if typ == "extra_forbidden":
+            field = err["loc"][-1]
+            path, line, _ = _locate(data, err["loc"], lines)
+            parent, _, pnode = _locate(data, err["loc"][:-1], lines)
+            known = []
+            msg = f"unknown field {field!r}"
+            if isinstance(pnode, dict):
+                known = [k for k in pnode if k != field]
+            close = difflib.get_close_matches(str(field), _all_field_names(), n=1)
+            if close:
+                msg += f" (did you mean {close[0]!r}?)"
+        elif typ == "missing":
+            msg = f"the field {err['loc'][-1]!r} is required here"
+            path = path + ((err["loc"][-1],) if path[-1:] != (err["loc"][-1],) else ())
+        elif typ == "union_tag_invalid":
+            ctx = err.get("ctx", {})
+            msg = f"unknown type {ctx.get('tag')!r}; expected one of {ctx.get('expected_tags')}"
+        elif typ == "union_tag_not_found":
+            msg = f"needs a 'type' field, one of {err.get('ctx', {}).get('expected_tags', '')}"
+        else:
+            found = err.get("input")
+            if not isinstance(found, (dict, list)):
+                msg = f"{msg}; found {found!r}"
+        problems.append(Problem(path, msg, line))
+    # one message per location and text
+    seen, out = set(), []
+    for p in problems:
+        key = (p.location, p.message)
+        if key not in seen:
+            seen.add(key)
+            out.append(p)
+    return out
+
+
+def _all_field_names():
+    from . import spec as S
+
+    names = set()
+    for obj in vars(S).values():
+        if isinstance(obj, type) and issubclass(obj, pydantic.BaseModel):
+            names.update(obj.model_fields)
+    return sorted(names)
+
+
+def spec_from_data(data, source: str | None = None, lines=None) -> MechanismSpec:
+    """Validate plain data (as parsed from a file) into a :class:`MechanismSpec`."""
+    lines = lines or {}
+    if not isinstance(data, dict):
+        raise MechanismFileError([Problem((), f"the file must hold a mapping of fields, found {type(data).__name__}",
+                                          1)], source)
+    try:
+        return MechanismSpec.model_validate(data)
+    except pydantic.ValidationError as exc:
+        raise MechanismFileError(_problems_from_validation(exc, data, lines), source) from None
+
+
+def read_mechanism_data(path: str | os.PathLike):
+    """Parse a YAML or JSON file into plain data and a map of path -> line."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise MechanismFileError([Problem((), "no such file")], str(path)) from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise MechanismFileError([Problem((), f"cannot read the file: {exc}")], str(path)) from None
+    yaml = YAML(typ="rt")
+    yaml.allow_duplicate_keys = False
+    try:
+        node = yaml.load(text)
+    except MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        line = mark.line + 1 if mark is not None else None
+        what = (exc.problem or str(exc)).strip()
+        if "duplicate key" in str(exc):
+            what = "a key appears twice: " + (exc.problem or "").strip()
+        raise MechanismFileError([Problem((), f"the file does not parse: {what}", line)], str(path)) from None
+    except YAMLError as exc:
+        raise MechanismFileError([Problem((), f"the file does not parse: {exc}")], str(path)) from None
+    if node is None:
+        raise MechanismFileError([Problem((), "the file is empty", 1)], str(path))
+    lines: dict = {}
+    return _plain(node, (), lines), lines
+
+
+def load_mechanism(path: str | os.PathLike) -> Mechanism:
+    """Read, validate and compile a mechanism file (YAML or JSON).
+
+    Parameters
+    ----------
+    path : str or path-like
+        A ``.yaml``/``.yml`` or ``.json`` file.
+
+    Returns
+    -------
+    Mechanism
+
+    Raises
+    ------
+    MechanismFileError
+        Naming the file, line, field, what was expected and what was found,
+        for every problem at once.
+    """
+    source = str(path)
+    data, lines = read_mechanism_data(path)
+    spec = spec_from_data(data, source, lines)
+    try:
+        return compile_mechanism(spec, source)
+    except ModelError as exc:
+        problems = []
+        for p in exc.problems:
+            _, line, _ = _locate(data, p.location, lines)
+            problems.append(Problem(p.location, p.message, line))
+        raise MechanismFileError(problems, source) from None
+
+
+def spec_to_data(spec: MechanismSpec) -> dict:
+    """The description as plain data, leaving out fields at their defaults."""
+    return spec.model_dump(mode="json", exclude_defaults=True)
+
+
+def dumps_mechanism(mech: Mechanism | MechanismSpec, fmt: str = "yaml") -> str:
+    """The mechanism file text (``fmt`` is ``"yaml"`` or ``"json"``)."""
+    spec = mech.spec if isinstance(mech, Mechanism) else mech
+    data = spec_to_data(spec)
+    # a type tag reads best first
+    if fmt == "json":
+        return json.dumps(data, indent=2) + "\n"
+    yaml = YAML()
+    yaml.default_flow_style = None
+    yaml.width = 100
+    buf = io.StringIO()
+    yaml.dump(data, buf)
+    return buf.getvalue()
+
+
+def save_mechanism(mech: Mechanism | MechanismSpec, path: str | os.PathLike) -> None:
+    """Write a mechanism file, YAML or JSON by the extension, atomically.
+
+    The file is written next to *path* and renamed over it, so an existing
+    file is never left half-written.
+    """
+    path = Path(path)
+    fmt = "json" if path.suffix.lower() == ".json" else "yaml"
+    write_text_atomic(path, dumps_mechanism(mech, fmt))
+
+
+def write_text_atomic(path: Path, text: str) -> None:
+    """Write *text* to *path* through a temporary file and an atomic rename."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise

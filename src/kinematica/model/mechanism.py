@@ -1,0 +1,602 @@
+"""The compiled mechanism: frozen, SI, integer-indexed (Model/Data separation).
+
+:func:`compile_mechanism` validates a :class:`~kinematica.model.spec.MechanismSpec`
+and reports *every* problem at once in a :class:`~kinematica.errors.ModelError`.
+
+Coordinates (see docs/architecture.md): each moving body ``k`` has
+``q[3k:3k+3] = (x, y, phi)`` where ``(x, y)`` is its reference point (by
+default the centroid of its joints in the sketch) and ``phi`` its rotation
+*from the sketch*, so the sketch itself is ``phi = 0`` for every body and is
+always an assembled configuration.  The ground has index ``GROUND = -1``.
+A body's reported angle is ``phi + reference_angle``, the angle of the line
+from its first joint to its second (its "link angle", theta in the textbooks).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from functools import cached_property
+from typing import Any
+
+import numpy as np
+
+from ..errors import ModelError, Problem
+from ..units import UnitError, check_unit, parse_quantity
+from . import motion as _motion
+from . import spec as S
+
+GROUND = -1
+
+
+@dataclass(frozen=True)
+class Body:
+    """A moving rigid link.
+
+    Attributes
+    ----------
+    name : str
+    index : int
+        Position in ``q`` is ``3*index : 3*index+3``.
+    origin : tuple of float
+        Reference point in the sketch, m.
+    reference_angle : float
+        Sketch angle of the line from the body's first joint to its second, rad.
+    mass : float or None
+        kg.
+    inertia : float or None
+        About the centre of mass, kg·m².
+    cg : tuple of float or None
+        Centre of mass in body coordinates, m.
+    """
+
+    name: str
+    index: int
+    origin: tuple[float, float]
+    reference_angle: float
+    mass: float | None = None
+    inertia: float | None = None
+    cg: tuple[float, float] | None = None
+
+
+@dataclass(frozen=True)
+class Revolute:
+    """Pin between bodies ``i`` and ``j`` at body-fixed points ``s_i``, ``s_j`` (m)."""
+
+    name: str
+    i: int
+    j: int
+    s_i: tuple[float, float]
+    s_j: tuple[float, float]
+    at: tuple[float, float]
+    n_equations = 2
+
+
+@dataclass(frozen=True)
+class Prismatic:
+    """Body ``j`` slides along unit ``axis`` fixed in body ``i``; no relative rotation."""
+
+    name: str
+    i: int
+    j: int
+    s_i: tuple[float, float]
+    s_j: tuple[float, float]
+    axis: tuple[float, float]
+    at: tuple[float, float]
+    n_equations = 2
+
+
+@dataclass(frozen=True)
+class PinInSlot:
+    """Point ``s_j`` of body ``j`` stays on the line through ``s_i`` along ``axis`` of body ``i``."""
+
+    name: str
+    i: int
+    j: int
+    s_i: tuple[float, float]
+    s_j: tuple[float, float]
+    axis: tuple[float, float]
+    at: tuple[float, float]
+    n_equations = 1
+
+
+@dataclass(frozen=True)
+class Gear:
+    """Gear pair between bodies ``i`` and ``j`` (declared; solved by the gears module)."""
+
+    name: str
+    i: int
+    j: int
+    centres: tuple
+    radii: tuple[float, float]
+    mesh: str
+    n_equations = 1
+
+
+@dataclass(frozen=True)
+class Cam:
+    """Cam–follower contact (declared; solved by the cams module)."""
+
+    name: str
+    i: int
+    j: int
+    profile: str
+    follower: str
+    roller_radius: float | None
+    n_equations = 1
+
+
+@dataclass(frozen=True)
+class AngleDriver:
+    """``phi_j - phi_i + offset = motion(t)``: the angle of a link relative to another, rad."""
+
+    name: str
+    joint: str
+    i: int
+    j: int
+    offset: float
+    motion: _motion.Motion
+    kind = "angle"
+    n_equations = 1
+
+
+@dataclass(frozen=True)
+class TravelDriver:
+    """``axis_i · (P_j - P_i) = motion(t)``: travel of a slider along its axis, m (0 at the sketch)."""
+
+    name: str
+    joint: str
+    i: int
+    j: int
+    s_i: tuple[float, float]
+    s_j: tuple[float, float]
+    axis: tuple[float, float]
+    motion: _motion.Motion
+    kind = "travel"
+    n_equations = 1
+
+
+@dataclass(frozen=True)
+class NamedPoint:
+    """A point of interest fixed on a body: ``local`` in body coordinates, m."""
+
+    name: str
+    body: int
+    local: tuple[float, float]
+    at: tuple[float, float]
+
+
+HALF_JOINTS = (PinInSlot, Gear, Cam)
+
+
+@dataclass(frozen=True)
+class Mechanism:
+    """A validated planar mechanism. Immutable; solvers return separate results.
+
+    Attributes
+    ----------
+    name : str
+    bodies : tuple of Body
+        Moving bodies; ``q`` has ``3 * len(bodies)`` entries.
+    joints : tuple
+        Joint elements (a pin of m links appears as m-1 :class:`Revolute`).
+    drivers : tuple
+        :class:`AngleDriver` / :class:`TravelDriver`.
+    points : tuple of NamedPoint
+        Named points of interest, and every joint location on a moving body.
+    spec : MechanismSpec
+        The description it was compiled from (for saving).
+    """
+
+    name: str
+    bodies: tuple
+    joints: tuple
+    drivers: tuple
+    points: tuple
+    spec: Any = field(repr=False, compare=False)
+    source: str | None = field(default=None, repr=False, compare=False)
+
+    @property
+    def n_bodies(self) -> int:
+        return len(self.bodies)
+
+    @property
+    def nq(self) -> int:
+        return 3 * len(self.bodies)
+
+    @property
+    def n_joint_equations(self) -> int:
+        return sum(j.n_equations for j in self.joints)
+
+    @property
+    def n_equations(self) -> int:
+        return self.n_joint_equations + sum(d.n_equations for d in self.drivers)
+
+    def body_index(self, name: str) -> int:
+        if name == "ground":
+            return GROUND
+        for b in self.bodies:
+            if b.name == name:
+                return b.index
+        raise KeyError(f"no body named {name!r}; bodies are: {', '.join(b.name for b in self.bodies)}")
+
+    def body_name(self, index: int) -> str:
+        return "ground" if index == GROUND else self.bodies[index].name
+
+    def point(self, name: str) -> NamedPoint:
+        for p in self.points:
+            if p.name == name:
+                return p
+        raise KeyError(f"no point named {name!r}; points are: {', '.join(p.name for p in self.points)}")
+
+    def sketch_q(self) -> np.ndarray:
+        """The sketch configuration, shape (nq,): reference points and zero rotations."""
+        q = np.zeros(self.nq)
+        for b in self.bodies:
+            q[3 * b.index: 3 * b.index + 2] = b.origin
+        return q
+
+    @cached_property
+    def characteristic_length(self) -> float:
+        """Largest distance between sketch joints, m (scales tolerances)."""
+        pts = np.array([j.at for j in self.joints if hasattr(j, "at")] or [[0.0, 0.0]])
+        span = float(np.max(np.ptp(pts, axis=0))) if len(pts) > 1 else 0.0
+        return span if span > 0 else 1.0
+
+    def sketch_driver_values(self) -> np.ndarray:
+        """Driver values in the sketch, shape (n_drivers,): rad or m."""
+        return np.array([d.offset if d.kind == "angle" else 0.0 for d in self.drivers])
+
+
+# --------------------------------------------------------------------- compile
+
+def _default_units(u: S.UnitsSpec) -> dict[str, str]:
+    return {
+        "length": u.length,
+        "angle": u.angle,
+        "time": u.time,
+        "mass": u.mass,
+        "force": u.force,
+        "velocity": f"({u.length})/({u.time})",
+        "acceleration": f"({u.length})/({u.time})**2",
+        "angular_velocity": f"({u.angle})/({u.time})",
+        "angular_acceleration": f"({u.angle})/({u.time})**2",
+        "inertia": f"({u.mass})*({u.length})**2",
+        "torque": f"({u.force})*({u.length})",
+        "dimensionless": "",
+    }
+
+
+class _Compiler:
+    def __init__(self, spec: S.MechanismSpec):
+        self.spec = spec
+        self.problems: list[Problem] = []
+        self.units = _default_units(spec.units)
+
+    def problem(self, loc, msg):
+        self.problems.append(Problem(tuple(loc), msg))
+
+    def q(self, value, kind, loc, default=None):
+        if value is None:
+            return default
+        try:
+            return parse_quantity(value, kind, self.units[kind])
+        except UnitError as exc:
+            self.problem(loc, str(exc))
+            return default if default is not None else float("nan")
+
+    def point(self, value, loc):
+        return (self.q(value[0], "length", (*loc, 0), 0.0), self.q(value[1], "length", (*loc, 1), 0.0))
+
+    def axis(self, value, loc):
+        if isinstance(value, (tuple, list)):
+            ux = self.q(value[0], "dimensionless", (*loc, 0), 0.0) if not isinstance(value[0], str) else None
+            uy = self.q(value[1], "dimensionless", (*loc, 1), 0.0) if not isinstance(value[1], str) else None
+            if ux is None or uy is None:  # a vector written with units, e.g. ["3 in", "4 in"]
+                ux, uy = self.point(value, loc)
+        else:
+            ang = self.q(value, "angle", loc, 0.0)
+            ux, uy = math.cos(ang), math.sin(ang)
+        n = math.hypot(ux, uy)
+        if not n > 0:
+            self.problem(loc, "the axis must be a non-zero vector or an angle")
+            return (1.0, 0.0)
+        return (ux / n, uy / n)
+
+    def motion(self, m, kind, sketch_value, loc):
+        base, rate, rate2 = {"angle": ("angle", "angular_velocity", "angular_acceleration"),
+                             "travel": ("length", "velocity", "acceleration")}[kind]
+        if isinstance(m, S.ConstantSpeedSpec):
+            return _motion.ConstantSpeed(
+                start=self.q(m.start, base, (*loc, "start"), sketch_value),
+                speed=self.q(m.speed, rate, (*loc, "speed"), 0.0),
+            )
+        if isinstance(m, S.ConstantAccelerationSpec):
+            return _motion.ConstantAcceleration(
+                start=self.q(m.start, base, (*loc, "start"), sketch_value),
+                speed=self.q(m.speed, rate, (*loc, "speed"), 0.0),
+                acceleration=self.q(m.acceleration, rate2, (*loc, "acceleration"), 0.0),
+            )
+        if isinstance(m, S.TableSpec):
+            t = [self.q(v, "time", (*loc, "time", k), 0.0) for k, v in enumerate(m.time)]
+            v = [self.q(x, base, (*loc, "value", k), 0.0) for k, x in enumerate(m.value)]
+            if len(t) != len(v):
+                self.problem((*loc, "value"), f"needs as many entries as 'time' ({len(t)}), has {len(v)}")
+                return None
+            if np.any(np.diff(t) <= 0):
+                k = int(np.argmax(np.diff(t) <= 0)) + 1
+                self.problem((*loc, "time", k), "times must increase strictly")
+                return None
+            return _motion.TableMotion(tuple(t), tuple(v), m.periodic)
+        if isinstance(m, S.ExpressionSpec):
+            try:
+                return _motion.ExpressionMotion(m.value)
+            except ValueError as exc:
+                self.problem((*loc, "value"), str(exc))
+                return None
+        raise TypeError(m)  # unreachable: pydantic admits only the types above
+
+    def run(self, source=None) -> Mechanism:
+        spec = self.spec
+        for kind in ("length", "angle", "time", "mass", "force"):
+            try:
+                check_unit(getattr(spec.units, kind), kind)
+            except UnitError as exc:
+                self.problem(("units", kind), str(exc))
+        if self.problems:
+            raise ModelError(self.problems, source)
+
+        names = list(spec.bodies)
+        if not names:
+            self.problem(("bodies",), "a mechanism needs at least one moving body")
+        if "ground" in spec.bodies:
+            self.problem(("bodies", "ground"), "'ground' is the fixed frame and is always present; do not list it")
+        index = {n: k for k, n in enumerate(n for n in names if n != "ground")}
+        index["ground"] = GROUND
+
+        # joint locations, and which bodies each joint touches
+        located: dict[str, tuple[float, float]] = {}
+        body_joints: dict[int, list[tuple[str, tuple[float, float]]]] = {k: [] for k in index.values()}
+        for jname, js in spec.joints.items():
+            loc = ("joints", jname)
+            bad = [l for l in js.links if l not in index]
+            for l in bad:
+                self.problem((*loc, "links"), f"names the link {l!r}, which is not among the bodies "
+                                              f"({', '.join(['ground', *index.keys() - {'ground'}])})")
+            if len(set(js.links)) != len(js.links):
+                self.problem((*loc, "links"), "lists a link twice")
+            if bad:
+                continue
+            if isinstance(js, S.GearSpec):
+                pts = [self.point(c, (*loc, "centres", k)) for k, c in enumerate(js.centres)]
+                for l, p in zip(js.links, pts):
+                    body_joints[index[l]].append((jname, p))
+                continue
+            if isinstance(js, S.CamSpec):
+                continue
+            at = self.point(js.at, (*loc, "at"))
+            located[jname] = at
+            for l in js.links:
+                body_joints[index[l]].append((jname, at))
+
+        # bodies: origin, reference angle, mass properties
+        bodies = []
+        for name in index:
+            if name == "ground":
+                continue
+            k = index[name]
+            bs = spec.bodies.get(name) or S.BodySpec()
+            loc = ("bodies", name)
+            pts = body_joints[k]
+            if not pts:
+                self.problem(loc, "is not connected by any joint")
+            if bs.origin is not None:
+                origin = self.point(bs.origin, (*loc, "origin"))
+            elif pts:
+                arr = np.array([p for _, p in pts])
+                origin = tuple(float(v) for v in arr.mean(axis=0))
+            else:
+                origin = (0.0, 0.0)
+            ref = 0.0
+            distinct = []
+            for _, p in pts:
+                if all(math.hypot(p[0] - d[0], p[1] - d[1]) > 1e-12 for d in distinct):
+                    distinct.append(p)
+            if bs.line is not None:
+                ends = []
+                for n, nm in enumerate(bs.line):
+                    if nm in located and any(jn == nm for jn, _ in pts):
+                        ends.append(located[nm])
+                    elif nm in spec.points and spec.points[nm].body == name:
+                        ends.append(self.point(spec.points[nm].at, ("points", nm, "at")))
+                    else:
+                        self.problem((*loc, "line", n), f"{nm!r} is not a joint or point of {name!r}")
+                if len(ends) == 2:
+                    if math.hypot(ends[1][0] - ends[0][0], ends[1][1] - ends[0][1]) <= 1e-12:
+                        self.problem((*loc, "line"), "the two ends coincide; they cannot define a line")
+                    else:
+                        ref = math.atan2(ends[1][1] - ends[0][1], ends[1][0] - ends[0][0])
+            elif len(distinct) >= 2:
+                ref = math.atan2(distinct[1][1] - distinct[0][1], distinct[1][0] - distinct[0][0])
+            mass = self.q(bs.mass, "mass", (*loc, "mass"))
+            inertia = self.q(bs.inertia, "inertia", (*loc, "inertia"))
+            if mass is not None and not mass > 0:
+                self.problem((*loc, "mass"), f"must be positive, got {mass:g} kg")
+            if inertia is not None and inertia < 0:
+                self.problem((*loc, "inertia"), f"must not be negative, got {inertia:g} kg·m²")
+            cg = None
+            if bs.cg is not None:
+                c = self.point(bs.cg, (*loc, "cg"))
+                cg = (c[0] - origin[0], c[1] - origin[1])
+            bodies.append(Body(name, k, origin, ref, mass, inertia, cg))
+        origins = {b.index: b.origin for b in bodies}
+        origins[GROUND] = (0.0, 0.0)
+
+        def local(body, p):
+            o = origins[body]
+            return (p[0] - o[0], p[1] - o[1])
+
+        joints = []
+        for jname, js in spec.joints.items():
+            if any(l not in index for l in js.links):
+                continue
+            ids = [index[l] for l in js.links]
+            loc = ("joints", jname)
+            if isinstance(js, S.RevoluteSpec):
+                at = located[jname]
+                for jj in ids[1:]:
+                    joints.append(Revolute(jname, ids[0], jj, local(ids[0], at), local(jj, at), at))
+            elif isinstance(js, (S.PrismaticSpec, S.PinInSlotSpec)):
+                at = located[jname]
+                ax = self.axis(js.axis, (*loc, "axis"))
+                cls = Prismatic if isinstance(js, S.PrismaticSpec) else PinInSlot
+                joints.append(cls(jname, ids[0], ids[1], local(ids[0], at), local(ids[1], at), ax, at))
+            elif isinstance(js, S.GearSpec):
+                radii = tuple(self.q(r, "length", (*loc, "radii", n), 1.0) for n, r in enumerate(js.radii))
+                for n, r in enumerate(radii):
+                    if not r > 0:
+                        self.problem((*loc, "radii", n), f"a pitch radius must be positive, got {r:g} m")
+                cs = tuple(self.point(c, (*loc, "centres", n)) for n, c in enumerate(js.centres))
+                joints.append(Gear(jname, ids[0], ids[1], cs, radii, js.mesh))
+            elif isinstance(js, S.CamSpec):
+                rr = self.q(js.roller_radius, "length", (*loc, "roller_radius"))
+                joints.append(Cam(jname, ids[0], ids[1], js.profile, js.follower, rr))
+
+        # named points: user points, then every joint location on a moving body
+        points = []
+        for pname, ps in spec.points.items():
+            loc = ("points", pname)
+            if pname in spec.joints:
+                self.problem(loc, "has the name of a joint; joint locations are reported as points already")
+                continue
+            if ps.body not in index:
+                self.problem((*loc, "body"), f"names the body {ps.body!r}, which does not exist")
+                continue
+            at = self.point(ps.at, (*loc, "at"))
+            points.append(NamedPoint(pname, index[ps.body], local(index[ps.body], at), at))
+        for jname, at in located.items():
+            movers = [index[l] for l in spec.joints[jname].links if index[l] != GROUND]
+            if movers:
+                points.append(NamedPoint(jname, movers[-1], local(movers[-1], at), at))
+        point_at = {p.name: p for p in points}
+
+        drivers = []
+        for dname, ds in spec.drivers.items():
+            loc = ("drivers", dname)
+            js = spec.joints.get(ds.joint)
+            if js is None:
+                self.problem((*loc, "joint"), f"names the joint {ds.joint!r}, which does not exist")
+                continue
+            if any(l not in index for l in js.links):
+                continue
+            if isinstance(ds, S.AngleDriverSpec):
+                if not isinstance(js, S.RevoluteSpec) or len(js.links) != 2:
+                    self.problem((*loc, "joint"), f"an angle driver needs a revolute joint of two links; "
+                                                  f"{ds.joint!r} is a {js.type} joint of {len(js.links)} links")
+                    continue
+                i, j = index[js.links[0]], index[js.links[1]]
+                at = located[ds.joint]
+
+                def line_angle(body, toward, loc_toward):
+                    if body == GROUND and toward is None:
+                        return 0.0
+                    if toward is not None:
+                        if toward in point_at and point_at[toward].body == body:
+                            p = point_at[toward].at
+                        elif toward in located and body in [index[l] for l in spec.joints[toward].links]:
+                            p = located[toward]
+                        else:
+                            self.problem(loc_toward, f"{toward!r} is not a joint or point of "
+                                                     f"{self.spec_name(body, index)}")
+                            return 0.0
+                    else:
+                        others = [p for n, p in body_joints[body] if math.hypot(p[0] - at[0], p[1] - at[1]) > 1e-12]
+                        if not others:
+                            return 0.0
+                        p = others[0]
+                    if math.hypot(p[0] - at[0], p[1] - at[1]) <= 1e-12:
+                        self.problem(loc_toward, f"{toward!r} is at the joint itself; it cannot define a line")
+                        return 0.0
+                    return math.atan2(p[1] - at[1], p[0] - at[0])
+
+                ang_j = line_angle(j, ds.toward, (*loc, "toward"))
+                ang_i = line_angle(i, None, (*loc, "joint"))
+                offset = ang_j - ang_i
+                mot = self.motion(ds.motion, "angle", offset, (*loc, "motion"))
+                if mot is not None:
+                    drivers.append(AngleDriver(dname, ds.joint, i, j, offset, mot))
+            else:
+                if not isinstance(js, S.PrismaticSpec):
+                    self.problem((*loc, "joint"), f"a travel driver needs a prismatic joint; {ds.joint!r} is "
+                                                  f"a {js.type} joint")
+                    continue
+                jel = next(e for e in joints if e.name == ds.joint)
+                mot = self.motion(ds.motion, "travel", 0.0, (*loc, "motion"))
+                if mot is not None:
+                    drivers.append(TravelDriver(dname, ds.joint, jel.i, jel.j, jel.s_i, jel.s_j, jel.axis, mot))
+
+        # connectivity: every body must reach the ground through joints
+        adj: dict[int, set[int]] = {k: set() for k in index.values()}
+        for e in joints:
+            adj[e.i].add(e.j)
+            adj[e.j].add(e.i)
+        seen, stack = {GROUND}, [GROUND]
+        while stack:
+            for nb in adj[stack.pop()]:
+                if nb not in seen:
+                    seen.add(nb)
+                    stack.append(nb)
+        for b in bodies:
+            if b.index not in seen and body_joints[b.index]:
+                self.problem(("bodies", b.name), "is not connected to the ground through any chain of joints")
+
+        a = spec.analysis
+        for key in a.assembly:
+            if key not in spec.joints:
+                self.problem(("analysis", "assembly", key), "names no joint")
+        if a.duration is not None:
+            d = self.q(a.duration, "time", ("analysis", "duration"), 1.0)
+            if not d > 0:
+                self.problem(("analysis", "duration"), f"must be positive, got {d:g} s")
+
+        if self.problems:
+            raise ModelError(self.problems, source)
+        return Mechanism(spec.name, tuple(bodies), tuple(joints), tuple(drivers), tuple(points), spec, source)
+
+    @staticmethod
+    def spec_name(body, index):
+        return next(n for n, k in index.items() if k == body)
+
+
+def compile_mechanism(spec: S.MechanismSpec | dict, source: str | None = None) -> Mechanism:
+    """Validate a mechanism description and build the frozen :class:`Mechanism`.
+
+    Parameters
+    ----------
+    spec : MechanismSpec or dict
+        The description (a dict is validated by pydantic first).
+    source : str, optional
+        File name, used in error messages.
+
+    Raises
+    ------
+    ModelError
+        Listing every problem found, each with its location.
+    """
+    if isinstance(spec, dict):
+        from .files import spec_from_data
+
+        spec = spec_from_data(spec, source=source)
+    return _Compiler(spec).run(source)
+
+
+def analysis_duration(mech: Mechanism) -> float:
+    """Time span of the default sweep, s: the analysis duration, else one input revolution."""
+    a = mech.spec.analysis
+    if a.duration is not None:
+        return parse_quantity(a.duration, "time", mech.spec.units.time)
+    for d in mech.drivers:
+        if d.motion.period is not None:
+            return d.motion.period
+    raise ModelError([Problem(("analysis", "duration"),
+                              "no driver turns at constant speed, so the sweep needs an explicit duration")])

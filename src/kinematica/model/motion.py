@@ -1,0 +1,168 @@
+"""Input motions: a driver's value and its first two time derivatives.
+
+Every motion is a function of time ``t`` (s) that returns the driver value and
+its exact first and second derivatives, vectorised over any array of times.
+Values are in SI: rad for angle drivers, m for travel drivers.
+"""
+
+from __future__ import annotations
+
+import abc
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+
+
+class Motion(abc.ABC):
+    """Base class of input motions."""
+
+    @abc.abstractmethod
+    def evaluate(self, t):
+        """Value, velocity and acceleration of the input at times *t*.
+
+        Parameters
+        ----------
+        t : array_like, shape (...)
+            Times, s.
+
+        Returns
+        -------
+        value, rate, rate2 : ndarray, shape (...)
+            Input value (rad or m), its first (rad/s or m/s) and second
+            (rad/s² or m/s²) time derivatives.
+        """
+
+    @property
+    def period(self) -> float | None:
+        """Time for one full revolution (angle drivers at constant speed), s."""
+        return None
+
+
+@dataclass(frozen=True)
+class ConstantSpeed(Motion):
+    """``value = start + speed * t``."""
+
+    start: float
+    speed: float
+
+    def evaluate(self, t):
+        t = np.asarray(t, dtype=float)
+        return self.start + self.speed * t, np.full_like(t, self.speed), np.zeros_like(t)
+
+    @property
+    def period(self):
+        return 2 * np.pi / abs(self.speed) if self.speed != 0 else None
+
+
+@dataclass(frozen=True)
+class ConstantAcceleration(Motion):
+    """``value = start + speed * t + acceleration * t**2 / 2``."""
+
+    start: float
+    speed: float
+    acceleration: float
+
+    def evaluate(self, t):
+        t = np.asarray(t, dtype=float)
+        return (
+            self.start + self.speed * t + 0.5 * self.acceleration * t * t,
+            self.speed + self.acceleration * t,
+            np.full_like(t, self.acceleration),
+        )
+
+
+@dataclass(frozen=True)
+class TableMotion(Motion):
+    """A tabulated input, interpolated by a C2 cubic spline.
+
+    ``periodic=True`` makes the spline periodic (values must then repeat at
+    the ends, up to a whole number of turns for an angle when
+    ``turns_per_period`` is given).
+    """
+
+    time: tuple
+    value: tuple
+    periodic: bool = False
+    _spline: object = field(default=None, compare=False, repr=False)
+
+    def __post_init__(self):
+        from scipy.interpolate import CubicSpline
+
+        t = np.asarray(self.time, dtype=float)
+        v = np.asarray(self.value, dtype=float)
+        if self.periodic:
+            # a periodic spline of the increment beyond the linear trend
+            trend = (v[-1] - v[0]) / (t[-1] - t[0])
+            spline = CubicSpline(t, v - trend * (t - t[0]), bc_type="periodic")
+        else:
+            trend = 0.0
+            spline = CubicSpline(t, v, bc_type="not-a-knot")
+        object.__setattr__(self, "_spline", (spline, trend, float(t[0]), float(t[-1] - t[0])))
+
+    def evaluate(self, t):
+        spline, trend, t0, span = self._spline
+        t = np.asarray(t, dtype=float)
+        if self.periodic:
+            k = np.floor((t - t0) / span)
+            tt = t - k * span
+            base = trend * (tt - t0) + trend * span * k
+        else:
+            tt, base = t, 0.0
+        return spline(tt) + base, spline(tt, 1) + trend, spline(tt, 2)
+
+
+@dataclass(frozen=True)
+class ExpressionMotion(Motion):
+    """A closed-form input written as text in the time ``t`` (SI units).
+
+    The derivatives are taken symbolically (sympy), so they are exact.
+    Example: ``"0.5 + 2*pi*t + 0.1*sin(4*pi*t)"``.
+    """
+
+    expression: str
+    _funcs: object = field(default=None, compare=False, repr=False)
+
+    def __post_init__(self):
+        import sympy
+
+        t = sympy.Symbol("t", real=True)
+        try:
+            expr = sympy.sympify(self.expression, locals={"t": t})
+        except (sympy.SympifyError, SyntaxError, TypeError) as exc:
+            raise ValueError(f"cannot read the expression {self.expression!r}: {exc}") from exc
+        extra = expr.free_symbols - {t}
+        if extra:
+            raise ValueError(
+                f"the expression {self.expression!r} may use only the time t, found "
+                + ", ".join(sorted(map(str, extra)))
+            )
+        d1 = sympy.diff(expr, t)
+        d2 = sympy.diff(d1, t)
+        fs = tuple(sympy.lambdify(t, e, "numpy") for e in (expr, d1, d2))
+        object.__setattr__(self, "_funcs", fs)
+
+    def evaluate(self, t):
+        t = np.asarray(t, dtype=float)
+        return tuple(np.broadcast_to(np.asarray(f(t), dtype=float), t.shape).copy() for f in self._funcs)
+
+
+@dataclass(frozen=True)
+class FunctionMotion(Motion):
+    """A user-supplied Python motion (API only).
+
+    Parameters
+    ----------
+    value, rate, rate2 : callable
+        Vectorised functions of time returning the input value and its first
+        and second derivatives, SI units.
+    """
+
+    value: Callable
+    rate: Callable
+    rate2: Callable
+
+    def evaluate(self, t):
+        t = np.asarray(t, dtype=float)
+        return tuple(np.broadcast_to(np.asarray(f(t), dtype=float), t.shape).copy()
+                     for f in (self.value, self.rate, self.rate2))

@@ -1,0 +1,190 @@
+"""The mechanism description ("spec"): what a file or a builder states.
+
+A spec is plain data validated by pydantic: names, sketch coordinates and
+quantities that may still carry units.  :func:`kinematica.model.compile_mechanism`
+turns it into the frozen, SI, index-based :class:`~kinematica.model.Mechanism`
+the solvers use.  The JSON Schema of the file format is
+``MechanismSpec.model_json_schema()`` (``kinematica schema``).
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal, Union
+
+from pydantic import BaseModel, ConfigDict, Field
+
+#: A quantity: a number in the file's default unit, or a string with a unit ("3 in").
+Quantity = Union[float, str]
+#: A point of the sketch, [x, y].
+Point2 = tuple[Quantity, Quantity]
+
+
+class _Spec(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class UnitsSpec(_Spec):
+    """Default units of bare numbers in the file (SI unless stated)."""
+
+    length: str = "m"
+    angle: str = "rad"
+    time: str = "s"
+    mass: str = "kg"
+    force: str = "N"
+
+
+class BodySpec(_Spec):
+    """A moving link. Its geometry comes from the joints it carries."""
+
+    mass: Quantity | None = Field(None, description="mass, kg")
+    inertia: Quantity | None = Field(None, description="moment of inertia about the centre of mass, kg·m²")
+    cg: Point2 | None = Field(None, description="centre of mass in the sketch, [x, y]")
+    origin: Point2 | None = Field(
+        None, description="body reference point in the sketch; default: the centroid of its joints"
+    )
+    line: tuple[str, str] | None = Field(
+        None, description="two joints or points whose line gives the reported link angle; "
+                          "default: the body's first two joints in file order"
+    )
+
+
+class RevoluteSpec(_Spec):
+    """A pin. With more than two links, the first is pinned to each of the others."""
+
+    type: Literal["revolute"]
+    links: list[str] = Field(min_length=2)
+    at: Point2
+
+
+class PrismaticSpec(_Spec):
+    """A slider: the second link translates along an axis fixed in the first."""
+
+    type: Literal["prismatic"]
+    links: list[str] = Field(min_length=2, max_length=2)
+    at: Point2
+    axis: Quantity | tuple[Quantity, Quantity] = Field(
+        description="direction of sliding in the sketch: an angle, or a vector [ux, uy]"
+    )
+
+
+class PinInSlotSpec(_Spec):
+    """A pin of the second link in a straight slot of the first (a half joint)."""
+
+    type: Literal["pin_in_slot"]
+    links: list[str] = Field(min_length=2, max_length=2)
+    at: Point2
+    axis: Quantity | tuple[Quantity, Quantity]
+
+
+class GearSpec(_Spec):
+    """A gear pair (a half joint): rolling pitch circles of the two links."""
+
+    type: Literal["gear"]
+    links: list[str] = Field(min_length=2, max_length=2)
+    centres: tuple[Point2, Point2]
+    radii: tuple[Quantity, Quantity]
+    mesh: Literal["external", "internal"] = "external"
+
+
+class CamSpec(_Spec):
+    """A cam–follower contact (a half joint); the profile comes from the cams module."""
+
+    type: Literal["cam"]
+    links: list[str] = Field(min_length=2, max_length=2)
+    profile: str = Field(description="name of a cam profile definition")
+    follower: Literal["knife_edge", "roller", "flat_face"] = "roller"
+    roller_radius: Quantity | None = None
+
+
+JointSpec = Annotated[
+    Union[RevoluteSpec, PrismaticSpec, PinInSlotSpec, GearSpec, CamSpec], Field(discriminator="type")
+]
+
+
+class PointSpec(_Spec):
+    """A named point of interest fixed on a body (e.g. a coupler point)."""
+
+    body: str
+    at: Point2
+
+
+class ConstantSpeedSpec(_Spec):
+    type: Literal["constant_speed"]
+    speed: Quantity = Field(description="rad/s (angle) or m/s (travel); '60 rpm' works")
+    start: Quantity | None = Field(None, description="input value at t = 0; default: the sketch value")
+
+
+class ConstantAccelerationSpec(_Spec):
+    type: Literal["constant_acceleration"]
+    acceleration: Quantity
+    speed: Quantity = 0.0
+    start: Quantity | None = None
+
+
+class TableSpec(_Spec):
+    type: Literal["table"]
+    time: list[Quantity] = Field(min_length=4)
+    value: list[Quantity] = Field(min_length=4)
+    periodic: bool = False
+
+
+class ExpressionSpec(_Spec):
+    type: Literal["expression"]
+    value: str = Field(description="function of the time t in SI units, e.g. '0.5 + 2*pi*t'")
+
+
+MotionSpec = Annotated[
+    Union[ConstantSpeedSpec, ConstantAccelerationSpec, TableSpec, ExpressionSpec], Field(discriminator="type")
+]
+
+
+class AngleDriverSpec(_Spec):
+    """Drives the angle of a revolute joint's second link relative to its first.
+
+    The angle is that of the line from the joint to ``toward`` (another joint or
+    point of the driven link; default its first other joint), measured from the
+    same kind of line on the first link (the x axis for the ground).
+    """
+
+    type: Literal["angle"]
+    joint: str
+    toward: str | None = None
+    motion: MotionSpec
+
+
+class TravelDriverSpec(_Spec):
+    """Drives the travel of a prismatic joint's second link along the axis (0 at the sketch)."""
+
+    type: Literal["travel"]
+    joint: str
+    motion: MotionSpec
+
+
+DriverSpec = Annotated[Union[AngleDriverSpec, TravelDriverSpec], Field(discriminator="type")]
+
+
+class AnalysisSpec(_Spec):
+    """How ``kinematica analyze`` sweeps the mechanism."""
+
+    duration: Quantity | None = Field(
+        None, description="time span of the sweep; default: one revolution of a constant-speed angle driver"
+    )
+    steps: int = Field(361, ge=2, le=10_000_000)
+    method: Literal["auto", "newton", "dyads"] = "auto"
+    assembly: dict[str, Literal["as_sketched", "mirrored"]] = Field(
+        default_factory=dict,
+        description="assembly mode of a dyad, keyed by its middle joint; default as sketched",
+    )
+
+
+class MechanismSpec(_Spec):
+    """A planar mechanism as sketched at one assembly position."""
+
+    name: str
+    description: str = ""
+    units: UnitsSpec = UnitsSpec()
+    bodies: dict[str, BodySpec | None]
+    joints: dict[str, JointSpec]
+    points: dict[str, PointSpec] = Field(default_factory=dict)
+    drivers: dict[str, DriverSpec] = Field(default_factory=dict)
+    analysis: AnalysisSpec = AnalysisSpec()
