@@ -31,6 +31,10 @@ from ..model.mechanism import GROUND, AngleDriver, Mechanism, PinInSlot, Prismat
 from . import constraints as C
 
 
+#: samples per chunk in DyadPlan.solve
+CHUNK = 4096
+
+
 def _c(v):
     return complex(v[0], v[1])
 
@@ -310,7 +314,7 @@ class DyadPlan:
                 f"; got {', '.join(sorted(unknown))}")
         return [(-g.sign if assembly.get(g.key) == "mirrored" else g.sign) if g.key else 1.0 for g in self.groups]
 
-    def solve(self, t, assembly=None):
+    def solve(self, t, assembly=None, *, engine="auto"):
         """Solve positions, velocities and accelerations at times *t*.
 
         Parameters
@@ -318,6 +322,10 @@ class DyadPlan:
         t : array_like, shape (n,)
         assembly : dict, optional
             ``{middle joint: "as_sketched" | "mirrored"}``.
+        engine : {"auto", "numpy", "compiled"}
+            "compiled": the numba kernel of :mod:`._compiled` (an error where the plan has a group it
+            does not compile, or numba is missing); "numpy": the vectorised NumPy path; "auto": the
+            compiled kernel where available, else NumPy.
 
         Returns
         -------
@@ -326,6 +334,36 @@ class DyadPlan:
             Smallest over the groups of |sin| of the group's transmission angle.
         """
         t = np.atleast_1d(np.asarray(t, dtype=float))
+        if engine not in ("auto", "numpy", "compiled"):
+            raise KinematicaError(f"engine must be 'auto', 'numpy' or 'compiled', got {engine!r}")
+        cp = self._compiled() if engine != "numpy" else None
+        if engine == "compiled" and cp is None:
+            raise KinematicaError("no compiled engine for this plan (numba missing, or a RotorPin/SliderSlot group)")
+        if cp is not None:
+            q, qd, qdd, sing = cp.solve(t, self.signs(assembly))
+            _unwrap_compiled(q)
+            return q, qd, qdd, sing
+        if len(t) > 2 * CHUNK:
+            # work through cache-sized chunks: many short temporaries beat a few huge ones
+            parts = [self._solve(t[k:k + CHUNK], assembly) for k in range(0, len(t), CHUNK)]
+            q, qd, qdd, sing = (np.concatenate(x) for x in zip(*parts))
+            _unwrap_rotations(q)
+            return q, qd, qdd, sing
+        q, qd, qdd, sing = self._solve(t, assembly)
+        _unwrap_rotations(q)
+        return q, qd, qdd, sing
+
+    def _compiled(self):
+        """The plan encoded for the compiled kernel (cached on the plan), or None."""
+        try:
+            return self.__dict__["_compiled_plan"]
+        except KeyError:
+            from ._compiled import compile_plan
+            cp = compile_plan(self)
+            object.__setattr__(self, "_compiled_plan", cp)
+            return cp
+
+    def _solve(self, t, assembly):
         mech = self.mechanism
         st = _Store(len(t), mech)
         sing = np.ones(len(t))
@@ -358,14 +396,24 @@ def _to_arrays(mech, st, n):
         q[:, 3 * b + 2] = np.angle(st.E[b])
         qd[:, 3 * b], qd[:, 3 * b + 1], qd[:, 3 * b + 2] = rd.real, rd.imag, st.w[b]
         qdd[:, 3 * b], qdd[:, 3 * b + 1], qdd[:, 3 * b + 2] = rdd.real, rdd.imag, st.al[b]
-    # continuous rotations along the sweep, starting in (-pi, pi]
-    phis = q[:, 2::3]
-    ok = np.all(np.isfinite(phis) | np.array([b not in st.E for b in range(nb)]), axis=1)
-    if ok.any():
-        phis[ok] = np.unwrap(phis[ok], axis=0)
-        phis[ok] -= 2 * np.pi * np.round(phis[ok][0] / (2 * np.pi))
-        q[:, 2::3] = phis
     return q, qd, qdd
+
+
+def _unwrap_rotations(q):
+    """Make body rotations continuous along the sweep, the first sample in (-pi, pi]."""
+    phis = q[:, 2::3]
+    ok = np.all(np.isfinite(phis), axis=1)
+    if ok.any():
+        good = np.unwrap(phis[ok], axis=0)
+        good -= 2 * np.pi * np.round(good[0] / (2 * np.pi))
+        phis[ok] = good
+        q[:, 2::3] = phis
+
+
+def _unwrap_compiled(q):
+    """_unwrap_rotations by the compiled kernel's exact equivalent of it."""
+    from ._compiled import unwrap_rotations
+    unwrap_rotations(q)
 
 
 def _local_rates(mech, g, st, t):

@@ -106,16 +106,10 @@ class KinematicResult:
         list of (start, stop, status)
             Sample index ranges ``[start, stop]`` (inclusive) and their status.
         """
-        bad = self.status >= NOT_ASSEMBLED
-        out, k, n = [], 0, len(bad)
-        while k < n:
-            if bad[k]:
-                s = k
-                while k + 1 < n and bad[k + 1]:
-                    k += 1
-                out.append((s, k, int(self.status[s])))
-            k += 1
-        return out
+        bad = np.concatenate(([False], self.status >= NOT_ASSEMBLED, [False])).astype(np.int8)
+        edges = np.diff(bad)
+        starts, stops = np.nonzero(edges == 1)[0], np.nonzero(edges == -1)[0] - 1
+        return [(int(a), int(b), int(self.status[a])) for a, b in zip(starts, stops)]
 
     def columns(self) -> dict[str, np.ndarray]:
         """Every output as a named column (SI units in the names), for tables."""

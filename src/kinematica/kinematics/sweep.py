@@ -91,6 +91,8 @@ def solve_sweep(mech: Mechanism, t=None, *, method: str = "auto", assembly: dict
     else:
         q, qd, qdd, sing, status = _newton_sweep(mech, t, plan, assembly)
     status[(status == OK) & (sing < SINGULAR_TOL)] = NEAR_SINGULAR
+    failed = status >= NOT_ASSEMBLED
+    q[failed] = qd[failed] = qdd[failed] = np.nan  # a sample is assembled whole, or not at all
     f = np.array([d.motion.evaluate(t) for d in mech.drivers]).reshape(len(mech.drivers), 3, len(t))
     res = KinematicResult(mech, t, q, qd, qdd, f[:, 0].T.copy(), f[:, 1].T.copy(), f[:, 2].T.copy(),
                           status, sing, modes, use)

@@ -62,7 +62,8 @@ def _polar(p, r, ang):
 
 
 def _driver(joint, speed, toward=None):
-    d = {"type": "angle", "joint": joint, "motion": {"type": "constant_speed", "speed": speed}}
+    d = {"type": "angle", "joint": joint,
+         "motion": {"type": "constant_speed", "speed": f"{float(speed)!r} rad/s"}}
     if toward:
         d["toward"] = toward
     return d
@@ -309,11 +310,11 @@ def jansen_leg(*, theta=0.0, speed=2 * math.pi, unit="m", name="Jansen's leg") -
     th = _ang(theta)
     O, Q = (0.0, 0.0), (-a, -l)
     M = _polar(O, m, th)                        # crank pin
-    Bp = _circle_circle(M, j, Q, b, left=True)  # upper joint (j to crank pin, b to Q)
-    D = _circle_circle(Bp, e, Q, d, left=True)  # e from B, d from Q: upper triangle
-    C = _circle_circle(M, k, Q, c, left=False)  # lower joint
-    E = _circle_circle(D, f, C, g, left=True)
-    F = _circle_circle(E, h, C, i, left=True)   # foot
+    Bp = _circle_circle(M, j, Q, b, left=False)  # upper joint (j to crank pin, b to Q)
+    D = _circle_circle(Bp, e, Q, d, left=False)  # e from B, d from Q: upper triangle
+    C = _circle_circle(M, k, Q, c, left=True)    # lower joint
+    E = _circle_circle(D, f, C, g, left=False)
+    F = _circle_circle(E, h, C, i, left=False)   # foot
     w = _Writer(unit)
     data = {
         "name": name,
@@ -436,7 +437,8 @@ def scissor_lift(*, arm=1.0, stages=2, angle=30.0, cylinder_speed=0.05, unit="m"
         "joints": joints,
         "points": {"platform_centre": {"body": "platform", "at": w.P(((x0 + x1) / 2, top))}},
         "drivers": {"cylinder": {"type": "travel", "joint": "cylinder",
-                                 "motion": {"type": "constant_speed", "speed": _len(cylinder_speed)}}},
+                                 "motion": {"type": "constant_speed",
+                                            "speed": f"{parse_quantity(cylinder_speed, 'velocity')!r} m/s"}}},
         "analysis": {"duration": 2.0, "steps": 201},
     }
     return _finish(data, unit)

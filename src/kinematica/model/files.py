@@ -99,6 +99,9 @@ def _problems_from_validation(exc: pydantic.ValidationError, data, lines) -> lis
             path = path + ((err["loc"][-1],) if path[-1:] != (err["loc"][-1],) else ())
         elif typ == "union_tag_invalid":
             ctx = err.get("ctx", {})
+            if isinstance(node, dict) and "type" in node:
+                path = path + ("type",)
+                line = lines.get(path, line)
             msg = f"unknown type {ctx.get('tag')!r}; expected one of {ctx.get('expected_tags')}"
         elif typ == "union_tag_not_found":
             msg = f"needs a 'type' field, one of {err.get('ctx', {}).get('expected_tags', '')}"

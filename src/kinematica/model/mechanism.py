@@ -476,7 +476,7 @@ class _Compiler:
             points.append(NamedPoint(pname, index[ps.body], local(index[ps.body], at), at))
         for jname, at in located.items():
             movers = [index[l] for l in spec.joints[jname].links if index[l] != GROUND]
-            if movers:
+            if movers and len(movers) == len(spec.joints[jname].links):  # ground pivots do not move
                 points.append(NamedPoint(jname, movers[-1], local(movers[-1], at), at))
         point_at = {p.name: p for p in points}
 

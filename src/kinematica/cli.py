@@ -1,0 +1,258 @@
+"""The command line: parses files and arguments, calls the library, prints and writes.
+
+Exit codes: 0 success; 1 results written but some samples could not be
+assembled; 2 bad input (file, model, drivers, options); 3 numerical failure
+with nothing written; 4 internal error.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import sys
+import tempfile
+from pathlib import Path
+from typing import List, Optional
+
+import numpy as np
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from .errors import AssemblyError, KinematicaError, MechanismFileError, MobilityError, ModelError
+
+app = typer.Typer(add_completion=False, no_args_is_help=True,
+                  help="kinematica: kinematic analysis of planar mechanisms.")
+out_console = Console()
+err_console = Console(stderr=True)
+
+EXIT_PARTIAL, EXIT_INPUT, EXIT_NUMERIC, EXIT_INTERNAL = 1, 2, 3, 4
+
+
+class _Exit(Exception):
+    def __init__(self, code, message):
+        self.code, self.message = code, message
+
+
+def _fail(exc: Exception):
+    if isinstance(exc, (MechanismFileError, ModelError, MobilityError)):
+        raise _Exit(EXIT_INPUT, str(exc))
+    if isinstance(exc, AssemblyError):
+        raise _Exit(EXIT_NUMERIC, str(exc))
+    if isinstance(exc, KinematicaError):
+        raise _Exit(EXIT_INPUT, str(exc))
+    raise exc
+
+
+def _parse_assembly(items: list[str]) -> dict:
+    out = {}
+    for it in items or []:
+        if "=" not in it:
+            raise _Exit(EXIT_INPUT, f"--assembly expects JOINT=as_sketched|mirrored, got {it!r}")
+        k, v = it.split("=", 1)
+        if v not in ("as_sketched", "mirrored"):
+            raise _Exit(EXIT_INPUT, f"--assembly {k}: choose as_sketched or mirrored, got {v!r}")
+        out[k] = v
+    return out
+
+
+@app.command()
+def analyze(
+    file: Path = typer.Argument(..., help="mechanism file (YAML or JSON)"),
+    out: Path = typer.Option(Path("out"), "-o", "--out", help="results folder (created or updated)"),
+    steps: Optional[int] = typer.Option(None, "--steps", min=2, help="samples over the sweep"),
+    method: str = typer.Option("auto", "--method", help="auto, dyads or newton"),
+    assembly: List[str] = typer.Option([], "--assembly", help="JOINT=mirrored to flip a dyad's assembly mode"),
+    plots: bool = typer.Option(True, "--plots/--no-plots", help="write PNG plots"),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="print nothing but errors"),
+    as_json: bool = typer.Option(False, "--json", help="print the summary as JSON on stdout"),
+):
+    """Solve a mechanism over a full input cycle; write a table, a summary and plots."""
+    from .kinematics import solve_sweep
+    from .kinematics.summary import summarize
+    from .model import load_mechanism
+    from .report import write_plots, write_table
+
+    try:
+        mech = load_mechanism(file)
+        res = solve_sweep(mech, steps=steps, method=method, assembly=_parse_assembly(assembly))
+    except Exception as exc:  # noqa: BLE001 - every library error becomes a message
+        _fail(exc)
+    if not np.any(res.status < 2):
+        raise _Exit(EXIT_NUMERIC, f"{file}: nothing could be assembled: {res.message}")
+    summary = summarize(res)
+    summary["file"] = str(file)
+    _write_outputs(out, res, summary, plots)
+    if as_json:
+        print(json.dumps(summary, indent=2, default=float))
+    elif not quiet:
+        _print_summary(summary, out)
+    if not res.success:
+        err_console.print(f"[yellow]warning:[/] {res.message}")
+        raise _Exit(EXIT_PARTIAL, "")
+
+
+def _write_outputs(out: Path, res, summary, plots: bool):
+    """Write everything into a temporary folder first, then move the files into *out*.
+
+    A failure on the way leaves *out* exactly as it was.
+    """
+    from .kinematics.summary import summarize  # noqa: F401 - imported for symmetry with analyze
+    from .report import write_plots, write_table
+
+    out = Path(out)
+    parent = out.resolve().parent
+    parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=parent))
+    try:
+        files = write_table(res, tmp)
+        (tmp / "summary.json").write_text(json.dumps(summary, indent=2, default=float) + "\n", encoding="utf-8")
+        (tmp / "summary.txt").write_text(_summary_text(summary) + "\n", encoding="utf-8")
+        files += [tmp / "summary.json", tmp / "summary.txt"]
+        if plots:
+            files += write_plots(res, tmp)
+        out.mkdir(parents=True, exist_ok=True)
+        for f in files:
+            f.replace(out / f.name)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def _summary_text(s: dict) -> str:
+    lines = [f"mechanism: {s['mechanism']}"]
+    m = s["mobility"]
+    lines.append(f"mobility: {m['numerical']} (Gruebler count {m['gruebler']})"
+                 + (f" — {m['explanation']}" if m["explanation"] else ""))
+    lines.append(f"solver: {s['method']}; assembly: "
+                 + (", ".join(f"{k} {v}" for k, v in s["assembly"].items()) or "as sketched"))
+    lines.append(f"samples: {s['samples']}, assembled: {s['assembled']} — {s['message']}")
+    for r in s["failed_ranges"]:
+        lines.append(f"  cannot assemble from t = {r['from']['t']:.6g} s to t = {r['to']['t']:.6g} s")
+    for p in s["singular_positions"]:
+        ins = ", ".join(f"{k} = {v:.6g}" for k, v in p.items() if k.endswith("_deg"))
+        lines.append(f"  {p['kind']} at t = {p['t']:.6g} s ({ins}), measure {p['measure']:.3g}")
+    lines.append("body ranges (angle deg, omega rad/s, alpha rad/s²):")
+    for name, b in s["bodies"].items():
+        lines.append(f"  {name:14s} angle {b['angle_deg'][0]:9.3f} … {b['angle_deg'][1]:9.3f}   "
+                     f"omega {b['omega'][0]:10.4g} … {b['omega'][1]:10.4g}   "
+                     f"alpha {b['alpha'][0]:10.4g} … {b['alpha'][1]:10.4g}")
+    lines.append("point ranges (m, m/s, m/s²):")
+    for name, p in s["points"].items():
+        lines.append(f"  {name:14s} x {p['x'][0]:9.4g} … {p['x'][1]:9.4g}   y {p['y'][0]:9.4g} … {p['y'][1]:9.4g}"
+                     f"   |v| max {p['max_speed']:9.4g}   |a| max {p['max_acceleration']:9.4g}")
+    return "\n".join(lines)
+
+
+def _print_summary(s: dict, out: Path):
+    m = s["mobility"]
+    out_console.print(f"[bold]{s['mechanism']}[/]  mobility {m['numerical']} (Gruebler {m['gruebler']})"
+                      + (f" — {m['explanation']}" if m["explanation"] else ""))
+    out_console.print(f"solver {s['method']}, assembly "
+                      + (", ".join(f"{k}: {v}" for k, v in s["assembly"].items()) or "as sketched")
+                      + f"; {s['assembled']}/{s['samples']} samples assembled")
+    for p in s["singular_positions"]:
+        ins = ", ".join(f"{k[:-4]} = {v:.4g}°" for k, v in p.items() if k.endswith("_deg"))
+        out_console.print(f"  [yellow]{p['kind']}[/] at t = {p['t']:.4g} s ({ins})")
+    tab = Table(title="ranges over the sweep", show_lines=False)
+    for col in ("body", "angle [deg]", "ω [rad/s]", "α [rad/s²]"):
+        tab.add_column(col, justify="right" if col != "body" else "left")
+    for name, b in s["bodies"].items():
+        tab.add_row(name, f"{b['angle_deg'][0]:.2f} … {b['angle_deg'][1]:.2f}",
+                    f"{b['omega'][0]:.4g} … {b['omega'][1]:.4g}", f"{b['alpha'][0]:.4g} … {b['alpha'][1]:.4g}")
+    out_console.print(tab)
+    tab = Table(title="named points")
+    for col in ("point", "x [m]", "y [m]", "|v| max [m/s]", "|a| max [m/s²]"):
+        tab.add_column(col, justify="right" if col != "point" else "left")
+    for name, p in s["points"].items():
+        tab.add_row(name, f"{p['x'][0]:.4g} … {p['x'][1]:.4g}", f"{p['y'][0]:.4g} … {p['y'][1]:.4g}",
+                    f"{p['max_speed']:.4g}", f"{p['max_acceleration']:.4g}")
+    out_console.print(tab)
+    out_console.print(f"results written to [bold]{out}/[/]")
+
+
+@app.command()
+def check(file: Path = typer.Argument(..., help="mechanism file (YAML or JSON)")):
+    """Validate a mechanism file and report every problem at once, with its mobility."""
+    from .kinematics import check_drivers, dyad_plan, mobility
+    from .model import load_mechanism
+
+    try:
+        mech = load_mechanism(file)
+        mob = mobility(mech)
+        check_drivers(mech)
+    except Exception as exc:  # noqa: BLE001
+        _fail(exc)
+    plan = dyad_plan(mech)
+    out_console.print(f"{file}: OK — {mech.name!r}: {mech.n_bodies} bodies, {len(mech.joints)} joint "
+                      f"elements, {len(mech.drivers)} driver(s); mobility {mob.numerical} "
+                      f"(Gruebler {mob.gruebler})"
+                      + (f" — {mob.explanation}" if mob.explanation else ""))
+    out_console.print("solver: " + ("closed-form dyads (" + ", ".join(g.kind for g in plan.groups) + ")"
+                                    if plan else "Newton–Raphson (the topology does not decompose into dyads)"))
+
+
+@app.command()
+def schema():
+    """Print the JSON Schema of mechanism files."""
+    from .model.spec import MechanismSpec
+
+    print(json.dumps(MechanismSpec.model_json_schema(), indent=2))
+
+
+@app.command()
+def catalogue(
+    name: Optional[str] = typer.Argument(None, help="a catalogue mechanism to write out"),
+    out: Optional[Path] = typer.Option(None, "-o", "--out", help="file to write (YAML or JSON)"),
+):
+    """List the catalogue of classic mechanisms, or write one as a mechanism file."""
+    from .model import catalogue as cat
+    from .model import dumps_mechanism, save_mechanism
+
+    if name is None:
+        for k, f in cat.CATALOGUE.items():
+            out_console.print(f"{k:24s} {(f.__doc__ or '').strip().splitlines()[0]}")
+        return
+    if name not in cat.CATALOGUE:
+        raise _Exit(EXIT_INPUT, f"no catalogue mechanism {name!r}; choose one of {', '.join(cat.CATALOGUE)}")
+    mech = cat.CATALOGUE[name]()
+    if out is None:
+        print(dumps_mechanism(mech), end="")
+    else:
+        save_mechanism(mech, out)
+        out_console.print(f"wrote {out}")
+
+
+def main(argv=None):
+    """Entry point of the ``kinematica`` console script."""
+    try:
+        app(args=argv, standalone_mode=False)
+    except _Exit as e:
+        if e.message:
+            err_console.print(f"[red]error:[/] {e.message}", highlight=False, soft_wrap=True)
+        return e.code
+    except KinematicaError as e:  # raised outside a command's own handling
+        err_console.print(f"[red]error:[/] {e}", highlight=False, soft_wrap=True)
+        return EXIT_INPUT
+    except Exception as e:  # noqa: BLE001
+        import click
+
+        if isinstance(e, click.exceptions.Exit):
+            return e.exit_code
+        if isinstance(e, click.ClickException):
+            e.show()
+            return EXIT_INPUT
+        if isinstance(e, click.exceptions.Abort):
+            return 130
+        err_console.print(f"[red]internal error:[/] {type(e).__name__}: {e}\n"
+                          "please report this with the mechanism file", highlight=False)
+        return EXIT_INTERNAL
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
+
+
+def entry():
+    """Console-script wrapper: exits with :func:`main`'s code."""
+    sys.exit(main())

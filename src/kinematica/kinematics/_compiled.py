@@ -1,0 +1,511 @@
+"""A compiled (numba) evaluator of dyad plans: the whole plan in one loop over samples.
+
+:func:`compile_plan` encodes a :class:`~kinematica.kinematics.dyads.DyadPlan` made of
+``Rotor``, ``Slider``, ``RRR``, ``RRP`` and ``RPR`` groups as flat arrays (kind codes, body
+slots, local vectors as real pairs) and returns an object whose ``.solve(t, signs)`` gives
+the same arrays as ``DyadPlan._solve``: ``q, qd, qdd`` of shape (n, nq), rotations wrapped to
+(-pi, pi], and the singularity measure (n,).  The arithmetic mirrors the NumPy path of
+:mod:`.dyads` operation by operation, so results agree to rounding.
+
+Driver motions stay in Python: each driver's ``motion.evaluate(t)`` is computed before
+the kernel runs.  numba is imported lazily and is optional: without it, or for a plan with a
+group this module does not compile (``RotorPin``, ``SliderSlot``), :func:`compile_plan`
+returns None and the NumPy path is used.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..model.mechanism import GROUND
+
+try:  # optional dependency
+    import numba as _nb
+except ImportError:  # pragma: no cover - exercised only without numba
+    _nb = None
+
+#: group kind codes of the kernel
+ROTOR, SLIDER, RRR, RRP, RPR = 0, 1, 2, 3, 4
+KIND_CODES = {"Rotor": ROTOR, "Slider": SLIDER, "RRR": RRR, "RRP": RRP, "RPR": RPR}
+#: columns of the integer / float encoding of one group
+NI, NF = 8, 24
+
+AVAILABLE = _nb is not None
+
+
+def _c(v):
+    return complex(v[0], v[1])
+
+
+def _ends(jt, body):
+    if jt.i == body:
+        return _c(jt.s_i), jt.j, _c(jt.s_j)
+    return _c(jt.s_j), jt.i, _c(jt.s_i)
+
+
+def _slot(b):
+    """Kernel state slot of body b (the ground is slot 0)."""
+    return 0 if b == GROUND else b + 1
+
+
+class _Encoder:
+    def __init__(self, plan):
+        mech = plan.mechanism
+        self.origin = {b.index: complex(*b.origin) for b in mech.bodies}
+        self.origin[GROUND] = 0j
+        n = len(plan.groups)
+        self.gi = np.zeros((n, NI), dtype=np.int64)
+        self.gf = np.zeros((n, NF), dtype=np.float64)
+        self.motions = []
+        self.solved = np.zeros(mech.n_bodies, dtype=np.int64)
+
+    def put(self, k, ints, cplx=(), reals=()):
+        self.gi[k, :len(ints)] = ints
+        f = []
+        for z in cplx:
+            f += [z.real, z.imag]
+        f += list(reals)
+        self.gf[k, :len(f)] = f
+
+    def driver(self, d):
+        self.motions.append(d.motion)
+        return len(self.motions) - 1
+
+    def origin_local(self, b, at):
+        return complex(*at) - self.origin[b] if b != GROUND else complex(*at)
+
+
+def _encode(plan):
+    """Flat arrays of the plan, or None when a group kind is not compiled."""
+    en = _Encoder(plan)
+    for k, g in enumerate(plan.groups):
+        code = KIND_CODES.get(g.kind)
+        if code is None:
+            return None
+        if code == ROTOR:
+            d, jt = g.elements
+            if g.bodies[0] == d.j:
+                known, b, sgn = d.i, d.j, 1.0
+            else:
+                known, b, sgn = d.j, d.i, -1.0
+            sk = _c(jt.s_i) if jt.i == known else _c(jt.s_j)
+            sb = _c(jt.s_j) if jt.j == b else _c(jt.s_i)
+            en.put(k, [code, en.driver(d), _slot(known), _slot(b)], [sk, sb], [sgn, d.offset])
+            bodies = [b]
+        elif code == SLIDER:
+            d, = g.elements
+            en.put(k, [code, en.driver(d), _slot(d.i), _slot(d.j)], [_c(d.s_i), _c(d.axis), _c(d.s_j)])
+            bodies = [d.j]
+        elif code == RRR:
+            b1, b2 = g.bodies
+            j1, jm, j2 = g.elements
+            s1a, k1, sk1 = _ends(j1, b1)
+            s2b, k2, sk2 = _ends(j2, b2)
+            s1m, _, s2m = _ends(jm, b1)
+            l1, l2 = s1m - s1a, s2m - s2b
+            L1s, L2s = abs(l1) ** 2, abs(l2) ** 2
+            en.put(k, [code, _slot(b1), _slot(b2), _slot(k1), _slot(k2)],
+                   [s1a, sk1, s2b, sk2, l1.conjugate() / L1s, l2.conjugate() / L2s],
+                   [L1s, L2s, float(np.sqrt(L1s * L2s))])
+            bodies = [b1, b2]
+        elif code == RRP:
+            rod, sl = g.bodies
+            j1, jm, jp = g.elements
+            s1a, k1, sk1 = _ends(j1, rod)
+            s1m, _, s2m = _ends(jm, rod)
+            l1 = s1m - s1a
+            L1s = abs(l1) ** 2
+            k2 = jp.i if jp.j == sl else jp.j
+            ck = complex(*jp.at) - en.origin[k2]
+            dl = en.origin_local(sl, jm.at) - en.origin_local(sl, jp.at)
+            en.put(k, [code, _slot(rod), _slot(sl), _slot(k1), _slot(k2)],
+                   [s1a, sk1, ck, _c(jp.axis), dl, s2m, l1.conjugate() / L1s],
+                   [L1s, float(np.sqrt(L1s))])
+            bodies = [rod, sl]
+        else:  # RPR, two bodies on a slide or one slotted body on a known pin
+            jp = g.elements[-1]
+            pivots = g.elements[:-1]
+            gi, sj = jp.i, jp.j
+            h = 1j * _c(jp.axis)
+
+            def pivot(body):
+                for pv in pivots:
+                    if body in (pv.i, pv.j):
+                        s_b, kk, s_k = _ends(pv, body)
+                        return s_b, kk, s_k
+                return None, body, (_c(jp.s_i) if body == gi else _c(jp.s_j))
+
+            sg, kg, skg = pivot(gi)
+            ss, ks, sks = pivot(sj)
+            a = (_c(jp.s_i) - sg) if sg is not None else 0j
+            bv = (_c(jp.s_j) - ss) if ss is not None else 0j
+            c = (h.conjugate() * (bv - a)).real
+            set_g = int(gi in g.bodies)
+            set_s = int(sj in g.bodies)
+            if (set_g and sg is None) or (set_s and ss is None):
+                return None  # not a form the NumPy path solves either
+            en.put(k, [code, _slot(gi), _slot(sj), _slot(kg), _slot(ks), set_g, set_s],
+                   [sg if sg is not None else 0j, skg, ss if ss is not None else 0j, sks, h],
+                   [float(np.angle(h)), c])
+            bodies = list(g.bodies)
+        for b in bodies:
+            en.solved[b] = 1
+    return en
+
+
+def _numpy_arithmetic():
+    """How this NumPy build multiplies complex arrays and takes their modulus (its SIMD loops fuse a
+    multiply-add; the kernel does the same so that both engines round alike)."""
+    rng = np.random.default_rng(12345)
+    a = rng.normal(size=64) + 1j * rng.normal(size=64)
+    b = rng.normal(size=64) + 1j * rng.normal(size=64)
+    ref = a * b
+    plain = (a.real * b.real - a.imag * b.imag) + 1j * (a.real * b.imag + a.imag * b.real)
+    fused_mul = bool(np.any(ref != plain))
+    fused_abs = bool(np.any(np.abs(a) != np.hypot(a.real, a.imag)))
+    return fused_mul, fused_abs
+
+
+_FUSED_MUL, _FUSED_ABS = _numpy_arithmetic()
+
+if AVAILABLE:
+    from numba.core import types as _types
+    from numba.extending import intrinsic as _intrinsic
+
+    _jit = _nb.njit(cache=True, error_model="numpy", nogil=True)
+
+    @_intrinsic
+    def _fma(typingctx, a, b, c):
+        """a * b + c with one rounding (llvm.fma)."""
+        sig = _types.float64(_types.float64, _types.float64, _types.float64)
+
+        def codegen(context, builder, signature, args):
+            return builder.fma(*args)
+        return sig, codegen
+
+    @_jit
+    def _mul(a, b, fm):
+        """a * b as NumPy's complex multiply loop rounds it (fm: with fused multiply-adds)."""
+        if fm:
+            return complex(_fma(a.real, b.real, -(a.imag * b.imag)), _fma(a.real, b.imag, a.imag * b.real))
+        return complex(a.real * b.real - a.imag * b.imag, a.real * b.imag + a.imag * b.real)
+
+    @_jit
+    def _abs(z, fa):
+        """|z| as np.abs rounds it (fa: NumPy's SIMD loop, max * sqrt(1 + ratio**2))."""
+        if not fa:
+            return math.hypot(z.real, z.imag)
+        re, im = abs(z.real), abs(z.imag)
+        if re == np.inf or im == np.inf:
+            return np.inf
+        if re != re or im != im:
+            return np.nan
+        larger, smaller = (re, im) if re >= im else (im, re)
+        ratio = 0.0 if larger == 0.0 else smaller / larger
+        return math.sqrt(_fma(ratio, ratio, 1.0)) * larger
+
+    @_jit
+    def _kernel(gi, gf, signs, drv, solved, nb, fm, fa, q, qim, qd, qdd, sing):
+        n = q.shape[0]
+        ns = nb + 1
+        R = np.zeros(ns, dtype=np.complex128)
+        RD = np.zeros(ns, dtype=np.complex128)
+        RDD = np.zeros(ns, dtype=np.complex128)
+        EE = np.ones(ns, dtype=np.complex128)
+        W = np.zeros(ns)
+        AL = np.zeros(ns)
+        ng = gi.shape[0]
+        for i in range(n):
+            smin = 1.0
+            for g in range(ng):
+                kind = gi[g, 0]
+                f = gf[g]
+                if kind == 0:  # Rotor
+                    dr, kn, b = gi[g, 1], gi[g, 2], gi[g, 3]
+                    sgn, offset = f[4], f[5]
+                    wk, ak, Ek = W[kn], AL[kn], EE[kn]
+                    As = _mul(Ek, complex(f[0], f[1]), fm)
+                    p = R[kn] + As
+                    v = RD[kn] + complex(0.0, wk) * As
+                    a = RDD[kn] + _mul(complex(-wk * wk, ak), As, fm)
+                    phi = sgn * (drv[dr, 0, i] - offset)
+                    E = _mul(Ek, complex(math.cos(phi), math.sin(phi)), fm)
+                    w = wk + sgn * drv[dr, 1, i]
+                    al = ak + sgn * drv[dr, 2, i]
+                    As = _mul(E, complex(f[2], f[3]), fm)
+                    EE[b], W[b], AL[b] = E, w, al
+                    R[b] = p - As
+                    RD[b] = v - complex(0.0, w) * As
+                    RDD[b] = a - _mul(complex(-w * w, al), As, fm)
+                elif kind == 1:  # Slider
+                    dr, ki, b = gi[g, 1], gi[g, 2], gi[g, 3]
+                    fv, fd, fdd = drv[dr, 0, i], drv[dr, 1, i], drv[dr, 2, i]
+                    w, al, E = W[ki], AL[ki], EE[ki]
+                    As = _mul(E, complex(f[0], f[1]), fm)
+                    p = R[ki] + As
+                    v = RD[ki] + complex(0.0, w) * As
+                    c2 = complex(-w * w, al)
+                    a = RDD[ki] + _mul(c2, As, fm)
+                    u = _mul(E, complex(f[2], f[3]), fm)
+                    pj = p + fv * u
+                    vj = v + fd * u + complex(0.0, fv * w) * u
+                    aj = a + fdd * u + complex(0.0, 2.0 * w * fd) * u + _mul(fv * c2, u, fm)
+                    As = _mul(E, complex(f[4], f[5]), fm)
+                    EE[b], W[b], AL[b] = E, w, al
+                    R[b] = pj - As
+                    RD[b] = vj - complex(0.0, w) * As
+                    RDD[b] = aj - _mul(c2, As, fm)
+                elif kind == 2:  # RRR
+                    b1, b2, k1, k2 = gi[g, 1], gi[g, 2], gi[g, 3], gi[g, 4]
+                    L1s, L2s, sq = f[12], f[13], f[14]
+                    sign = signs[g]
+                    w0, a0 = W[k1], AL[k1]
+                    As = _mul(EE[k1], complex(f[2], f[3]), fm)
+                    p1 = R[k1] + As
+                    v1 = RD[k1] + complex(0.0, w0) * As
+                    a1 = RDD[k1] + _mul(complex(-w0 * w0, a0), As, fm)
+                    w0, a0 = W[k2], AL[k2]
+                    As = _mul(EE[k2], complex(f[6], f[7]), fm)
+                    p2 = R[k2] + As
+                    v2 = RD[k2] + complex(0.0, w0) * As
+                    a2 = RDD[k2] + _mul(complex(-w0 * w0, a0), As, fm)
+                    d = p2 - p1
+                    D2 = d.real * d.real + d.imag * d.imag
+                    af = 0.5 + (L1s - L2s) / (2.0 * D2)
+                    h = np.sqrt(L1s / D2 - af * af)
+                    m = p1 + _mul(d, complex(af, sign * h), fm)
+                    e1 = m - p1
+                    e2 = m - p2
+                    c = e1.real * e2.imag - e1.imag * e2.real
+                    dv = v2 - v1
+                    w1 = (e2.real * dv.real + e2.imag * dv.imag) / c
+                    w2 = (e1.real * dv.real + e1.imag * dv.imag) / c
+                    da = a2 - a1 - (w2 * w2) * e2 + (w1 * w1) * e1
+                    al1 = (e2.real * da.real + e2.imag * da.imag) / c
+                    al2 = (e1.real * da.real + e1.imag * da.imag) / c
+                    E1 = _mul(e1, complex(f[8], f[9]), fm)
+                    E2 = _mul(e2, complex(f[10], f[11]), fm)
+                    As = _mul(E1, complex(f[0], f[1]), fm)
+                    EE[b1], W[b1], AL[b1] = E1, w1, al1
+                    R[b1] = p1 - As
+                    RD[b1] = v1 - complex(0.0, w1) * As
+                    RDD[b1] = a1 - _mul(complex(-w1 * w1, al1), As, fm)
+                    As = _mul(E2, complex(f[4], f[5]), fm)
+                    EE[b2], W[b2], AL[b2] = E2, w2, al2
+                    R[b2] = p2 - As
+                    RD[b2] = v2 - complex(0.0, w2) * As
+                    RDD[b2] = a2 - _mul(complex(-w2 * w2, al2), As, fm)
+                    mm = abs(c) / sq
+                    if mm < smin:
+                        smin = mm
+                elif kind == 3:  # RRP
+                    rod, sl, k1, k2 = gi[g, 1], gi[g, 2], gi[g, 3], gi[g, 4]
+                    L1s, sq = f[14], f[15]
+                    sign = signs[g]
+                    w0, a0 = W[k1], AL[k1]
+                    As = _mul(EE[k1], complex(f[2], f[3]), fm)
+                    p1 = R[k1] + As
+                    v1 = RD[k1] + complex(0.0, w0) * As
+                    a1 = RDD[k1] + _mul(complex(-w0 * w0, a0), As, fm)
+                    wK, alK, EK = W[k2], AL[k2], EE[k2]
+                    cK = complex(-wK * wK, alK)
+                    As = _mul(EK, complex(f[4], f[5]), fm)
+                    pc = R[k2] + As
+                    vc = RD[k2] + complex(0.0, wK) * As
+                    ac = RDD[k2] + _mul(cK, As, fm)
+                    u = _mul(EK, complex(f[6], f[7]), fm)
+                    off = _mul(EK, complex(f[8], f[9]), fm)
+                    L0 = pc + off
+                    vL = vc + complex(0.0, wK) * off
+                    aL = ac + _mul(cK, off, fm)
+                    ww = L0 - p1
+                    bb = ww.real * u.real + ww.imag * u.imag
+                    cc = ww.real * ww.real + ww.imag * ww.imag - L1s
+                    s = -bb + sign * np.sqrt(bb * bb - cc)
+                    m = L0 + s * u
+                    e1 = m - p1
+                    den = e1.real * u.real + e1.imag * u.imag
+                    vm0 = vL + complex(0.0, wK * s) * u
+                    x = vm0 - v1
+                    sd = -(e1.real * x.real + e1.imag * x.imag) / den
+                    vm = vm0 + sd * u
+                    am0 = aL + _mul(cK * s, u, fm) + complex(0.0, 2.0 * wK * sd) * u
+                    rel = vm - v1
+                    x = am0 - a1
+                    sdd = -((e1.real * x.real + e1.imag * x.imag) + rel.real * rel.real + rel.imag * rel.imag) / den
+                    am = am0 + sdd * u
+                    ra = am - a1
+                    w1 = (e1.real * rel.imag - e1.imag * rel.real) / L1s
+                    al1 = (e1.real * ra.imag - e1.imag * ra.real) / L1s
+                    E1 = _mul(e1, complex(f[12], f[13]), fm)
+                    As = _mul(E1, complex(f[0], f[1]), fm)
+                    EE[rod], W[rod], AL[rod] = E1, w1, al1
+                    R[rod] = p1 - As
+                    RD[rod] = v1 - complex(0.0, w1) * As
+                    RDD[rod] = a1 - _mul(complex(-w1 * w1, al1), As, fm)
+                    As = _mul(EK, complex(f[10], f[11]), fm)
+                    EE[sl], W[sl], AL[sl] = EK, wK, alK
+                    R[sl] = m - As
+                    RD[sl] = vm - complex(0.0, wK) * As
+                    RDD[sl] = am - _mul(cK, As, fm)
+                    mm = abs(den) / sq
+                    if mm < smin:
+                        smin = mm
+                else:  # RPR
+                    bg, bs, kg, ks = gi[g, 1], gi[g, 2], gi[g, 3], gi[g, 4]
+                    set_g, set_s = gi[g, 5], gi[g, 6]
+                    angh, c = f[10], f[11]
+                    sign = signs[g]
+                    w0, a0 = W[kg], AL[kg]
+                    As = _mul(EE[kg], complex(f[2], f[3]), fm)
+                    gp = R[kg] + As
+                    gv = RD[kg] + complex(0.0, w0) * As
+                    ga = RDD[kg] + _mul(complex(-w0 * w0, a0), As, fm)
+                    w0, a0 = W[ks], AL[ks]
+                    As = _mul(EE[ks], complex(f[6], f[7]), fm)
+                    sp = R[ks] + As
+                    sv = RD[ks] + complex(0.0, w0) * As
+                    sa = RDD[ks] + _mul(complex(-w0 * w0, a0), As, fm)
+                    D = sp - gp
+                    Dd = sv - gv
+                    Ddd = sa - ga
+                    absD = _abs(D, fa)
+                    phi = math.atan2(D.imag, D.real) - angh + sign * np.arccos(-c / absD)
+                    E = complex(math.cos(phi), math.sin(phi))
+                    Eh = _mul(E, complex(f[8], f[9]), fm)
+                    den = Eh.real * D.imag - Eh.imag * D.real
+                    w = -(Eh.real * Dd.real + Eh.imag * Dd.imag) / den
+                    al = (w * w * (Eh.real * D.real + Eh.imag * D.imag)
+                          - 2.0 * w * (Eh.real * Dd.imag - Eh.imag * Dd.real)
+                          - (Eh.real * Ddd.real + Eh.imag * Ddd.imag)) / den
+                    cw = complex(-w * w, al)
+                    if set_g:
+                        As = _mul(E, complex(f[0], f[1]), fm)
+                        EE[bg], W[bg], AL[bg] = E, w, al
+                        R[bg] = gp - As
+                        RD[bg] = gv - complex(0.0, w) * As
+                        RDD[bg] = ga - _mul(cw, As, fm)
+                    if set_s:
+                        As = _mul(E, complex(f[4], f[5]), fm)
+                        EE[bs], W[bs], AL[bs] = E, w, al
+                        R[bs] = sp - As
+                        RD[bs] = sv - complex(0.0, w) * As
+                        RDD[bs] = sa - _mul(cw, As, fm)
+                    mm = abs(den) / absD
+                    if mm < smin:
+                        smin = mm
+            ok = True
+            for b in range(nb):
+                if solved[b] == 0:
+                    ok = False
+                    continue
+                s = b + 1
+                r, E = R[s], EE[s]
+                q[i, 3 * b] = r.real
+                q[i, 3 * b + 1] = r.imag
+                q[i, 3 * b + 2] = E.real  # np.arctan2 makes it the rotation, afterwards
+                qim[i, b] = E.imag
+                rd, rdd = RD[s], RDD[s]
+                qd[i, 3 * b] = rd.real
+                qd[i, 3 * b + 1] = rd.imag
+                qd[i, 3 * b + 2] = W[s]
+                qdd[i, 3 * b] = rdd.real
+                qdd[i, 3 * b + 1] = rdd.imag
+                qdd[i, 3 * b + 2] = AL[s]
+                if not (math.isfinite(r.real) and math.isfinite(r.imag) and E.real == E.real and E.imag == E.imag):
+                    ok = False
+            sing[i] = smin if ok else np.nan
+
+    @_jit
+    def unwrap_rotations(q):
+        """In place, the same as ``dyads._unwrap_rotations``: np.unwrap of each rotation column over
+        the rows whose rotations are all finite, shifted so the first such row lies in (-pi, pi]."""
+        n, nq = q.shape
+        nb = nq // 3
+        twopi = 2.0 * np.pi
+        rows = np.empty(n, dtype=np.int64)
+        m = 0
+        for i in range(n):
+            good = True
+            for b in range(nb):
+                if not math.isfinite(q[i, 3 * b + 2]):
+                    good = False
+                    break
+            if good:
+                rows[m] = i
+                m += 1
+        if m == 0:
+            return
+        for b in range(nb):
+            col = 3 * b + 2
+            i0 = rows[0]
+            prev = q[i0, col]
+            shift = twopi * np.round(prev / twopi)
+            q[i0, col] = prev - shift
+            corr = 0.0
+            for k in range(1, m):
+                i = rows[k]
+                cur = q[i, col]
+                dd = cur - prev
+                if abs(dd) >= np.pi:  # np.unwrap's correction (period 2 pi, discont pi)
+                    mod = np.fmod(dd + np.pi, twopi)
+                    if mod < 0.0:
+                        mod += twopi
+                    elif mod == 0.0:
+                        mod = 0.0
+                    ddmod = mod - np.pi
+                    if ddmod == -np.pi and dd > 0:
+                        ddmod = np.pi
+                    corr += ddmod - dd
+                q[i, col] = (cur + corr) - shift
+                prev = cur
+
+
+class CompiledPlan:
+    """A dyad plan encoded for the compiled kernel."""
+
+    def __init__(self, plan, enc):
+        self.nb = plan.mechanism.n_bodies
+        self.gi, self.gf = enc.gi, enc.gf
+        self.motions = tuple(enc.motions)
+        self.solved = enc.solved
+        self.n_groups = len(plan.groups)
+
+    def drivers(self, t):
+        n = len(t)
+        drv = np.empty((len(self.motions), 3, n))
+        for k, m in enumerate(self.motions):
+            f, fd, fdd = m.evaluate(t)
+            drv[k, 0], drv[k, 1], drv[k, 2] = f, fd, fdd
+        return drv
+
+    def solve(self, t, signs):
+        """``q, qd, qdd`` (n, nq), rotations wrapped to (-pi, pi], and the singularity measure (n,)."""
+        t = np.ascontiguousarray(np.atleast_1d(np.asarray(t, dtype=float)))
+        n = len(t)
+        signs = np.ascontiguousarray(np.asarray(signs, dtype=float))
+        if signs.shape != (self.n_groups,):
+            raise ValueError(f"expected {self.n_groups} signs, got {signs.shape}")
+        full = bool(self.solved.all())
+        make = np.empty if full else (lambda s: np.full(s, np.nan))
+        q, qd, qdd = make((n, 3 * self.nb)), make((n, 3 * self.nb)), make((n, 3 * self.nb))
+        sing = np.empty(n)
+        qim = np.empty((n, self.nb))
+        _kernel(self.gi, self.gf, signs, self.drivers(t), self.solved, self.nb, _FUSED_MUL, _FUSED_ABS,
+                q, qim, qd, qdd, sing)
+        # rotations = np.angle(E) as the NumPy path takes it (NumPy's arctan2 loop, not libm's atan2)
+        phi = q[:, 2::3]
+        np.arctan2(qim, phi, out=phi)
+        return q, qd, qdd, sing
+
+
+def compile_plan(plan):
+    """The compiled form of *plan*, or None (numba missing, or a group kind not compiled)."""
+    if not AVAILABLE or plan is None:
+        return None
+    enc = _encode(plan)
+    if enc is None:
+        return None
+    return CompiledPlan(plan, enc)
