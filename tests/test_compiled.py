@@ -44,7 +44,7 @@ def slider_driven():
             "O4": {"type": "revolute", "links": ["ground", "rocker"], "at": [1.5, 0.2]},
         },
         "drivers": {"push": {"type": "travel", "joint": "guide",
-                             "motion": {"type": "constant_acceleration", "speed": 0.3, "acceleration": 1.5}}},
+                             "motion": {"type": "constant_acceleration", "speed": -0.3, "acceleration": -1.5}}},
     }, "m")
 
 

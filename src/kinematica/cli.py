@@ -71,11 +71,12 @@ def analyze(
     from .kinematics import solve_sweep
     from .kinematics.summary import summarize
     from .model import load_mechanism
-    from .report import write_plots, write_table
 
     try:
         mech = load_mechanism(file)
-        res = solve_sweep(mech, steps=steps, method=method, assembly=_parse_assembly(assembly))
+        with _progress(quiet or as_json) as report:
+            res = solve_sweep(mech, steps=steps, method=method, assembly=_parse_assembly(assembly),
+                              progress=report)
     except Exception as exc:  # noqa: BLE001 - every library error becomes a message
         _fail(exc)
     if not np.any(res.status < 2):
@@ -92,12 +93,38 @@ def analyze(
         raise _Exit(EXIT_PARTIAL, "")
 
 
+class _progress:
+    """A rich progress bar on stderr for sweeps that report their progress (Newton sweeps)."""
+
+    def __init__(self, quiet: bool):
+        self.quiet, self.bar, self.task = quiet, None, None
+
+    def __enter__(self):
+        return self.update
+
+    def update(self, done, total):
+        if self.quiet:
+            return
+        if self.bar is None:
+            from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+            self.bar = Progress(TextColumn("solving"), BarColumn(), TextColumn("{task.completed}/{task.total}"),
+                                TimeRemainingColumn(), console=err_console, transient=True)
+            self.bar.start()
+            self.task = self.bar.add_task("sweep", total=total)
+        self.bar.update(self.task, completed=done)
+
+    def __exit__(self, *exc):
+        if self.bar is not None:
+            self.bar.stop()
+        return False
+
+
 def _write_outputs(out: Path, res, summary, plots: bool):
     """Write everything into a temporary folder first, then move the files into *out*.
 
     A failure on the way leaves *out* exactly as it was.
     """
-    from .kinematics.summary import summarize  # noqa: F401 - imported for symmetry with analyze
     from .report import write_plots, write_table
 
     out = Path(out)

@@ -578,7 +578,7 @@ def _set_sketch_signs(plan: DyadPlan):
         for sgn in (1.0, -1.0):
             g.sign = sgn
             with np.errstate(all="ignore"):
-                q, _, _, _ = DyadPlan(mech, tuple(groups[:k + 1])).solve(np.zeros(1))
+                q, _, _, _ = DyadPlan(mech, tuple(groups[:k + 1])).solve(np.zeros(1), engine="numpy")
             cols = [3 * b + c for b in g.bodies for c in range(3)]
             diff = q[0, cols] - q0[cols]
             if g.kind not in ("RRR", "RRP", "RPR", "RotorPin"):

@@ -98,6 +98,18 @@ class KinematicResult:
         pt = self.mechanism.point(name)
         return point_kinematics(self.q, self.qd, self.qdd, pt.body, pt.local)
 
+    def point_at(self, body: str, at):
+        """Kinematics of any point fixed on *body*, given by its sketch coordinates *at* (m).
+
+        Returns
+        -------
+        p, v, a : ndarray, shape (n, 2)
+        """
+        b = self.mechanism.body_index(body)
+        origin = (0.0, 0.0) if b == GROUND else self.mechanism.bodies[b].origin
+        local = (float(at[0]) - origin[0], float(at[1]) - origin[1])
+        return point_kinematics(self.q, self.qd, self.qdd, b, local)
+
     def failed_ranges(self):
         """Contiguous runs of failed samples.
 

@@ -46,7 +46,7 @@ def sweep_times(mech: Mechanism, steps: int | None = None) -> np.ndarray:
 
 
 def solve_sweep(mech: Mechanism, t=None, *, method: str = "auto", assembly: dict | None = None,
-                steps: int | None = None) -> KinematicResult:
+                steps: int | None = None, progress=None) -> KinematicResult:
     """Positions, velocities and accelerations over a sweep of times.
 
     Parameters
@@ -61,6 +61,8 @@ def solve_sweep(mech: Mechanism, t=None, *, method: str = "auto", assembly: dict
     assembly : dict, optional
         ``{dyad middle joint: "as_sketched" | "mirrored"}``; defaults to the
         file's ``analysis.assembly``.
+    progress : callable, optional
+        ``progress(done, total)`` is called as a Newton sweep advances (for progress bars).
 
     Returns
     -------
@@ -89,7 +91,7 @@ def solve_sweep(mech: Mechanism, t=None, *, method: str = "auto", assembly: dict
         q, qd, qdd, sing = plan.solve(t, assembly)
         status = np.where(np.isfinite(sing), OK, NOT_ASSEMBLED).astype(np.int8)
     else:
-        q, qd, qdd, sing, status = _newton_sweep(mech, t, plan, assembly)
+        q, qd, qdd, sing, status = _newton_sweep(mech, t, plan, assembly, progress)
     status[(status == OK) & (sing < SINGULAR_TOL)] = NEAR_SINGULAR
     failed = status >= NOT_ASSEMBLED
     q[failed] = qd[failed] = qdd[failed] = np.nan  # a sample is assembled whole, or not at all
@@ -122,7 +124,7 @@ def describe_inputs(res: KinematicResult, k: int) -> str:
     return f"t = {res.t[k]:.4g} s (" + ", ".join(out) + ")"
 
 
-def _newton_sweep(mech, t, plan, assembly):
+def _newton_sweep(mech, t, plan, assembly, progress=None):
     n = len(t)
     nq = mech.nq
     q = np.full((n, nq), np.nan)
@@ -142,7 +144,9 @@ def _newton_sweep(mech, t, plan, assembly):
     stride = max(1, int(np.ceil(n / 720)))
     coarse = np.arange(0, n, stride)
     prev = None  # (index, q, qd, qdd) of the last good coarse sample
-    for k in coarse:
+    for n_done, k in enumerate(coarse):
+        if progress is not None and n_done % 16 == 0:
+            progress(int(k), n)
         if prev is None:
             guess = q_start if q_start is not None else mech.sketch_q()
         else:
@@ -171,6 +175,8 @@ def _newton_sweep(mech, t, plan, assembly):
             qf, okf, _, _ = N.newton_positions(mech, guess, t[fill])
             q[fill[okf]] = qf[okf]
             status[fill[okf]] = OK
+    if progress is not None:
+        progress(n, n)
     qd = np.full_like(q, np.nan)
     qdd = np.full_like(q, np.nan)
     sing = np.full(n, np.nan)
