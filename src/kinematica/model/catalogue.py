@@ -61,6 +61,24 @@ def _polar(p, r, ang):
     return (p[0] + r * math.cos(ang), p[1] + r * math.sin(ang))
 
 
+def _pins(w: _Writer, *rows) -> dict:
+    """Revolute joints from rows ``(name, link, link, point)``."""
+    return {n: {"type": "revolute", "links": [a, b], "at": w.P(p)} for n, a, b, p in rows}
+
+
+def _six_bar(name, description, w, O2, O4, O6, A, B, loop2, speed):
+    """The two six-bars of the catalogue: a crank-rocker O2 A B O4 plus a second loop."""
+    return {
+        "name": name,
+        "description": description,
+        "bodies": {"crank": None, "coupler": None, "rocker": None, "link": None, "output": None},
+        "joints": _pins(w, ("O2", "ground", "crank", O2), ("O4", "ground", "rocker", O4),
+                        ("O6", "ground", "output", O6), ("A", "crank", "coupler", A),
+                        ("B", "coupler", "rocker", B), *loop2),
+        "drivers": {"crank": _driver("O2", _speed(speed))},
+    }
+
+
 def _driver(joint, speed, toward=None):
     d = {"type": "angle", "joint": joint,
          "motion": {"type": "constant_speed", "speed": f"{float(speed)!r} rad/s"}}
@@ -252,21 +270,8 @@ def watt_ii(*, theta=60.0, speed=2 * math.pi, unit="m", name="Watt II six-bar") 
     D = _polar(O4, 0.12, phi4 - math.radians(40))
     E = _circle_circle(D, 0.3, O6, 0.15, left=True)
     w = _Writer(unit)
-    data = {
-        "name": name,
-        "description": "Watt II six-bar: four-bars in series through the ternary rocker",
-        "bodies": {"crank": None, "coupler": None, "rocker": None, "link": None, "output": None},
-        "joints": {
-            "O2": {"type": "revolute", "links": ["ground", "crank"], "at": w.P(O2)},
-            "O4": {"type": "revolute", "links": ["ground", "rocker"], "at": w.P(O4)},
-            "O6": {"type": "revolute", "links": ["ground", "output"], "at": w.P(O6)},
-            "A": {"type": "revolute", "links": ["crank", "coupler"], "at": w.P(A)},
-            "B": {"type": "revolute", "links": ["coupler", "rocker"], "at": w.P(B)},
-            "D": {"type": "revolute", "links": ["rocker", "link"], "at": w.P(D)},
-            "E": {"type": "revolute", "links": ["link", "output"], "at": w.P(E)},
-        },
-        "drivers": {"crank": _driver("O2", _speed(speed))},
-    }
+    data = _six_bar(name, "Watt II six-bar: four-bars in series through the ternary rocker", w, O2, O4, O6, A, B,
+                    [("D", "rocker", "link", D), ("E", "link", "output", E)], speed)
     return _finish(data, unit)
 
 
@@ -280,21 +285,8 @@ def stephenson_iii(*, theta=60.0, speed=2 * math.pi, unit="m", name="Stephenson 
     C = _polar(A, 0.18, th3 + math.radians(50))
     D = _circle_circle(C, 0.25, O6, 0.2, left=False)
     w = _Writer(unit)
-    data = {
-        "name": name,
-        "description": "Stephenson III six-bar: four-bar plus a dyad from its coupler point to the ground",
-        "bodies": {"crank": None, "coupler": None, "rocker": None, "link": None, "output": None},
-        "joints": {
-            "O2": {"type": "revolute", "links": ["ground", "crank"], "at": w.P(O2)},
-            "O4": {"type": "revolute", "links": ["ground", "rocker"], "at": w.P(O4)},
-            "O6": {"type": "revolute", "links": ["ground", "output"], "at": w.P(O6)},
-            "A": {"type": "revolute", "links": ["crank", "coupler"], "at": w.P(A)},
-            "B": {"type": "revolute", "links": ["coupler", "rocker"], "at": w.P(B)},
-            "C": {"type": "revolute", "links": ["coupler", "link"], "at": w.P(C)},
-            "D": {"type": "revolute", "links": ["link", "output"], "at": w.P(D)},
-        },
-        "drivers": {"crank": _driver("O2", _speed(speed))},
-    }
+    data = _six_bar(name, "Stephenson III six-bar: four-bar plus a dyad from its coupler point to the ground", w,
+                    O2, O4, O6, A, B, [("C", "coupler", "link", C), ("D", "link", "output", D)], speed)
     return _finish(data, unit)
 
 

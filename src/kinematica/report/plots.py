@@ -83,8 +83,13 @@ def _draw_sketch(ax, mech):
             continue
         for b in (j.i, j.j):
             by_body.setdefault(b, []).append(j.at)
+    for p in mech.points:  # a coupler point makes the coupler a plate
+        if p.body != GROUND:
+            by_body.setdefault(p.body, []).append(p.at)
     for b, pts in by_body.items():
         pts = np.unique(np.round(np.array(pts), 12), axis=0)
+        c = pts.mean(axis=0)
+        pts = pts[np.argsort(np.arctan2(pts[:, 1] - c[1], pts[:, 0] - c[0]))]  # polygon order
         if b == GROUND:
             ax.plot(pts[:, 0], pts[:, 1], "k^", ms=8, alpha=0.6)
             continue
