@@ -25,9 +25,14 @@ def dyad_plan(mech: Mechanism) -> DyadPlan | None:
     return build_plan(mech)
 
 
+@lru_cache(maxsize=64)
+def _sketch_mobility(mech: Mechanism):
+    return mobility(mech)
+
+
 def check_drivers(mech: Mechanism):
     """Raise :class:`MobilityError` unless the drivers match the degrees of freedom."""
-    mob = mobility(mech)
+    mob = _sketch_mobility(mech)
     nd = len(mech.drivers)
     if nd != mob.numerical:
         names = ", ".join(d.name for d in mech.drivers) or "none"
