@@ -9,7 +9,8 @@ from kinematica import compile_mechanism, solve_sweep
 from kinematica.cli import main
 from kinematica.model import spec_from_data
 from kinematica.model.catalogue import four_bar
-from kinematica.model.motion import ConstantAcceleration, ConstantSpeed, ExpressionMotion, TableMotion
+from kinematica.model.motion import (ConstantAcceleration, ConstantSpeed, ExpressionMotion, RiseMotion,
+                                     TableMotion)
 
 from pathlib import Path
 
@@ -21,6 +22,8 @@ MOTIONS = [
     TableMotion(tuple(np.linspace(0, 1, 13)), tuple(2 * np.pi * np.linspace(0, 1, 13)
                                                    + 0.2 * np.sin(2 * np.pi * np.linspace(0, 1, 13)))
                 , periodic=True),
+    *(RiseMotion(0.2, 1.9, 2.0, law) for law in ("constant_speed", "constant_acceleration", "harmonic",
+                                                 "cycloidal")),
 ]
 
 
@@ -36,7 +39,7 @@ def test_rates_are_derivatives(motion):
 
 
 def test_periodic_table_continues_by_whole_turns():
-    m = MOTIONS[-1]
+    m = next(x for x in MOTIONS if isinstance(x, TableMotion) and x.periodic)
     f0, fd0, fdd0 = m.evaluate(np.array([0.25]))
     f1, fd1, fdd1 = m.evaluate(np.array([1.25]))
     np.testing.assert_allclose(f1 - f0, 2 * np.pi, rtol=1e-12)
@@ -88,3 +91,40 @@ def test_point_at_any_sketch_location():
     c = mech.point("C")
     for got, want in zip(res.point_at("coupler", c.at), res.point_state("C")):
         np.testing.assert_allclose(got, want, rtol=0, atol=1e-14)
+
+
+@pytest.mark.parametrize("law, peak_v, peak_a", [
+    ("constant_speed", 1.0, 0.0),
+    ("constant_acceleration", 2.0, 4.0),
+    ("harmonic", np.pi / 2, np.pi ** 2 / 2),
+    ("cycloidal", 2.0, 2 * np.pi),
+])
+def test_rise_laws_reach_the_end_with_their_textbook_peaks(law, peak_v, peak_a):
+    d, T = 1.5, 2.0  # a rise of 1.5 rad in 2 s
+    m = RiseMotion(0.3, 0.3 + d, T, law)
+    t = np.linspace(0, T, 200_001)
+    f, fd, fdd = m.evaluate(t)
+    assert f[0] == pytest.approx(0.3) and f[-1] == pytest.approx(0.3 + d, abs=1e-14)
+    assert np.max(np.abs(fd)) == pytest.approx(peak_v * d / T, rel=1e-9)
+    assert np.max(np.abs(fdd)) == pytest.approx(peak_a * d / T ** 2, rel=1e-9)
+    # the integral of the velocity is the rise (trapezoid rule on a fine grid)
+    assert np.sum(0.5 * (fd[1:] + fd[:-1]) * np.diff(t)) == pytest.approx(d, rel=1e-8)
+    # dwell outside the rise
+    g, gd, gdd = m.evaluate(np.array([-1.0, T + 1.0]))
+    np.testing.assert_allclose(g, [0.3, 0.3 + d])
+    np.testing.assert_allclose([*gd, *gdd], 0.0)
+    if law == "cycloidal":  # zero velocity and acceleration at both ends: no jump into the dwells
+        np.testing.assert_allclose([fd[0], fd[-1], fdd[0], fdd[-1]], 0.0, atol=1e-12)
+
+
+def test_a_four_bar_driven_through_a_cycloidal_rise(tmp_path):
+    spec = four_bar().spec.model_dump(mode="json")
+    spec["drivers"]["crank"]["motion"] = {"type": "rise", "law": "cycloidal", "stop": "150 deg", "duration": "2 s"}
+    mech = compile_mechanism(spec_from_data(spec))
+    res = solve_sweep(mech)  # the sweep spans the rise
+    assert res.t[-1] == pytest.approx(2.0) and res.success
+    np.testing.assert_allclose(np.degrees(res.body_state("crank")["angle"][[0, -1]]), [60.0, 150.0])
+    assert res.body_state("crank")["omega"][[0, -1]] == pytest.approx([0.0, 0.0], abs=1e-12)
+    spec["drivers"]["crank"]["motion"]["duration"] = "-1 s"
+    with pytest.raises(Exception, match="drivers.crank.motion.duration: must be positive"):
+        compile_mechanism(spec_from_data(spec))

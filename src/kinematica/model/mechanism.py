@@ -328,6 +328,13 @@ class _Compiler:
                 self.problem((*loc, "time", k), "times must increase strictly")
                 return None
             return _motion.TableMotion(tuple(t), tuple(v), m.periodic)
+        if isinstance(m, S.RiseSpec):
+            dur = self.q(m.duration, "time", (*loc, "duration"), 1.0)
+            if not dur > 0:
+                self.problem((*loc, "duration"), f"must be positive, got {dur:g} s")
+                return None
+            return _motion.RiseMotion(self.q(m.start, base, (*loc, "start"), sketch_value),
+                                      self.q(m.stop, base, (*loc, "stop"), 0.0), dur, m.law)
         if isinstance(m, S.ExpressionSpec):
             try:
                 return _motion.ExpressionMotion(m.value)
@@ -598,5 +605,8 @@ def analysis_duration(mech: Mechanism) -> float:
     for d in mech.drivers:
         if d.motion.period is not None:
             return d.motion.period
+    spans = [d.motion.span for d in mech.drivers if d.motion.span is not None]
+    if spans:
+        return max(spans)
     raise ModelError([Problem(("analysis", "duration"),
-                              "no driver turns at constant speed, so the sweep needs an explicit duration")])
+                              "no driver turns at constant speed or rises over a set time, so the sweep needs an explicit duration")])

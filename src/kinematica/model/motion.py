@@ -38,6 +38,11 @@ class Motion(abc.ABC):
         """Time for one full revolution (angle drivers at constant speed), s."""
         return None
 
+    @property
+    def span(self) -> float | None:
+        """Natural duration of the motion (a rise), s."""
+        return None
+
 
 @dataclass(frozen=True)
 class ConstantSpeed(Motion):
@@ -166,3 +171,72 @@ class FunctionMotion(Motion):
         t = np.asarray(t, dtype=float)
         return tuple(np.broadcast_to(np.asarray(f(t), dtype=float), t.shape).copy()
                      for f in (self.value, self.rate, self.rate2))
+
+
+#: rise laws of :class:`RiseMotion`: (position, velocity, acceleration) of a unit rise over unit time
+def _law_constant_speed(u):
+    return u, np.ones_like(u), np.zeros_like(u)
+
+
+def _law_constant_acceleration(u):
+    first = u < 0.5
+    s = np.where(first, 2 * u * u, 1 - 2 * (1 - u) ** 2)
+    v = np.where(first, 4 * u, 4 * (1 - u))
+    a = np.where(first, 4.0, -4.0)
+    return s, v, a
+
+
+def _law_harmonic(u):
+    return 0.5 * (1 - np.cos(np.pi * u)), 0.5 * np.pi * np.sin(np.pi * u), 0.5 * np.pi ** 2 * np.cos(np.pi * u)
+
+
+def _law_cycloidal(u):
+    w = 2 * np.pi * u
+    return u - np.sin(w) / (2 * np.pi), 1 - np.cos(w), 2 * np.pi * np.sin(w)
+
+
+RISE_LAWS = {
+    "constant_speed": _law_constant_speed,
+    "constant_acceleration": _law_constant_acceleration,
+    "harmonic": _law_harmonic,
+    "cycloidal": _law_cycloidal,
+}
+
+
+@dataclass(frozen=True)
+class RiseMotion(Motion):
+    """The input moved from ``start`` to ``stop`` in ``duration`` by a rise law, then held.
+
+    Laws (seeds/001 "Input motion specification"), for ``u = t / duration``:
+
+    * ``constant_speed``: ``s = u`` (infinite acceleration at the ends);
+    * ``constant_acceleration``: ``s = 2u²`` to mid-rise, then ``1 - 2(1-u)²``;
+    * ``harmonic``: ``s = (1 - cos(pi u)) / 2``;
+    * ``cycloidal``: ``s = u - sin(2 pi u) / (2 pi)`` (zero velocity and acceleration at both ends).
+
+    Before ``t = 0`` and after ``duration`` the input dwells at ``start`` / ``stop``.
+    """
+
+    start: float
+    stop: float
+    duration: float
+    law: str = "cycloidal"
+
+    def __post_init__(self):
+        if self.law not in RISE_LAWS:
+            raise ValueError(f"unknown rise law {self.law!r}; choose one of {', '.join(RISE_LAWS)}")
+        if not self.duration > 0:
+            raise ValueError(f"the rise duration must be positive, got {self.duration!r} s")
+
+    def evaluate(self, t):
+        t = np.asarray(t, dtype=float)
+        u = np.clip(t / self.duration, 0.0, 1.0)
+        s, v, a = RISE_LAWS[self.law](u)
+        inside = (t >= 0) & (t <= self.duration)
+        h = self.stop - self.start
+        return (self.start + h * s, np.where(inside, h * v / self.duration, 0.0),
+                np.where(inside, h * a / self.duration ** 2, 0.0))
+
+    @property
+    def span(self):
+        return self.duration

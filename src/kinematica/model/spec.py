@@ -133,8 +133,19 @@ class ExpressionSpec(_Spec):
     value: str = Field(description="function of the time t in SI units, e.g. '0.5 + 2*pi*t'")
 
 
+class RiseSpec(_Spec):
+    """The input moved from ``start`` to ``stop`` in ``duration`` by a rise law, then held."""
+
+    type: Literal["rise"]
+    law: Literal["constant_speed", "constant_acceleration", "harmonic", "cycloidal"] = "cycloidal"
+    stop: Quantity = Field(description="final input value")
+    duration: Quantity = Field(description="time of the rise")
+    start: Quantity | None = Field(None, description="initial input value; default: the sketch value")
+
+
 MotionSpec = Annotated[
-    Union[ConstantSpeedSpec, ConstantAccelerationSpec, TableSpec, ExpressionSpec], Field(discriminator="type")
+    Union[ConstantSpeedSpec, ConstantAccelerationSpec, TableSpec, ExpressionSpec, RiseSpec],
+    Field(discriminator="type"),
 ]
 
 
