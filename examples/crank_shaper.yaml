@@ -22,24 +22,24 @@ joints:
   A:
     type: revolute
     links: [crank, block]
-    at: [0.05, 0.336602540378]
+    at: [0.05, 0.336602540378444]
   slot:
     type: prismatic
     links: [lever, block]
-    at: [0.05, 0.336602540378]
+    at: [0.05, 0.336602540378444]
     axis: 81.55088663782169
   B:
     type: revolute
     links: [lever, link]
-    at: [0.0881585814112, 0.593488049183]
+    at: [0.0881585814112064, 0.593488049183439]
   C:
     type: revolute
     links: [link, ram]
-    at: [0.384989829056, 0.55]
+    at: [0.384989829055754, 0.55]
   ram_guide:
     type: prismatic
     links: [ground, ram]
-    at: [0.384989829056, 0.55]
+    at: [0.384989829055754, 0.55]
     axis: 0.0
 drivers:
   crank:

@@ -20,7 +20,7 @@ joints:
   B:
     type: revolute
     links: [coupler, rocker]
-    at: [9.875, 6.99888383958]
+    at: [9.875, 6.99888383958471]
 drivers:
   crank:
     type: angle

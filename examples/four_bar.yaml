@@ -16,15 +16,15 @@ joints:
   A:
     type: revolute
     links: [crank, coupler]
-    at: [2.59807621135, 1.5]
+    at: [2.59807621135332, 1.5]
   B:
     type: revolute
     links: [coupler, rocker]
-    at: [7.32236530112, 7.95608957468]
+    at: [7.32236530112225, 7.95608957467988]
 points:
   C:
     body: coupler
-    at: [2.53918716573, 6.499653196]
+    at: [2.53918716573283, 6.49965319600329]
 drivers:
   crank:
     type: angle

@@ -16,15 +16,15 @@ joints:
   A:
     type: revolute
     links: [crank, coupler]
-    at: [2.59807621135, 1.5]
+    at: [2.59807621135332, 1.5]
   B:
     type: revolute
     links: [coupler, rocker]
-    at: [8.05471604261, -4.3502206584]
+    at: [8.05471604260998, -4.3502206583977]
 points:
   C:
     body: coupler
-    at: [7.52022887388, 0.621129607522]
+    at: [7.52022887388079, 0.621129607522397]
 drivers:
   crank:
     type: angle

@@ -20,11 +20,11 @@ joints:
   A:
     type: revolute
     links: [crank, block]
-    at: [0.5, 0.866025403784]
+    at: [0.5, 0.866025403784439]
   slide:
     type: prismatic
     links: [rocker, block]
-    at: [0.5, 0.866025403784]
+    at: [0.5, 0.866025403784439]
     axis: 150.0
 drivers:
   crank:

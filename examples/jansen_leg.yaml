@@ -21,23 +21,23 @@ joints:
   B:
     type: revolute
     links: [link_j, triangle_bdq]
-    at: [-0.240135350971, 0.312720974548]
+    at: [-0.240135350971278, 0.312720974548427]
   C:
     type: revolute
     links: [link_c, link_k, foot_link]
-    at: [-0.269521070316, -0.455151701701]
+    at: [-0.26952107031573, -0.455151701700812]
   D:
     type: revolute
     links: [triangle_bdq, link_f]
-    at: [-0.747943653809, 0.081431702059]
+    at: [-0.74794365380936, 0.0814317020589616]
   E:
     type: revolute
     links: [link_f, foot_link]
-    at: [-0.592315149614, -0.280529302307]
+    at: [-0.59231514961415, -0.280529302307478]
 points:
   F:
     body: foot_link
-    at: [-0.431601105241, -0.917569329261]
+    at: [-0.431601105241047, -0.917569329261232]
 drivers:
   crank:
     type: angle

@@ -16,11 +16,11 @@ joints:
   A:
     type: revolute
     links: [crank, coupler]
-    at: [4.89858719659e-15, 80.0]
+    at: [4.89858719658941e-15, 80.0]
   B:
     type: revolute
     links: [coupler, rocker]
-    at: [244.660140271, 167.985315609]
+    at: [244.660140270579, 167.985315608803]
 drivers:
   crank:
     type: angle

@@ -13,16 +13,16 @@ joints:
   roller0_pin:
     type: revolute
     links: [arm1b, roller0]
-    at: [0.866025403784, 0.0]
+    at: [0.866025403784439, 0.0]
   roller0_guide:
     type: prismatic
     links: [ground, roller0]
-    at: [0.866025403784, 0.0]
+    at: [0.866025403784439, 0.0]
     axis: 0.0
   M1:
     type: revolute
     links: [arm1a, arm1b]
-    at: [0.433012701892, 0.25]
+    at: [0.433012701892219, 0.25]
   L1:
     type: revolute
     links: [arm1b, arm2a]
@@ -30,11 +30,11 @@ joints:
   R1:
     type: revolute
     links: [arm1a, arm2b]
-    at: [0.866025403784, 0.5]
+    at: [0.866025403784439, 0.5]
   M2:
     type: revolute
     links: [arm2a, arm2b]
-    at: [0.433012701892, 0.75]
+    at: [0.433012701892219, 0.75]
   top_pin:
     type: revolute
     links: [arm2b, platform]
@@ -42,29 +42,29 @@ joints:
   roller1_pin:
     type: revolute
     links: [arm2a, roller1]
-    at: [0.866025403784, 1.0]
+    at: [0.866025403784439, 1.0]
   roller1_guide:
     type: prismatic
     links: [platform, roller1]
-    at: [0.866025403784, 1.0]
+    at: [0.866025403784439, 1.0]
     axis: 0.0
   cyl_base:
     type: revolute
     links: [ground, barrel]
-    at: [0.966025403784, 0.0]
+    at: [0.966025403784439, 0.0]
   cyl_pin:
     type: revolute
     links: [arm1a, rod]
-    at: [0.216506350946, 0.125]
+    at: [0.21650635094611, 0.125]
   cylinder:
     type: prismatic
     links: [barrel, rod]
-    at: [0.216506350946, 0.125]
+    at: [0.21650635094611, 0.125]
     axis: 170.53171596573145
 points:
   platform_centre:
     body: platform
-    at: [0.433012701892, 1.0]
+    at: [0.433012701892219, 1.0]
 drivers:
   cylinder:
     type: travel

@@ -20,7 +20,7 @@ joints:
   pin:
     type: pin_in_slot
     links: [yoke, crank]
-    at: [0.5, 0.866025403784]
+    at: [0.5, 0.866025403784439]
     axis: 90.0
 drivers:
   crank:

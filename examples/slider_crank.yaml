@@ -12,15 +12,15 @@ joints:
   A:
     type: revolute
     links: [crank, rod]
-    at: [3.46410161514, 2.0]
+    at: [3.46410161513775, 2.0]
   B:
     type: revolute
     links: [rod, slider]
-    at: [11.4013555483, 3.0]
+    at: [11.4013555483315, 3.0]
   slide:
     type: prismatic
     links: [ground, slider]
-    at: [11.4013555483, 3.0]
+    at: [11.4013555483315, 3.0]
     axis: 0.0
 drivers:
   crank:

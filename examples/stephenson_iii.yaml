@@ -20,19 +20,19 @@ joints:
   A:
     type: revolute
     links: [crank, coupler]
-    at: [0.04, 0.0692820323028]
+    at: [0.04, 0.0692820323027551]
   B:
     type: revolute
     links: [coupler, rocker]
-    at: [0.310148295902, 0.199742364285]
+    at: [0.310148295902469, 0.199742364285286]
   C:
     type: revolute
     links: [coupler, link]
-    at: [0.0842257390128, 0.243764363812]
+    at: [0.0842257390128189, 0.243764363811622]
   D:
     type: revolute
     links: [link, output]
-    at: [0.298776032009, 0.372092738598]
+    at: [0.298776032009024, 0.372092738597724]
 drivers:
   crank:
     type: angle

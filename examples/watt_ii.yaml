@@ -20,19 +20,19 @@ joints:
   A:
     type: revolute
     links: [crank, coupler]
-    at: [0.04, 0.0692820323028]
+    at: [0.04, 0.0692820323027551]
   B:
     type: revolute
     links: [coupler, rocker]
-    at: [0.310148295902, 0.199742364285]
+    at: [0.310148295902469, 0.199742364285286]
   D:
     type: revolute
     links: [rocker, link]
-    at: [0.381699577545, 0.0878929976104]
+    at: [0.381699577545174, 0.0878929976103903]
   E:
     type: revolute
     links: [link, output]
-    at: [0.679255051528, 0.126112624803]
+    at: [0.679255051528145, 0.126112624803356]
 drivers:
   crank:
     type: angle

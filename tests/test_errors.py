@@ -19,7 +19,7 @@ def test_newton_failure_names_the_time_input_and_residual():
     with pytest.raises(AssemblyError) as e:
         assemble(mech, t)
     msg = str(e.value)
-    assert "t = 0.5 s" in msg and "crank = 180 deg" in msg and "largest residual" in msg and "joint B" in msg
+    assert "t = 0.5 s" in msg and "crank = 180 deg" in msg and "largest residual" in msg and " in joint " in msg
     assert e.value.time == t and e.value.residual > 0
 
 

@@ -32,13 +32,13 @@ def _speed(x) -> float:
 
 
 class _Writer:
-    """Writes SI values into a spec in the chosen length unit, at 12 significant digits."""
+    """Writes SI values into a spec in the chosen length unit, at 15 significant digits."""
 
     def __init__(self, unit: str):
         self.unit = unit
 
     def L(self, v: float) -> float:
-        return float(f"{from_si(v, 'length', self.unit):.12g}")
+        return float(f"{from_si(v, 'length', self.unit):.15g}")
 
     def P(self, p) -> list[float]:
         return [self.L(p[0]), self.L(p[1])]
