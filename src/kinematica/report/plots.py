@@ -61,11 +61,11 @@ def write_plots(res: KinematicResult, folder: Path, dpi: int = 110) -> list[Path
     for p in mech.points:
         pos, _, _ = res.point_state(p.name)
         ax.plot(pos[:, 0], pos[:, 1], lw=1.2, label=p.name)
-    _draw_sketch(ax, mech)
+    _draw_sketch(ax, mech, res)
     ax.set_aspect("equal", adjustable="datalim")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
-    ax.set_title(f"Paths of the named points — {mech.name}")
+    ax.set_title(f"Paths of the named points — {mech.name}\n(grey: the sketch; blue: a few positions of the sweep)", fontsize=10)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize="small", ncol=2)
     fig.tight_layout()
@@ -75,29 +75,59 @@ def write_plots(res: KinematicResult, folder: Path, dpi: int = 110) -> list[Path
     return written
 
 
-def _draw_sketch(ax, mech):
-    """The links as lines between their joints, in the sketch pose (grey)."""
+def pose_points(mech, res=None, k=None) -> dict[int, np.ndarray]:
+    """Global positions of each body's joints (and named points) in the sketch, or at sample k.
+
+    Returns
+    -------
+    dict
+        body index -> array of shape (m, 2), m.
+    """
+    from ..kinematics.results import point_kinematics
+
     by_body: dict[int, list] = {}
+
+    def where(body, local, at):
+        if res is None or body == GROUND:
+            return at if res is None else local
+        p, _, _ = point_kinematics(res.q[k:k + 1], res.qd[k:k + 1], res.qdd[k:k + 1], body, local)
+        return tuple(p[0])
+
     for j in mech.joints:
         if not hasattr(j, "at"):
             continue
-        for b in (j.i, j.j):
-            by_body.setdefault(b, []).append(j.at)
+        for b, s_local in ((j.i, j.s_i), (j.j, j.s_j)):
+            by_body.setdefault(b, []).append(where(b, s_local, j.at))
     for p in mech.points:  # a coupler point makes the coupler a plate
         if p.body != GROUND:
-            by_body.setdefault(p.body, []).append(p.at)
-    for b, pts in by_body.items():
-        pts = np.unique(np.round(np.array(pts), 12), axis=0)
-        c = pts.mean(axis=0)
-        pts = pts[np.argsort(np.arctan2(pts[:, 1] - c[1], pts[:, 0] - c[0]))]  # polygon order
+            by_body.setdefault(p.body, []).append(where(p.body, p.local, p.at))
+    return {b: np.array(v, dtype=float) for b, v in by_body.items()}
+
+
+def _draw_pose(ax, mech, res=None, k=None, colour="0.45", alpha=1.0):
+    """The links as lines (binary) or plates (ternary and more) between their joints."""
+    for b, pts in pose_points(mech, res, k).items():
+        if not np.all(np.isfinite(pts)):
+            continue
+        pts = np.unique(np.round(pts, 12), axis=0)
         if b == GROUND:
             ax.plot(pts[:, 0], pts[:, 1], "k^", ms=8, alpha=0.6)
             continue
+        c = pts.mean(axis=0)
+        pts = pts[np.argsort(np.arctan2(pts[:, 1] - c[1], pts[:, 0] - c[0]))]  # polygon order
         if len(pts) >= 3:
             poly = np.vstack([pts, pts[:1]])
-            ax.fill(poly[:, 0], poly[:, 1], color="0.6", alpha=0.25)
-            ax.plot(poly[:, 0], poly[:, 1], color="0.45", lw=1.5)
+            ax.fill(poly[:, 0], poly[:, 1], color=colour, alpha=0.25 * alpha)
+            ax.plot(poly[:, 0], poly[:, 1], color=colour, lw=1.5, alpha=alpha)
         elif len(pts) == 2:
-            ax.plot(pts[:, 0], pts[:, 1], color="0.45", lw=2.5, solid_capstyle="round")
-    allpts = np.array([j.at for j in mech.joints if hasattr(j, "at")])
-    ax.plot(allpts[:, 0], allpts[:, 1], "o", mfc="white", mec="0.3", ms=5)
+            ax.plot(pts[:, 0], pts[:, 1], color=colour, lw=2.5, solid_capstyle="round", alpha=alpha)
+        ax.plot(pts[:, 0], pts[:, 1], "o", mfc="white", mec=colour, ms=4, alpha=alpha)
+
+
+def _draw_sketch(ax, mech, res=None, positions=3):
+    """The mechanism at a few evenly spaced assembled samples (light), and in the sketch pose."""
+    if res is not None and positions:
+        ok = np.nonzero(res.status < 2)[0]
+        for k in ok[np.linspace(0, len(ok) - 1, positions + 1).astype(int)[:-1]] if len(ok) else []:
+            _draw_pose(ax, mech, res, int(k), colour="tab:blue", alpha=0.3)
+    _draw_pose(ax, mech)
