@@ -146,3 +146,31 @@ def test_console_script_runs_without_traceback(tmp_path):
     r = subprocess.run(cmd + ["analyze", str(_bad_file(tmp_path)), "-o", str(tmp_path / "o")],
                        capture_output=True, text=True)
     assert r.returncode == 2 and "Traceback" not in r.stderr and "revolut" in r.stderr
+
+
+def test_usage_errors_exit_2_without_traceback(capsys):
+    code, _, err = run(["analyze", "x.yaml", "--bogus"], capsys)
+    assert code == 2 and "No such option" in err and "Traceback" not in err
+    code, out, _ = run(["--help"], capsys)
+    assert code == 0 and "analyze" in out
+
+
+def test_messages_with_brackets_are_printed_verbatim(tmp_path, capsys):
+    p = tmp_path / "b.yaml"
+    p.write_text((EX / "four_bar.yaml").read_text().replace("at: [11.0, 2.0]", "at: ['11.0 [kg]', 2.0]"))
+    code, _, err = run(["check", p], capsys)
+    assert code == 2 and "[kg]" in err
+
+
+def test_design_numbers_in_the_summary(tmp_path, capsys):
+    code, out, _ = run(["analyze", EX / "slider_crank.yaml", "-o", tmp_path / "o", "--no-plots"], capsys)
+    assert code == 0
+    assert "stroke 0.227919 m" in out and "time ratio 1.46766" in out and "14.4775°" in out
+    s = json.loads((tmp_path / "o" / "summary.json").read_text())
+    lim = s["design"]["classic"]["limit_positions"]
+    assert lim["slider_x"] == pytest.approx([0.2951213, 0.0672021], abs=1e-7)
+    code, out, _ = run(["analyze", EX / "four_bar.yaml", "-o", tmp_path / "f", "--no-plots"], capsys)
+    assert "crank-rocker (GCRR)" in out and "transmission angle at B" in out
+    s = json.loads((tmp_path / "f" / "summary.json").read_text())
+    assert s["design"]["transmission_angles"]["B"]["min_deg"] < 67.9 < s["design"]["transmission_angles"]["B"]["max_deg"]
+    assert len(s["design"]["instant_centres"]["centres"]) == 6

@@ -21,7 +21,7 @@ from rich.table import Table
 
 from .errors import AssemblyError, KinematicaError, MechanismFileError, MobilityError, ModelError
 
-app = typer.Typer(add_completion=False, no_args_is_help=True,
+app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
                   help="kinematica: kinematic analysis of planar mechanisms.")
 out_console = Console()
 err_console = Console(stderr=True)
@@ -89,7 +89,7 @@ def analyze(
     elif not quiet:
         _print_summary(summary, out)
     if not res.success:
-        err_console.print(f"[yellow]warning:[/] {res.message}")
+        _error(res.message, "warning")
         raise _Exit(EXIT_PARTIAL, "")
 
 
@@ -145,6 +145,45 @@ def _write_outputs(out: Path, res, summary, plots: bool):
         shutil.rmtree(tmp, ignore_errors=True)
 
 
+def _design_lines(s: dict) -> list[str]:
+    """The design numbers of a summary, as plain lines."""
+    d = s.get("design", {})
+    lines = []
+    c = d.get("classic")
+    if c:
+        kind = c["kind"].replace("_", "-")
+        lines.append(f"{kind}, {c['branch']} branch; lengths "
+                     + ", ".join(f"{k} {v:.6g} m" for k, v in c["lengths"].items()))
+        g = c.get("grashof")
+        if g:
+            turn = "the crank turns fully" if g["crank_turns_fully"] else (
+                "the crank cannot turn fully: it assembles for "
+                + ", ".join(f"{lo:.4f}° … {hi:.4f}°" for lo, hi in g["crank_ranges_deg"]))
+            lines.append(f"Grashof: {g['kind']} ({g['barker']}); {turn}")
+        lp = c.get("limit_positions") or {}
+        if "note" in lp:
+            lines.append(f"limit positions: {lp['note']}")
+        elif lp:
+            parts = []
+            if "rocker_deg" in lp:
+                parts.append("rocker " + " / ".join(f"{a:.4f}°" for a in lp["rocker_deg"])
+                             + f" (swing {lp['swing_deg']:.4f}°)")
+            if "slider_x" in lp:
+                parts.append("slider " + " / ".join(f"{x:.6g} m" for x in lp["slider_x"])
+                             + f" (stroke {lp['stroke']:.6g} m)")
+            if "lever_deg" in lp:
+                parts.append("lever " + " / ".join(f"{a:.4f}°" for a in lp["lever_deg"]))
+                if lp.get("stroke") is not None:
+                    parts.append(f"ram stroke {lp['stroke']:.6g} m")
+            parts.append("at crank " + " / ".join(f"{a:.4f}°" for a in lp["crank_deg"]))
+            parts.append(f"time ratio {lp['time_ratio']:.5f}, imbalance {lp['imbalance_deg']:.4f}°")
+            lines.append("limit positions: " + "; ".join(parts))
+    for key, ta in d.get("transmission_angles", {}).items():
+        flag = " — leaves 40°–140°" if ta["outside_40_140"] else ""
+        lines.append(f"transmission angle at {key} ({ta['kind']}): {ta['min_deg']:.3f}° … {ta['max_deg']:.3f}°{flag}")
+    return lines
+
+
 def _summary_text(s: dict) -> str:
     lines = [f"mechanism: {s['mechanism']}"]
     m = s["mobility"]
@@ -157,7 +196,8 @@ def _summary_text(s: dict) -> str:
         lines.append(f"  cannot assemble from t = {r['from']['t']:.6g} s to t = {r['to']['t']:.6g} s")
     for p in s["singular_positions"]:
         ins = ", ".join(f"{k} = {v:.6g}" for k, v in p.items() if k.endswith("_deg"))
-        lines.append(f"  {p['kind']} at t = {p['t']:.6g} s ({ins}), measure {p['measure']:.3g}")
+        lines.append(f"  {p['kind']} at t = {p['t']:.9g} s ({ins})" + (f", dyad {p['dyad']}" if p.get("dyad") else ""))
+    lines += _design_lines(s)
     lines.append("body ranges (angle deg, omega rad/s, alpha rad/s²):")
     for name, b in s["bodies"].items():
         lines.append(f"  {name:14s} angle {b['angle_deg'][0]:9.3f} … {b['angle_deg'][1]:9.3f}   "
@@ -180,6 +220,8 @@ def _print_summary(s: dict, out: Path):
     for p in s["singular_positions"]:
         ins = ", ".join(f"{k[:-4]} = {v:.4g}°" for k, v in p.items() if k.endswith("_deg"))
         out_console.print(f"  [yellow]{p['kind']}[/] at t = {p['t']:.4g} s ({ins})")
+    for line in _design_lines(s):
+        out_console.print("  " + line, highlight=False)
     tab = Table(title="ranges over the sweep", show_lines=False)
     for col in ("body", "angle [deg]", "ω [rad/s]", "α [rad/s²]"):
         tab.add_column(col, justify="right" if col != "body" else "left")
@@ -249,29 +291,30 @@ def catalogue(
         out_console.print(f"wrote {out}")
 
 
-def main(argv=None):
-    """Entry point of the ``kinematica`` console script."""
+def _error(message: str, label: str = "error"):
+    """Print a message on stderr; its text is never read as rich markup."""
+    from rich.text import Text
+
+    err_console.print(Text.assemble((f"{label}: ", "bold red"), message), highlight=False, soft_wrap=True)
+
+
+def main(argv=None) -> int:
+    """Entry point of the ``kinematica`` console script; returns the exit code."""
     try:
-        app(args=argv, standalone_mode=False)
+        app(args=argv, standalone_mode=True, prog_name="kinematica")
+    except SystemExit as e:  # typer's own exit: --help, usage errors (code 2)
+        return e.code if isinstance(e.code, int) else (0 if e.code is None else EXIT_INPUT)
     except _Exit as e:
         if e.message:
-            err_console.print(f"[red]error:[/] {e.message}", highlight=False, soft_wrap=True)
+            _error(e.message)
         return e.code
     except KinematicaError as e:  # raised outside a command's own handling
-        err_console.print(f"[red]error:[/] {e}", highlight=False, soft_wrap=True)
+        _error(str(e))
         return EXIT_INPUT
-    except Exception as e:  # noqa: BLE001
-        import click
-
-        if isinstance(e, click.exceptions.Exit):
-            return e.exit_code
-        if isinstance(e, click.ClickException):
-            e.show()
-            return EXIT_INPUT
-        if isinstance(e, click.exceptions.Abort):
-            return 130
-        err_console.print(f"[red]internal error:[/] {type(e).__name__}: {e}\n"
-                          "please report this with the mechanism file", highlight=False)
+    except KeyboardInterrupt:
+        return 130
+    except Exception as e:  # noqa: BLE001 - the user gets a message, not a traceback
+        _error(f"{type(e).__name__}: {e}\nplease report this with the mechanism file", "internal error")
         return EXIT_INTERNAL
     return 0
 

@@ -4,12 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from .design import design_summary
 from .mobility import mobility
 from .results import NEAR_SINGULAR, NOT_ASSEMBLED, STATUS_NAMES, KinematicResult
-
-#: a local minimum of the singularity measure below this is reported as a toggle/singular position
-TOGGLE_REPORT_TOL = 1e-3
-
 
 def _rng(x):
     x = x[np.isfinite(x)]
@@ -47,22 +44,16 @@ def summarize(res: KinematicResult) -> dict:
 
     out["failed_ranges"] = [{"from": where(a), "to": where(b), "status": STATUS_NAMES[s]}
                             for a, b, s in res.failed_ranges()]
-    # singular (toggle) positions: local minima of the measure that come close to zero, and the
-    # last assembled samples before a failed range (the input's limits)
-    sing = res.singularity
-    found = []
-    s = np.where(np.isfinite(sing), sing, np.inf)
-    for k in range(len(s)):
-        lo = s[k - 1] if k > 0 else np.inf
-        hi = s[k + 1] if k + 1 < len(s) else np.inf
-        if np.isfinite(s[k]) and s[k] <= lo and s[k] <= hi and s[k] < TOGGLE_REPORT_TOL:
-            found.append({**where(k), "measure": float(s[k]), "kind": "near singular"})
-    for a, b, _ in res.failed_ranges():
-        for k in (a - 1, b + 1):
-            if 0 <= k < len(s) and np.isfinite(s[k]):
-                found.append({**where(k), "measure": float(s[k]), "kind": "assembly limit"})
-    out["singular_positions"] = found
+    design = design_summary(res)
+    out["design"] = design
+    # toggle and assembly-limit positions, located exactly by root-finding
+    out["singular_positions"] = [
+        {**{k: v for k, v in p.items() if k not in ("kind", "dyad", "margin")},
+         "kind": "assembly limit" if p["kind"] == "assembly limit" else "near singular",
+         "dyad": p["dyad"], "margin": p["margin"]}
+        for p in design["toggle_positions"]]
     out["near_singular_samples"] = int(np.sum(res.status == NEAR_SINGULAR))
+    s = np.where(np.isfinite(res.singularity), res.singularity, np.inf)
     k = int(np.argmin(s)) if np.isfinite(s).any() else 0
     out["least_singular_margin"] = {**where(k), "measure": float(s[k]) if np.isfinite(s[k]) else None}
 
