@@ -251,13 +251,21 @@ def check(file: Path = typer.Argument(..., help="mechanism file (YAML or JSON)")
         check_drivers(mech)
     except Exception as exc:  # noqa: BLE001
         _fail(exc)
+    from .kinematics.sweep import classic_description
+
     plan = dyad_plan(mech)
+    classic = classic_description(mech)
     out_console.print(f"{file}: OK — {mech.name!r}: {mech.n_bodies} bodies, {len(mech.joints)} joint "
                       f"elements, {len(mech.drivers)} driver(s); mobility {mob.numerical} "
                       f"(Gruebler {mob.gruebler})"
                       + (f" — {mob.explanation}" if mob.explanation else ""))
-    out_console.print("solver: " + ("closed-form dyads (" + ", ".join(g.kind for g in plan.groups) + ")"
-                                    if plan else "Newton–Raphson (the topology does not decompose into dyads)"))
+    if classic is not None:
+        solver = f"the closed form of the {classic.kind.replace('_', '-')} ({classic.branch} branch)"
+    elif plan is not None:
+        solver = "closed-form dyads (" + ", ".join(g.kind for g in plan.groups) + ")"
+    else:
+        solver = "Newton–Raphson (the topology does not decompose into dyads)"
+    out_console.print("solver: " + solver)
 
 
 @app.command()

@@ -16,13 +16,21 @@ from .results import NEAR_SINGULAR, NOT_ASSEMBLED, NOT_CONVERGED, OK, KinematicR
 #: a pose whose singularity measure is below this is flagged NEAR_SINGULAR
 SINGULAR_TOL = 1e-6
 
-METHODS = ("auto", "dyads", "newton")
+METHODS = ("auto", "closed_form", "dyads", "newton")
 
 
 @lru_cache(maxsize=64)
 def dyad_plan(mech: Mechanism) -> DyadPlan | None:
     """The closed-form group decomposition of *mech*, or None (cached per mechanism)."""
     return build_plan(mech)
+
+
+@lru_cache(maxsize=64)
+def classic_description(mech: Mechanism):
+    """What :func:`~.classic.recognize` makes of *mech* (cached per mechanism), or None."""
+    from .classic import recognize
+
+    return recognize(mech)
 
 
 @lru_cache(maxsize=64)
@@ -59,10 +67,12 @@ def solve_sweep(mech: Mechanism, t=None, *, method: str = "auto", assembly: dict
     mech : Mechanism
     t : array_like, shape (n,), optional
         Times, s (default :func:`sweep_times`).
-    method : {"auto", "dyads", "newton"}
+    method : {"auto", "closed_form", "dyads", "newton"}
+        ``"closed_form"``: the textbook closed form of a recognised classic
+        mechanism (four-bar, slider-crank, inverted slider-crank, crank-shaper);
         ``"dyads"``: closed-form Assur groups (fast, exact); ``"newton"``:
-        Newton–Raphson with a predictor from step to step; ``"auto"``: dyads
-        when the topology decomposes, else Newton.
+        Newton–Raphson with a predictor from step to step; ``"auto"``: the
+        first of these that applies.
     assembly : dict, optional
         ``{dyad middle joint: "as_sketched" | "mirrored"}``; defaults to the
         file's ``analysis.assembly``.
@@ -80,6 +90,10 @@ def solve_sweep(mech: Mechanism, t=None, *, method: str = "auto", assembly: dict
     t = sweep_times(mech, steps) if t is None else np.atleast_1d(np.asarray(t, dtype=float))
     if t.ndim != 1:
         raise KinematicaError(f"t must be 1-dimensional, got shape {t.shape}")
+    if method == "closed_form" or (method == "auto" and classic_description(mech) is not None):
+        from .classic import closed_form_sweep
+
+        return closed_form_sweep(mech, t, assembly)
     assembly = {**mech.spec.analysis.assembly, **(assembly or {})}
     plan = dyad_plan(mech)
     if method == "dyads" and plan is None:
