@@ -59,7 +59,7 @@ class CouplerCurve:
 
 
 def coupler_curve(mech: Mechanism, point: str, t=None, *, steps: int | None = None, assembly=None,
-                  method: str = "auto", refine: bool = True) -> CouplerCurve:
+                  method: str = "auto", refine: bool = True, result: KinematicResult | None = None) -> CouplerCurve:
     """Trace a named point over a sweep (default: one input revolution).
 
     Parameters
@@ -71,8 +71,13 @@ def coupler_curve(mech: Mechanism, point: str, t=None, *, steps: int | None = No
         Times, s.
     refine : bool
         Locate each extreme exactly by root-finding on the velocity component.
+    result : KinematicResult, optional
+        A sweep already solved (then *t*, *steps* and *assembly* come from it).
     """
-    res = solve_sweep(mech, t, steps=steps, assembly=assembly, method=method)
+    if result is not None:
+        res, assembly = result, dict(result.assembly)
+    else:
+        res = solve_sweep(mech, t, steps=steps, assembly=assembly, method=method)
     pos, vel, _ = res.point_state(point)
     ok = res.status < NOT_ASSEMBLED
     if not ok.any():

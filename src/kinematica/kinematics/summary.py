@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .coupler import coupler_curve
 from .design import design_summary
 from .mobility import mobility
 from .results import NEAR_SINGULAR, NOT_ASSEMBLED, STATUS_NAMES, KinematicResult
@@ -74,5 +75,10 @@ def summarize(res: KinematicResult) -> dict:
             "max_speed": float(np.nanmax(np.hypot(*vel.T))) if np.isfinite(vel).any() else float("nan"),
             "max_acceleration": float(np.nanmax(np.hypot(*acc.T))) if np.isfinite(acc).any() else float("nan"),
         }
+        if np.ptp(np.where(np.isfinite(pos), pos, 0.0), axis=0).max() > 0 and out["assembled"] > 2:
+            curve = coupler_curve(mech, p.name, result=res)
+            points[p.name]["extremes"] = {k: {"t": e.t, "x": e.x, "y": e.y} for k, e in curve.extremes.items()}
+            points[p.name]["travel"] = [curve.width, curve.height]
+            points[p.name]["path_length"] = curve.length
     out["points"] = points
     return out
