@@ -299,6 +299,20 @@ def catalogue(
         out_console.print(f"wrote {out}")
 
 
+#: domain packages whose ``cli.register(app)`` adds their commands (cams, gears, spatial arms, ...)
+_DOMAIN_COMMANDS: tuple[str, ...] = ()
+
+
+def _register_domain_commands():
+    import importlib
+
+    for name in _DOMAIN_COMMANDS:
+        importlib.import_module(name).register(app)
+
+
+_register_domain_commands()
+
+
 def _error(message: str, label: str = "error"):
     """Print a message on stderr; its text is never read as rich markup."""
     from rich.text import Text

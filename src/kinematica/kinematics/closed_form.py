@@ -192,8 +192,21 @@ if COMPILED:
         r = r if (x == x and y == y) else x + y  # NaN in, NaN out
         return -r if y < 0.0 else r
 
+    from numba.core import types as _nbt
+    from numba.extending import overload as _overload
+
+    def _get(v, i):  # pragma: no cover - compiled only
+        """v[i] for an array, v for a scalar (specialised at compile time)."""
+
+    @_overload(_get, inline="always")
+    def _ov_get(v, i):  # pragma: no cover - compiled
+        if isinstance(v, _nbt.Array):
+            return lambda v, i: v[i]
+        return lambda v, i: v
+
     @_nb.njit(cache=True, error_model="numpy", inline="always")
     def _fb_branch(sigma, Aq, Bq, Cq, root, cg, sg, c, d, ib, ic, b, Ax, Ay, vAx, vAy, aAx, aAy):  # pragma: no cover
+        # arithmetic selects only (no per-sample branch): LLVM turns these into vector blends
         direct = sigma * Bq <= 0.0
         y = (-Bq + sigma * root) if direct else 2.0 * Cq
         x = 2.0 * Aq if direct else (-Bq - sigma * root)
@@ -214,43 +227,54 @@ if COMPILED:
                 Bx, By, c3, s3)
 
     @_nb.njit(cache=True, error_model="numpy", inline="always")
-    def _fb_store(i, v, o, P, cp, pc, ps, Ax, Ay, vAx, vAy, aAx, aAy):  # pragma: no cover
-        th3, th4, w3, w4, al3, al4, mu, Bx, By, c3, s3 = v
-        o[0][i] = th3
-        o[1][i] = th4
-        o[2][i] = w3
-        o[3][i] = w4
-        o[4][i] = al3
-        o[5][i] = al4
-        o[6][i] = mu
-        P[0][i, 0] = Bx
-        P[0][i, 1] = By
-        if cp:
-            ux, uy = c3 * pc - s3 * ps, s3 * pc + c3 * ps
-            P[1][i, 0] = Ax + ux
-            P[1][i, 1] = Ay + uy
-            P[2][i, 0] = vAx - w3 * uy
-            P[2][i, 1] = vAy + w3 * ux
-            P[3][i, 0] = aAx - al3 * uy - w3 * w3 * ux
-            P[3][i, 1] = aAy + al3 * ux - w3 * w3 * uy
+    def _fb_put(out, i, k, v):  # pragma: no cover
+        """The 9 rows of one branch from row k: theta3, theta4, omega3, omega4, alpha3, alpha4,
+        transmission, Bx, By."""
+        out[k, i] = v[0]
+        out[k + 1, i] = v[1]
+        out[k + 2, i] = v[2]
+        out[k + 3, i] = v[3]
+        out[k + 4, i] = v[4]
+        out[k + 5, i] = v[5]
+        out[k + 6, i] = v[6]
+        out[k + 7, i] = v[7]
+        out[k + 8, i] = v[8]
+
+    @_nb.njit(cache=True, error_model="numpy", inline="always")
+    def _fb_put_cp(out, i, k, v, pc, ps, Ax, Ay, vAx, vAy, aAx, aAy):  # pragma: no cover
+        """The 6 coupler-point rows from row k: Cx, Cy, vCx, vCy, aCx, aCy."""
+        w3, al3, c3, s3 = v[2], v[4], v[9], v[10]
+        ux, uy = c3 * pc - s3 * ps, s3 * pc + c3 * ps
+        out[k, i] = Ax + ux
+        out[k + 1, i] = Ay + uy
+        out[k + 2, i] = vAx - w3 * uy
+        out[k + 3, i] = vAy + w3 * ux
+        out[k + 4, i] = aAx - al3 * uy - w3 * w3 * ux
+        out[k + 5, i] = aAy + al3 * ux - w3 * w3 * uy
 
     @_jit
-    def _fourbar_kernel(c2a, s2a, w2a, a2a, sw, sa, geo, sig0, both, cp, o0, P0_, o1, P1_, A):  # pragma: no cover
-        """Every output of one branch (sig0) or both (then sig0 = -1: open first); a loop free of
-        calls (the atan2 is inlined) so that it vectorises.
+    def _fourbar_kernel(c2a, s2a, w2a, a2a, geo, sig0, sig1, cpc, out):  # pragma: no cover
+        """Every output of one branch (sig0; sig1 None) or of both (sig0, then sig1) into the rows of
+        one C-contiguous block ``out`` (rows, n): Ax, Ay, then per branch the 9 rows of :func:`_fb_put`
+        and, with a coupler point (``cpc = (cpd cos cpa, cpd sin cpa)``; None without), its 6 rows.
 
-        c2a, s2a : cos and sin of the crank angles (n,) (NumPy's SIMD loops; a libm call would
-        keep the loop from vectorising); w2a, a2a : (n,) or (1,) with sw, sa the index steps (1 or 0);
-        geo = (a, b, c, d, cos gamma, sin gamma, cpd cos cpa, cpd sin cpa); o0, o1 : tuples of
-        the 7 angle/rate arrays (n,) of each branch; P0_, P1_ : tuples of B, C, vC, aC (n, 2); A : (n, 2).
+        c2a, s2a : cos and sin of the crank angles (n,) (NumPy's SIMD loops; a libm call would keep the
+        loop from vectorising); w2a, a2a : (n,) arrays or scalars (each combination is its own
+        specialisation, as are one/both branches and with/without C, so the loop has no per-sample
+        branch and vectorises); geo = (a, b, c, d, cos gamma, sin gamma).
         """
-        a, b, c, d, cg, sg, pc, ps = geo[0], geo[1], geo[2], geo[3], geo[4], geo[5], geo[6], geo[7]
+        a, b, c, d, cg, sg = geo[0], geo[1], geo[2], geo[3], geo[4], geo[5]
         K1, K2, K3 = d / a, d / c, (a * a - b * b + c * c + d * d) / (2.0 * a * c)
         ib, ic = 1.0 / b, 1.0 / c
+        pc = ps = 0.0
+        per = 9
+        if cpc is not None:
+            pc, ps = cpc[0], cpc[1]
+            per = 15
         n = c2a.shape[0]
         for i in range(n):
             c2, s2 = c2a[i], s2a[i]
-            w2, al2 = w2a[i * sw], a2a[i * sa]
+            w2, al2 = _get(w2a, i), _get(a2a, i)
             cp_, sp = c2 * cg + s2 * sg, s2 * cg - c2 * sg
             Aq = cp_ - K1 - K2 * cp_ + K3
             Bq = -2.0 * sp
@@ -258,48 +282,61 @@ if COMPILED:
             root = np.sqrt(Bq * Bq - 4.0 * Aq * Cq)
             Ax, Ay = a * c2, a * s2
             ok = root == root  # a sample is assembled whole or not at all
-            A[i, 0] = Ax if ok else np.nan
-            A[i, 1] = Ay if ok else np.nan
+            out[0, i] = Ax if ok else np.nan
+            out[1, i] = Ay if ok else np.nan
             vAx, vAy = -a * w2 * s2, a * w2 * c2
             aAx = -a * (al2 * s2 + w2 * w2 * c2)
             aAy = a * (al2 * c2 - w2 * w2 * s2)
             v = _fb_branch(sig0, Aq, Bq, Cq, root, cg, sg, c, d, ib, ic, b, Ax, Ay, vAx, vAy, aAx, aAy)
-            _fb_store(i, v, o0, P0_, cp, pc, ps, Ax, Ay, vAx, vAy, aAx, aAy)
-            if both:
-                v = _fb_branch(1.0, Aq, Bq, Cq, root, cg, sg, c, d, ib, ic, b, Ax, Ay, vAx, vAy, aAx, aAy)
-                _fb_store(i, v, o1, P1_, cp, pc, ps, Ax, Ay, vAx, vAy, aAx, aAy)
+            _fb_put(out, i, 2, v)
+            if cpc is not None:
+                _fb_put_cp(out, i, 11, v, pc, ps, Ax, Ay, vAx, vAy, aAx, aAy)
+            if sig1 is not None:
+                v = _fb_branch(sig1, Aq, Bq, Cq, root, cg, sg, c, d, ib, ic, b, Ax, Ay, vAx, vAy, aAx, aAy)
+                _fb_put(out, i, 2 + per, v)
+                if cpc is not None:
+                    _fb_put_cp(out, i, 11 + per, v, pc, ps, Ax, Ay, vAx, vAy, aAx, aAy)
 
 
-def _fourbar_compiled(a, b, c, d, gamma, th2, w2, a2, branches, cpd, cpa):
-    """Both or one branch by the kernel; th2 (n,), w2 and a2 (n,) or scalars."""
-    th2 = np.ascontiguousarray(th2, dtype=float)
+#: rows of the four-bar block: Ax, Ay, then per branch these (and the coupler point's)
+_FB_ROWS = ("theta3", "theta4", "omega3", "omega4", "alpha3", "alpha4", "transmission", "Bx", "By")
+_FB_CP_ROWS = ("Cx", "Cy", "vCx", "vCy", "aCx", "aCy")
+
+
+def _fourbar_block(a, b, c, d, gamma, th2, w2, a2, branches, cpd, cpa, c2=None, s2=None):
+    """The kernel's block (rows, n) for th2 (n,), w2 and a2 (n,) or scalars; c2, s2: cos, sin of th2
+    when the caller has them."""
+    th2 = np.asarray(th2, dtype=float)
     n = th2.shape[0]
 
     def rate(v):
-        v = np.ascontiguousarray(np.atleast_1d(np.asarray(v, dtype=float)))
-        return v, (1 if v.shape[0] == n and n != 1 else 0)
+        v = np.asarray(v, dtype=float)
+        if v.ndim == 0 or v.size == 1:
+            return float(v.reshape(-1)[0]) if v.size else float(v)
+        return np.ascontiguousarray(v)
 
-    w2v, sw = rate(w2)
-    a2v, sa = rate(a2)
     has_cp = cpd is not None
-    geo = np.array([a, b, c, d, math.cos(gamma), math.sin(gamma),
-                    cpd * math.cos(cpa) if has_cp else 0.0, cpd * math.sin(cpa) if has_cp else 0.0])
-    both = len(branches) == 2
-    dummy1, dummy2 = np.empty(1), np.empty((1, 2))
+    cpc = (cpd * math.cos(cpa), cpd * math.sin(cpa)) if has_cp else None
+    geo = np.array([a, b, c, d, math.cos(gamma), math.sin(gamma)])
+    per = 15 if has_cp else 9
+    out = np.empty((2 + per * len(branches), n))
+    if c2 is None:
+        c2, s2 = np.cos(th2), np.sin(th2)
+    sig1 = _FB_SIGN[branches[1]] if len(branches) == 2 else None
+    _fourbar_kernel(np.ascontiguousarray(c2), np.ascontiguousarray(s2), rate(w2), rate(a2), geo,
+                    _FB_SIGN[branches[0]], sig1, cpc, out)
+    return out, per
 
-    def outs(used):
-        if not used:
-            return (dummy1,) * 7, (dummy2,) * 4
-        return (tuple(np.empty(n) for _ in range(7)),
-                (np.empty((n, 2)),) + tuple(np.empty((n, 2)) if has_cp else dummy2 for _ in range(3)))
 
-    (o0, p0), (o1, p1) = outs(True), outs(both)
-    A = np.empty((n, 2))
-    _fourbar_kernel(np.cos(th2), np.sin(th2), w2v, a2v, sw, sa, geo, _FB_SIGN[branches[0]], both, has_cp, o0, p0, o1, p1, A)
+def _fourbar_compiled(a, b, c, d, gamma, th2, w2, a2, branches, cpd, cpa):
+    """Both or one branch by the kernel; the solutions' arrays are views of one block."""
+    out, per = _fourbar_block(a, b, c, d, gamma, th2, w2, a2, branches, cpd, cpa)
+    A = out[0:2].T
     sols = []
-    for br, o, p in zip(branches, (o0, o1), (p0, p1)):
-        kw = dict(C=p[1], vC=p[2], aC=p[3]) if has_cp else {}
-        sols.append(FourBarSolution(br, o[0], o[1], o[2], o[3], o[4], o[5], A, p[0], o[6], **kw))
+    for k, br in enumerate(branches):
+        o = out[2 + k * per: 2 + (k + 1) * per]
+        kw = dict(C=o[9:11].T, vC=o[11:13].T, aC=o[13:15].T) if cpd is not None else {}
+        sols.append(FourBarSolution(br, o[0], o[1], o[2], o[3], o[4], o[5], A, o[7:9].T, o[6], **kw))
     return sols
 
 
