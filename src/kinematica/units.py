@@ -29,6 +29,9 @@ SI_UNITS = {
     "acceleration": "m/s**2",
     "angular_velocity": "rad/s",
     "angular_acceleration": "rad/s**2",
+    "stiffness": "N/m",
+    "damping": "N*s/m",
+    "rotational_damping": "N*m*s",
     "dimensionless": "",
 }
 

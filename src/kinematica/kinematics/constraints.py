@@ -86,8 +86,65 @@ class BodyStates:
         return self.r[..., b, :] + self.A(b, v)
 
 
-def element_rows(el, st: BodyStates, t=None, need_gamma=False):
+def _gear_rows(el, st: BodyStates, mech, need_gamma):
+    """Rolling of the pitch circles of a gear pair whose centres are points of bodies i and j.
+
+    With ``d = C_j - C_i`` the line of centres (``C = r + A s``, the centres
+    as body points), ``theta_c`` its rotation from the sketch and
+    ``K = R_i + R_j`` (external) or ``R_i - R_j`` (internal)::
+
+        R_i (phi_i - theta_c) + R_j (phi_j - theta_c) = 0     external
+        R_i (phi_i - theta_c) - R_j (phi_j - theta_c) = 0     internal
+
+    i.e. ``R_i phi_i ± R_j phi_j - K theta_c = 0`` (1 row), with
+    ``d theta_c = cross(d, d d) / |d|^2``.  ``theta_c`` is taken on the
+    branch (multiple of 2 pi) nearest to ``(R_i phi_i ± R_j phi_j) / K`` so
+    the residual is continuous when the line of centres turns round.
+    """
+    if mech is None:
+        raise UnsupportedError(f"joint {el.name!r} is a gear joint; its rows need the mechanism "
+                               "(call constraints.evaluate, which passes it)")
+    i, j = el.i, el.j
+    batch = st.batch
+    sgn = 1.0 if el.mesh == "external" else -1.0
+    Ri, Rj = el.radii
+    K = Ri + sgn * Rj
+
+    def local(b, c):
+        o = (0.0, 0.0) if b < 0 else mech.bodies[b].origin
+        return np.array([c[0] - o[0], c[1] - o[1]])
+
+    ci, cj = np.asarray(el.centres[0], float), np.asarray(el.centres[1], float)
+    Asi, Asj = st.A(i, local(i, ci)), st.A(j, local(j, cj))
+    d = st.r[..., j, :] + Asj - st.r[..., i, :] - Asi
+    d0 = cj - ci
+    L2 = dot(d, d)
+    rel = np.arctan2(d0[0] * d[..., 1] - d0[1] * d[..., 0], d0[0] * d[..., 0] + d0[1] * d[..., 1])
+    roll = Ri * st.phi[..., i] + sgn * Rj * st.phi[..., j]
+    if K != 0.0:
+        rel = rel + 2 * np.pi * np.round((roll / K - rel) / (2 * np.pi))
+    phi = (roll - K * rel)[..., None]
+    g = perp(d) / L2[..., None]                      # d theta_c / d d
+    ji = np.zeros(batch + (1, 3)); jj = np.zeros(batch + (1, 3))
+    ji[..., 0, :2] = K * g
+    ji[..., 0, 2] = Ri + K * dot(g, perp(Asi))
+    jj[..., 0, :2] = -K * g
+    jj[..., 0, 2] = sgn * Rj - K * dot(g, perp(Asj))
+    gamma = None
+    if need_gamma:
+        wi, wj = st.w[..., i], st.w[..., j]
+        dd = st.rd[..., j, :] + wj[..., None] * perp(Asj) - st.rd[..., i, :] - wi[..., None] * perp(Asi)
+        ddq = wi[..., None] ** 2 * Asi - wj[..., None] ** 2 * Asj   # quadratic part of d''
+        thd = cross(d, dd) / L2
+        gamma = (K * (cross(d, ddq) / L2 - 2 * thd * dot(d, dd) / L2))[..., None]
+    return phi, ji, jj, np.zeros(batch + (1,)), gamma
+
+
+def element_rows(el, st: BodyStates, t=None, need_gamma=False, mech=None):
     """Residual, Jacobian blocks and gamma of one joint or driver.
+
+    *mech* (the Mechanism) is needed by gear joints only, for the body-fixed
+    vectors of their centres.
 
     Returns
     -------
@@ -100,7 +157,9 @@ def element_rows(el, st: BodyStates, t=None, need_gamma=False):
     """
     i, j = el.i, el.j
     batch = st.batch
-    if isinstance(el, (Gear, Cam)):
+    if isinstance(el, Gear):
+        return _gear_rows(el, st, mech, need_gamma)
+    if isinstance(el, Cam):
         raise UnsupportedError(
             f"joint {el.name!r} is a {type(el).__name__.lower()} joint; the planar solver does not solve "
             f"{type(el).__name__.lower()} joints yet (they are declared for the "
@@ -179,7 +238,8 @@ def row_labels(mech: Mechanism, include_drivers=True) -> list[str]:
     return labels
 
 
-def evaluate(mech: Mechanism, q, t=None, qd=None, *, drivers=True, need_jac=True, need_gamma=False):
+def evaluate(mech: Mechanism, q, t=None, qd=None, *, drivers=True, need_jac=True, need_gamma=False,
+             ground_columns=False):
     """Stack the constraint equations of a whole mechanism.
 
     Parameters
@@ -192,6 +252,8 @@ def evaluate(mech: Mechanism, q, t=None, qd=None, *, drivers=True, need_jac=True
         Velocities (needed for gamma).
     drivers : bool
         Include the driver rows after the joint rows.
+    ground_columns : bool
+        Return ``jac`` as ``(jac, jac_ground)`` with the ground's columns, shape (..., m, 3).
 
     Returns
     -------
@@ -213,7 +275,7 @@ def evaluate(mech: Mechanism, q, t=None, qd=None, *, drivers=True, need_jac=True
     jac = np.zeros(batch + (m, nb1, 3)) if need_jac else None
     row = 0
     for el in els:
-        p, ji, jj, n_, g = element_rows(el, st, t, need_gamma)
+        p, ji, jj, n_, g = element_rows(el, st, t, need_gamma, mech=mech)
         k = p.shape[-1]
         phi[..., row:row + k] = p
         nu[..., row:row + k] = n_
@@ -224,5 +286,7 @@ def evaluate(mech: Mechanism, q, t=None, qd=None, *, drivers=True, need_jac=True
             jac[..., row:row + k, el.j, :] += jj
         row += k
     if need_jac:
+        if ground_columns:  # the ground's (x, y, phi) columns: they give the forces on the frame
+            return phi, (jac[..., :-1, :].reshape(batch + (m, 3 * mech.n_bodies)), jac[..., -1, :]), nu, gamma
         jac = jac[..., :-1, :].reshape(batch + (m, 3 * mech.n_bodies))
     return phi, jac, nu, gamma

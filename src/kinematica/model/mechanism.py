@@ -166,6 +166,62 @@ class NamedPoint:
     at: tuple[float, float]
 
 
+@dataclass(frozen=True)
+class PointForce:
+    """A force at body point ``local`` (m): constant ``value`` (N) or ``function(t) -> (Fx, Fy)``;
+    components in global axes, or turning with the body when ``frame == "body"``."""
+
+    name: str
+    body: int
+    local: tuple[float, float]
+    value: tuple[float, float] | None
+    function: tuple | None
+    frame: str = "global"
+
+
+@dataclass(frozen=True)
+class BodyTorque:
+    """A pure torque on a body, N·m: constant ``value`` or ``function`` (a Motion-like object of t)."""
+
+    name: str
+    body: int
+    value: float | None
+    function: object | None
+
+
+@dataclass(frozen=True)
+class SpringDamper:
+    """A spring (N/m, free length m) and damper (N·s/m) between two body points."""
+
+    name: str
+    body_a: int
+    local_a: tuple[float, float]
+    body_b: int
+    local_b: tuple[float, float]
+    stiffness: float
+    damping: float
+    free_length: float
+
+
+@dataclass(frozen=True)
+class JointFriction:
+    """Coulomb friction at a joint: coefficient, and the pin radius (m) for a revolute."""
+
+    name: str
+    joint: str
+    coefficient: float
+    pin_radius: float | None
+
+
+@dataclass(frozen=True)
+class JointDamper:
+    """Viscous damping in a joint (N·m·s/rad or N·s/m)."""
+
+    name: str
+    joint: str
+    coefficient: float
+
+
 HALF_JOINTS = (PinInSlot, Gear, Cam)
 
 
@@ -195,6 +251,8 @@ class Mechanism:
     points: tuple
     spec: Any = field(repr=False, compare=False)
     source: str | None = field(default=None, repr=False, compare=False)
+    gravity: tuple[float, float] = (0.0, 0.0)
+    loads: tuple = ()
 
     @property
     def n_bodies(self) -> int:
@@ -263,6 +321,9 @@ def _default_units(u: S.UnitsSpec) -> dict[str, str]:
         "angular_acceleration": f"({u.angle})/({u.time})**2",
         "inertia": f"({u.mass})*({u.length})**2",
         "torque": f"({u.force})*({u.length})",
+        "stiffness": f"({u.force})/({u.length})",
+        "damping": f"({u.force})*({u.time})/({u.length})",
+        "rotational_damping": f"({u.force})*({u.length})*({u.time})",
         "dimensionless": "",
     }
 
@@ -566,9 +627,97 @@ class _Compiler:
             if not d > 0:
                 self.problem(("analysis", "duration"), f"must be positive, got {d:g} s")
 
+        gravity = (0.0, 0.0) if spec.gravity is None else (
+            self.q(spec.gravity[0], "acceleration", ("gravity", 0), 0.0),
+            self.q(spec.gravity[1], "acceleration", ("gravity", 1), 0.0))
+        loads = self.loads(index, located, point_at, origins, joints)
         if self.problems:
             raise ModelError(self.problems, source)
-        return Mechanism(spec.name, tuple(bodies), tuple(joints), tuple(drivers), tuple(points), spec, source)
+        return Mechanism(spec.name, tuple(bodies), tuple(joints), tuple(drivers), tuple(points), spec, source,
+                         gravity, tuple(loads))
+
+    def load_point(self, body, where, index, located, origins, loc):
+        """Body coordinates of a load's point: a sketch point, or a named point/joint of the body."""
+        spec = self.spec
+        o = origins[body]
+        if isinstance(where, str):
+            if where in spec.points and spec.points[where].body in index and index[spec.points[where].body] == body:
+                p = self.point(spec.points[where].at, ("points", where, "at"))
+            elif where in located and body in [index.get(l) for l in spec.joints[where].links]:
+                p = located[where]
+            else:
+                self.problem(loc, f"{where!r} is not a point or joint of {self.spec_name(body, index)!r}")
+                return None
+        else:
+            p = self.point(where, loc)
+        return (p[0] - o[0], p[1] - o[1])
+
+    def loads(self, index, located, point_at, origins, joints):
+        out = []
+        joint_names = {e.name for e in joints}
+        for lname, ls in self.spec.loads.items():
+            loc = ("loads", lname)
+            if isinstance(ls, (S.ForceSpec, S.TorqueSpec)):
+                if ls.body not in index or index[ls.body] == GROUND:
+                    self.problem((*loc, "body"), f"names {ls.body!r}, which is not a moving body")
+                    continue
+                b = index[ls.body]
+                if (ls.value is None) == (ls.expression is None):
+                    self.problem(loc, "give exactly one of 'value' and 'expression'")
+                    continue
+                fn = None
+                if ls.expression is not None:
+                    try:
+                        exprs = ls.expression if isinstance(ls, S.ForceSpec) else (ls.expression,)
+                        fn = tuple(_motion.ExpressionMotion(e) for e in exprs)
+                    except ValueError as exc:
+                        self.problem((*loc, "expression"), str(exc))
+                        continue
+                if isinstance(ls, S.ForceSpec):
+                    local = self.load_point(b, ls.at, index, located, origins, (*loc, "at"))
+                    val = None if ls.value is None else (self.q(ls.value[0], "force", (*loc, "value", 0), 0.0),
+                                                         self.q(ls.value[1], "force", (*loc, "value", 1), 0.0))
+                    if local is not None:
+                        out.append(PointForce(lname, b, local, val, fn, ls.frame))
+                else:
+                    val = None if ls.value is None else self.q(ls.value, "torque", (*loc, "value"), 0.0)
+                    out.append(BodyTorque(lname, b, val, fn[0] if fn else None))
+            elif isinstance(ls, S.SpringDamperSpec):
+                ends = []
+                for n, name in enumerate(ls.ends):
+                    if name in point_at:
+                        ends.append((point_at[name].body, point_at[name].local, point_at[name].at))
+                    elif name in self.spec.points and self.spec.points[name].body == "ground":
+                        at = self.point(self.spec.points[name].at, ("points", name, "at"))
+                        ends.append((GROUND, at, at))
+                    elif name in located:  # a ground pivot
+                        ends.append((GROUND, located[name], located[name]))
+                    else:
+                        self.problem((*loc, "ends", n), f"{name!r} is not a named point or joint")
+                if len(ends) != 2:
+                    continue
+                (ba, la, pa), (bb, lb, pb) = ends
+                k = self.q(ls.stiffness, "stiffness", (*loc, "stiffness"), 0.0)
+                c = self.q(ls.damping, "damping", (*loc, "damping"), 0.0)
+                L0 = self.q(ls.free_length, "length", (*loc, "free_length"),
+                            math.hypot(pb[0] - pa[0], pb[1] - pa[1]))
+                out.append(SpringDamper(lname, ba, la, bb, lb, k, c, L0))
+            else:
+                if ls.joint not in joint_names:
+                    self.problem((*loc, "joint"), f"names the joint {ls.joint!r}, which does not exist")
+                    continue
+                if isinstance(ls, S.FrictionSpec):
+                    mu = self.q(ls.coefficient, "dimensionless", (*loc, "coefficient"), 0.0)
+                    r = self.q(ls.pin_radius, "length", (*loc, "pin_radius"))
+                    kind = type(next(e for e in joints if e.name == ls.joint))
+                    if kind is Revolute and r is None:
+                        self.problem((*loc, "pin_radius"), "friction in a revolute joint needs the pin radius")
+                    out.append(JointFriction(lname, ls.joint, mu, r))
+                else:
+                    kind = type(next(e for e in joints if e.name == ls.joint))
+                    unit = "rotational_damping" if kind is Revolute else "damping"
+                    out.append(JointDamper(lname, ls.joint, self.q(ls.coefficient, unit, (*loc, "coefficient"), 0.0)))
+        return out
 
     @staticmethod
     def spec_name(body, index):

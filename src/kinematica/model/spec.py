@@ -174,6 +174,59 @@ class TravelDriverSpec(_Spec):
 DriverSpec = Annotated[Union[AngleDriverSpec, TravelDriverSpec], Field(discriminator="type")]
 
 
+class ForceSpec(_Spec):
+    """A force applied at a point of a body: constant components, or expressions in t (SI)."""
+
+    type: Literal["force"]
+    body: str
+    at: Point2 | str = Field(description="a sketch point [x, y], or the name of a point or joint of the body")
+    value: tuple[Quantity, Quantity] | None = Field(None, description="[Fx, Fy], N")
+    expression: tuple[str, str] | None = Field(None, description="[Fx(t), Fy(t)] in N, t in s")
+    frame: Literal["global", "body"] = Field("global", description="axes of the components")
+
+
+class TorqueSpec(_Spec):
+    """A pure torque on a body (counter-clockwise positive)."""
+
+    type: Literal["torque"]
+    body: str
+    value: Quantity | None = Field(None, description="N·m")
+    expression: str | None = Field(None, description="torque(t) in N·m, t in s")
+
+
+class SpringDamperSpec(_Spec):
+    """A linear spring and damper between two points (named points or joints)."""
+
+    type: Literal["spring_damper"]
+    ends: tuple[str, str]
+    stiffness: Quantity = Field(0.0, description="N/m")
+    damping: Quantity = Field(0.0, description="N·s/m")
+    free_length: Quantity | None = Field(None, description="m; default: the distance in the sketch")
+
+
+class FrictionSpec(_Spec):
+    """Coulomb friction at a joint: mu times the joint's normal force, opposing the sliding
+    (prismatic) or, at a pin of the given radius, the relative rotation (revolute)."""
+
+    type: Literal["friction"]
+    joint: str
+    coefficient: Quantity
+    pin_radius: Quantity | None = Field(None, description="m; needed for a revolute joint")
+
+
+class DamperSpec(_Spec):
+    """Viscous damping in a joint: torque -c * relative angular velocity (revolute) or force
+    -c * sliding velocity (prismatic)."""
+
+    type: Literal["damper"]
+    joint: str
+    coefficient: Quantity = Field(description="N·m·s/rad (revolute) or N·s/m (prismatic)")
+
+
+LoadSpec = Annotated[Union[ForceSpec, TorqueSpec, SpringDamperSpec, FrictionSpec, DamperSpec],
+                     Field(discriminator="type")]
+
+
 class AnalysisSpec(_Spec):
     """How ``kinematica analyze`` sweeps the mechanism."""
 
@@ -198,4 +251,6 @@ class MechanismSpec(_Spec):
     joints: dict[str, JointSpec]
     points: dict[str, PointSpec] = Field(default_factory=dict)
     drivers: dict[str, DriverSpec] = Field(default_factory=dict)
+    gravity: Point2 | None = Field(None, description="gravitational acceleration [gx, gy], m/s²; none by default")
+    loads: dict[str, LoadSpec] = Field(default_factory=dict)
     analysis: AnalysisSpec = AnalysisSpec()
