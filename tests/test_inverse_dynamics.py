@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -86,3 +88,26 @@ def test_missing_masses_are_named():
         inverse_dynamics(solve_sweep(CATALOGUE["four_bar"](), steps=5))
     msg = str(e.value)
     assert "bodies.crank.mass" in msg and "bodies.rocker.inertia" in msg
+
+
+def test_masses_from_shapes_in_the_file(tmp_path):
+    """Term Example 1 with links cut from one plate (seeds/001, NOTES): the coupler's centre of
+    mass is the coupler point C, and the shapes give the same numbers as the formulas."""
+    text = (Path(__file__).resolve().parents[1] / "examples" / "four_bar.yaml").read_text()
+    text = text.replace("bodies: {crank: null, coupler: null, rocker: null}", """bodies:
+  crank: {shape: {shape: bar, from: [0, 0], to: [2.598076211353316, 1.5], width: 0.75, areal_density: 10.555 kg/m^2}}
+  coupler: null
+  rocker: {shape: {shape: bar, from: [11, 2], to: [7.32236530112, 7.95608957468], width: -0.75,
+                   areal_density: 10.555 kg/m^2}}""")
+    p = tmp_path / "m.yaml"
+    p.write_text(text)
+    with pytest.raises(ModelError) as e:
+        load_mechanism(p)
+    assert "bodies.rocker.shape.width" in str(e.value) and (":9:" in str(e.value) or ":10:" in str(e.value))
+    p.write_text(text.replace("width: -0.75", "width: 0.75"))
+    mech = load_mechanism(p)
+    crank = mech.bodies[mech.body_index("crank")]
+    m = 10.555 * 3 * 0.75 * IN ** 2
+    assert crank.mass == pytest.approx(m, rel=1e-12)
+    assert crank.inertia == pytest.approx(m * ((3 * IN) ** 2 + (0.75 * IN) ** 2) / 12, rel=1e-12)
+    assert crank.cg == pytest.approx((0.0, 0.0), abs=1e-15)  # the bar's centre is the crank's reference point

@@ -310,9 +310,6 @@ def _register_domain_commands():
         importlib.import_module(name).register(app)
 
 
-_register_domain_commands()
-
-
 def _error(message: str, label: str = "error"):
     """Print a message on stderr; its text is never read as rich markup."""
     from rich.text import Text
@@ -339,6 +336,10 @@ def main(argv=None) -> int:
         _error(f"{type(e).__name__}: {e}\nplease report this with the mechanism file", "internal error")
         return EXIT_INTERNAL
     return 0
+
+
+# after every definition above, so that domain packages can import the helpers they share
+_register_domain_commands()
 
 
 if __name__ == "__main__":

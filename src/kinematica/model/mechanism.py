@@ -115,14 +115,39 @@ class Gear:
 
 @dataclass(frozen=True)
 class Cam:
-    """Cam–follower contact (declared; solved by the cams module)."""
+    """Cam–follower contact: point ``s_j`` of the follower ``j`` on the pitch curve of cam ``i``.
+
+    ``Phi = |d| - r(psi)`` with ``d = P_j - C_i`` and ``psi`` the polar angle of
+    ``d`` in the cam's frame minus ``psi_offset`` (see :mod:`kinematica.cams.joint`).
+
+    Attributes
+    ----------
+    s_i, s_j : tuple of float
+        Cam centre in the cam's coordinates, follower point in the follower's, m.
+    pitch : PitchCurve
+        ``pitch.polar(psi) -> (r, r', r'')``, m, m/rad, m/rad².
+    psi_offset : float
+        Angle from the cam file's frame to the sketch's, rad.
+    cam_angle : float
+        The program's cam angle at the sketch, rad.
+    design : CamDesign
+        The compiled cam (program and follower).
+    """
 
     name: str
     i: int
     j: int
-    profile: str
+    profile: object = field(compare=False)
     follower: str
     roller_radius: float | None
+    s_i: tuple[float, float] = (0.0, 0.0)
+    s_j: tuple[float, float] = (0.0, 0.0)
+    centre: tuple[float, float] = (0.0, 0.0)
+    at: tuple[float, float] = (0.0, 0.0)
+    pitch: object = field(default=None, repr=False, compare=False)
+    psi_offset: float = 0.0
+    cam_angle: float = 0.0
+    design: object = field(default=None, repr=False, compare=False)
     n_equations = 1
 
 
@@ -441,6 +466,8 @@ class _Compiler:
                     body_joints[index[l]].append((jname, p))
                 continue
             if isinstance(js, S.CamSpec):
+                body_joints[index[js.links[0]]].append((jname, self.point(js.centre, (*loc, "centre"))))
+                body_joints[index[js.links[1]]].append((jname, self.point(js.follower_point, (*loc, "follower_point"))))
                 continue
             at = self.point(js.at, (*loc, "at"))
             located[jname] = at
@@ -488,13 +515,25 @@ class _Compiler:
                 ref = math.atan2(distinct[1][1] - distinct[0][1], distinct[1][0] - distinct[0][0])
             mass = self.q(bs.mass, "mass", (*loc, "mass"))
             inertia = self.q(bs.inertia, "inertia", (*loc, "inertia"))
+            shape_cg = None
+            if bs.shape is not None:
+                if bs.mass is not None or bs.inertia is not None or bs.cg is not None:
+                    self.problem((*loc, "shape"), "give either a shape or mass, inertia and cg, not both")
+                else:
+                    from .shapes import shape_from_spec
+
+                    try:
+                        sh = shape_from_spec(bs.shape, self.units, (*loc, "shape"))
+                        mass, inertia, shape_cg = sh.mass, sh.inertia, tuple(float(v) for v in sh.centroid)
+                    except ModelError as exc:
+                        self.problems.extend(exc.problems)
             if mass is not None and not mass > 0:
                 self.problem((*loc, "mass"), f"must be positive, got {mass:g} kg")
             if inertia is not None and inertia < 0:
                 self.problem((*loc, "inertia"), f"must not be negative, got {inertia:g} kg·m²")
             cg = None
-            if bs.cg is not None:
-                c = self.point(bs.cg, (*loc, "cg"))
+            if bs.cg is not None or shape_cg is not None:
+                c = shape_cg if shape_cg is not None else self.point(bs.cg, (*loc, "cg"))
                 cg = (c[0] - origin[0], c[1] - origin[1])
             bodies.append(Body(name, k, origin, ref, mass, inertia, cg))
         origins = {b.index: b.origin for b in bodies}
@@ -527,8 +566,26 @@ class _Compiler:
                 cs = tuple(self.point(c, (*loc, "centres", n)) for n, c in enumerate(js.centres))
                 joints.append(Gear(jname, ids[0], ids[1], cs, radii, js.mesh))
             elif isinstance(js, S.CamSpec):
+                from ..cams.joint import compile_cam_joint, place_cam_joint
+
                 rr = self.q(js.roller_radius, "length", (*loc, "roller_radius"))
-                joints.append(Cam(jname, ids[0], ids[1], js.profile, js.follower, rr))
+                centre = self.point(js.centre, (*loc, "centre"))
+                fpoint = self.point(js.follower_point, (*loc, "follower_point"))
+                ang = self.q(js.cam_angle, "angle", (*loc, "cam_angle"), 0.0)
+                got, probs = compile_cam_joint(js, None, None, loc, source)
+                if got is not None:
+                    design = got["design"]
+                    if rr is not None and abs(rr - design.follower.roller_radius) > 1e-12 * max(rr, 1.0):
+                        probs.append(((*loc, "roller_radius"), f"is {rr:g} m but the cam's roller radius is "
+                                                               f"{design.follower.roller_radius:g} m"))
+                    pitch, delta, more = place_cam_joint(design, centre, fpoint, ang, loc)
+                    probs += more
+                for where, msg in probs:
+                    self.problem(where, msg)
+                if got is not None and not probs:
+                    joints.append(Cam(jname, ids[0], ids[1], js.profile, got["ftype"], design.follower.roller_radius,
+                                      local(ids[0], centre), local(ids[1], fpoint), centre, fpoint, pitch, delta,
+                                      ang, design))
 
         # named points: user points, then every joint location on a moving body
         points = []

@@ -42,6 +42,10 @@ class BodySpec(_Spec):
     origin: Point2 | None = Field(
         None, description="body reference point in the sketch; default: the centroid of its joints"
     )
+    shape: dict | None = Field(
+        None, description="mass properties from a shape, e.g. {shape: bar, from: [0, 0], to: [3, 0], width: 0.75 in, "
+                          "areal_density: 10.555 kg/m^2} (see docs/mass-properties.md); replaces mass, inertia, cg"
+    )
     line: tuple[str, str] | None = Field(
         None, description="two joints or points whose line gives the reported link angle; "
                           "default: the body's first two joints in file order"
@@ -87,13 +91,26 @@ class GearSpec(_Spec):
 
 
 class CamSpec(_Spec):
-    """A cam–follower contact (a half joint); the profile comes from the cams module."""
+    """A disk cam (first link) and a knife-edge or roller follower (second link): a half joint.
+
+    The follower point (roller centre or knife tip) stays on the cam's pitch
+    curve.  The cam's motion program, base radius and follower come from
+    ``profile``; the sketch places the cam's centre and the follower point, and
+    ``cam_angle`` says where in the program the sketch is.
+    """
 
     type: Literal["cam"]
     links: list[str] = Field(min_length=2, max_length=2)
-    profile: str = Field(description="name of a cam profile definition")
-    follower: Literal["knife_edge", "roller", "flat_face"] = "roller"
-    roller_radius: Quantity | None = None
+    profile: Union[str, dict] = Field(
+        description="the cam: a cam file (path relative to this file) or an inline cam description "
+                    "(the fields of a cam file: units, follower, segments)")
+    centre: Point2 = Field(description="the cam's centre of rotation in the sketch (a point of the cam link)")
+    follower_point: Point2 = Field(
+        description="roller centre or knife tip in the sketch (a point of the follower link), on the pitch curve")
+    cam_angle: Quantity = Field(0.0, description="the program's cam angle at the sketch")
+    follower: Literal["knife_edge", "roller"] | None = Field(
+        None, description="optional check: the cam file's follower kind")
+    roller_radius: Quantity | None = Field(None, description="optional check: the cam file's roller radius")
 
 
 JointSpec = Annotated[
