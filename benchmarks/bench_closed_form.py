@@ -11,7 +11,8 @@ coupler point C 1.5 m from A at 0.5 rad), timed as:
   branches, by the compiled kernel; then the same with the coupler point C (position, velocity,
   acceleration), and the same by the NumPy engine;
 * ``closed_form_sweep(mech, t)``: the whole :class:`KinematicResult` (body coordinates) from the closed form;
-* (c) kinematica's general solver ``solve_sweep(mech, t)`` at the same size;
+* (c) kinematica's general solver ``solve_sweep(mech, t, method="dyads")`` at the same size (with
+  ``method="auto"`` solve_sweep hands a recognised classic to closed_form_sweep);
 * pylinkage ``Linkage.step_fast`` (positions) and pyslvs ``expr_solving`` (positions, one call per
   angle, so timed over at most 20 000 angles), when installed — built by ``bench_sweep``'s peer builders.
 
@@ -76,7 +77,7 @@ def run(n, repeat):
         rows.append({"solver": name, "outputs": outputs, "n": nn, "ns_per_config": ns, "ratio": None,
                      "max_dev": dev, "status": status, "note": note})
 
-    ref = solve_sweep(mech, t)
+    ref = solve_sweep(mech, t, method="dyads")  # the general solver, not the closed form
     Bref = BS.kin_positions(mech, ref.q, ["B"])[:, 0]
     th4_ref = CF.wrap(np.arctan2(Bref[:, 1] - 0.0, Bref[:, 0] - d))
 
@@ -100,7 +101,7 @@ def run(n, repeat):
     row("closed_form_sweep", "KinematicResult", ns / n,
         BS.max_dev(BS.kin_positions(mech, res.q, ["B"])[:, 0], Bref), note="m")
 
-    ns, _ = BS.best_ns(lambda: solve_sweep(mech, t), repeat)
+    ns, _ = BS.best_ns(lambda: solve_sweep(mech, t, method="dyads"), repeat)
     row("(c) solve_sweep (general)", "pos+vel+acc, one branch", ns / n, note=f"method={ref.method}")
 
     try:

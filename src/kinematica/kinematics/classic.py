@@ -431,6 +431,106 @@ def _sweep_four_bar(desc, t, mirrored, fill):
     return np.abs(np.sin(s.transmission))
 
 
+if CF.COMPILED:
+    import numba as _nb
+
+    @_nb.njit(cache=True, error_model="numpy", inline="always")
+    def _put_body(q, qd, qdd, i, col, sx, sy, px, py, vx, vy, ax, ay, c, s, phi, w, al):  # pragma: no cover
+        """_Fill.body for one sample: body at columns col.. whose point (sx, sy) moves as p, v, a,
+        turned by phi (c, s = cos, sin phi).  Returns whether all 9 values are finite."""
+        Asx, Asy = c * sx - s * sy, s * sx + c * sy
+        q0, q1 = px - Asx, py - Asy
+        d0, d1 = vx + w * Asy, vy - w * Asx
+        ww = w * w
+        e0, e1 = ax + al * Asy + ww * Asx, ay - al * Asx + ww * Asy
+        q[i, col], q[i, col + 1], q[i, col + 2] = q0, q1, phi
+        qd[i, col], qd[i, col + 1], qd[i, col + 2] = d0, d1, w
+        qdd[i, col], qdd[i, col + 1], qdd[i, col + 2] = e0, e1, al
+        return math.isfinite(q0 + q1 + phi + d0 + d1 + w + e0 + e1 + al)
+
+    @_nb.njit(cache=True, error_model="numpy", nogil=True)
+    def _four_bar_fill(c2a, s2a, phi2a, w2a, a2a, A, th, om, al, mu, B, geo, sk, loc, cols, tol,
+                       q, qd, qdd, sing, status):  # pragma: no cover
+        """The four-bar sweep's body coordinates from closed_form's kernel blocks in one pass: crank,
+        coupler and rocker into q, qd, qdd (n, nq), the singularity measure |sin(transmission)| and
+        the status; a sample with any non-finite value is NaN throughout.
+
+        c2a, s2a : cos and sin of the crank angle (n,); A, th, om, al, mu, B : the kernel's blocks
+        (rows, n) of one branch; geo = (a, b, c, d, cos gamma, sin gamma, O2x, O2y, O4x, O4y);
+        sk = (cos, sin) of the sketch angles of the crank (O2->A), coupler (A->B) and rocker (O4->B),
+        then those three angles; loc = body coordinates of O2 on the crank, A on the coupler, O4 on
+        the rocker; cols = first q column of each body.
+        """
+        a, b, c, d, cg, sg = geo[0], geo[1], geo[2], geo[3], geo[4], geo[5]
+        O2x, O2y, O4x, O4y = geo[6], geo[7], geo[8], geo[9]
+        ib, ic = 1.0 / b, 1.0 / c
+        th3s, th4s = sk[7], sk[8]
+        nan = np.nan
+        for i in range(q.shape[0]):
+            c2, s2, w2, al2 = c2a[i], s2a[i], w2a[i], a2a[i]
+            Ax, Ay, Bx, By = A[0, i], A[1, i], B[0, i], B[1, i]
+            th3, th4, w3, w4, al3, al4 = th[0, i], th[1, i], om[0, i], om[1, i], al[0, i], al[1, i]
+            vAx, vAy = -a * w2 * s2, a * w2 * c2
+            aAx = -a * (al2 * s2 + w2 * w2 * c2)
+            aAy = a * (al2 * c2 - w2 * w2 * s2)
+            c3, s3 = (Bx - Ax) * ib, (By - Ay) * ib
+            c4, s4 = (Bx - d * cg) * ic, (By - d * sg) * ic
+            # the rotations from the sketch, and their cos and sin by composing with the sketch angles
+            cph2, sph2 = c2 * sk[0] + s2 * sk[1], s2 * sk[0] - c2 * sk[1]
+            cph3, sph3 = c3 * sk[2] + s3 * sk[3], s3 * sk[2] - c3 * sk[3]
+            cph4, sph4 = c4 * sk[4] + s4 * sk[5], s4 * sk[4] - c4 * sk[5]
+            ok = _put_body(q, qd, qdd, i, cols[0], loc[0], loc[1], O2x, O2y, 0.0, 0.0, 0.0, 0.0,
+                           cph2, sph2, phi2a[i], w2, al2)
+            ok &= _put_body(q, qd, qdd, i, cols[1], loc[2], loc[3], O2x + Ax, O2y + Ay, vAx, vAy, aAx, aAy,
+                            cph3, sph3, th3 - th3s, w3, al3)
+            ok &= _put_body(q, qd, qdd, i, cols[2], loc[4], loc[5], O4x, O4y, 0.0, 0.0, 0.0, 0.0,
+                            cph4, sph4, th4 - th4s, w4, al4)
+            m = abs(math.sin(mu[0, i]))
+            if ok:
+                sing[i] = m
+                status[i] = OK if m >= tol else NEAR_SINGULAR
+            else:
+                sing[i] = nan
+                status[i] = NOT_ASSEMBLED
+                for k in range(q.shape[1]):
+                    q[i, k] = nan
+                    qd[i, k] = nan
+                    qdd[i, k] = nan
+
+
+def _four_bar_fast(desc, t, mirrored, mech):
+    """q, qd, qdd, sing, status and the driver's (f, fd, fdd) of a four-bar sweep by _four_bar_fill."""
+    from .sweep import SINGULAR_TOL
+
+    n = len(t)
+    L, g = desc.lengths, desc.geometry
+    crank, coupler, rocker = g["idx"]
+    p2, jA, jB, p4 = g["pins"]
+    (d, sgn) = g["driver"]
+    f, fd, fdd = (np.array(np.broadcast_to(np.asarray(x, float), (n,))) for x in d.motion.evaluate(t))
+    phi2 = sgn * (f - d.offset)
+    th2 = g["theta2_sketch"] + phi2
+    w2, a2 = sgn * fd, sgn * fdd
+    branch = desc.branch if not mirrored else ("crossed" if desc.branch == "open" else "open")
+    ga = desc.ground_angle
+    O2 = g["O2"]
+    O4 = p4.at
+    geo = np.array([L["crank"], L["coupler"], L["rocker"], L["ground"], math.cos(ga), math.sin(ga),
+                    O2[0], O2[1], O4[0], O4[1]])
+    angs = (g["theta2_sketch"], _ang(_sub(jB.at, jA.at)), _ang(_sub(jB.at, p4.at)))
+    sk = np.array([f(x) for x in angs for f in (math.cos, math.sin)] + list(angs))
+    loc = np.array([*_local(p2, crank), *_local(jA, coupler), *_local(p4, rocker)], dtype=float)
+    cols = np.array([3 * crank, 3 * coupler, 3 * rocker], dtype=np.int64)
+    c2, s2 = np.cos(th2), np.sin(th2)
+    A, (o,) = CF._fourbar_blocks(L["crank"], L["coupler"], L["rocker"], L["ground"], ga, th2, w2, a2, (branch,),
+                                 None, None, c2, s2)
+    q, qd, qdd = (np.empty((n, mech.nq)) for _ in range(3))
+    sing, status = np.empty(n), np.empty(n, dtype=np.int8)
+    _four_bar_fill(c2, s2, phi2, w2, a2, A, o["theta"], o["omega"], o["alpha"], o["transmission"], o["B"],
+                   geo, sk, loc, cols, SINGULAR_TOL, q, qd, qdd, sing, status)
+    return q, qd, qdd, sing, status, (f, fd, fdd)
+
+
 def _slider_motion(sol_x, sol_xd, sol_xdd, e, origin, u):
     """World position, velocity, acceleration of a slider pin at x along u, e across it, from origin."""
     c, s = u
@@ -584,8 +684,16 @@ def closed_form_sweep(mech: Mechanism, t=None, assembly: dict | None = None, *,
         if v not in ("as_sketched", "mirrored"):
             raise KinematicaError(f"assembly mode of {k!r} must be 'as_sketched' or 'mirrored', got {v!r}")
     modes = {k: assembly.get(k, "as_sketched") for k in desc.assembly_keys}
-    fill = _Fill(mech, len(t))
     key = next(iter(desc.assembly_keys))
+    if desc.kind == "four_bar" and CF.COMPILED:
+        # one compiled pass fills q, qd, qdd, the singularity measure and the status
+        q, qd, qdd, sing, status, f = _four_bar_fast(desc, t, modes[key] == "mirrored", mech)
+        from ._compiled import unwrap_rotations
+        unwrap_rotations(q)
+        args = (mech, t, q, qd, qdd, f[0][:, None], f[1][:, None], f[2][:, None], status, sing, modes,
+                "closed_form")
+        return KinematicResult(*args, _message(KinematicResult(*args)))
+    fill = _Fill(mech, len(t))
     with np.errstate(invalid="ignore", divide="ignore"):
         if desc.kind == "four_bar":
             sing = _sweep_four_bar(desc, t, modes[key] == "mirrored", fill)

@@ -224,44 +224,81 @@ if COMPILED:
         al3 = -(Rx * c4 + Ry * s4) * ib * iX
         al4 = -(Rx * c3 + Ry * s3) * ic * iX
         return (_atan2(s3, c3), _atan2(s4, c4), w3, w4, al3, al4, _atan2(abs(X), c3 * c4 + s3 * s4),
-                Bx, By, c3, s3)
+                Bx, By, c3, s3, c4, s4)
+
+    #: samples per chunk of the kernel: its scratch block (rows x _CH) stays in L1
+    _CH = 128
 
     @_nb.njit(cache=True, error_model="numpy", inline="always")
-    def _fb_put(out, i, k, v):  # pragma: no cover
-        """The 9 rows of one branch from row k: theta3, theta4, omega3, omega4, alpha3, alpha4,
+    def _fb_put(buf, j, k, v):  # pragma: no cover
+        """Sample j of the 9 rows of one branch from row k of the scratch block buf (rows, _CH): theta3, theta4, omega3, omega4, alpha3, alpha4,
         transmission, Bx, By."""
-        out[k, i] = v[0]
-        out[k + 1, i] = v[1]
-        out[k + 2, i] = v[2]
-        out[k + 3, i] = v[3]
-        out[k + 4, i] = v[4]
-        out[k + 5, i] = v[5]
-        out[k + 6, i] = v[6]
-        out[k + 7, i] = v[7]
-        out[k + 8, i] = v[8]
+        buf[k, j] = v[0]
+        buf[k + 1, j] = v[1]
+        buf[k + 2, j] = v[2]
+        buf[k + 3, j] = v[3]
+        buf[k + 4, j] = v[4]
+        buf[k + 5, j] = v[5]
+        buf[k + 6, j] = v[6]
+        buf[k + 7, j] = v[7]
+        buf[k + 8, j] = v[8]
 
     @_nb.njit(cache=True, error_model="numpy", inline="always")
-    def _fb_put_cp(out, i, k, v, pc, ps, Ax, Ay, vAx, vAy, aAx, aAy):  # pragma: no cover
+    def _fb_put_cp(buf, j, k, v, pc, ps, Ax, Ay, vAx, vAy, aAx, aAy):  # pragma: no cover
         """The 6 coupler-point rows from row k: Cx, Cy, vCx, vCy, aCx, aCy."""
         w3, al3, c3, s3 = v[2], v[4], v[9], v[10]
         ux, uy = c3 * pc - s3 * ps, s3 * pc + c3 * ps
-        out[k, i] = Ax + ux
-        out[k + 1, i] = Ay + uy
-        out[k + 2, i] = vAx - w3 * uy
-        out[k + 3, i] = vAy + w3 * ux
-        out[k + 4, i] = aAx - al3 * uy - w3 * w3 * ux
-        out[k + 5, i] = aAy + al3 * ux - w3 * w3 * uy
+        buf[k, j] = Ax + ux
+        buf[k + 1, j] = Ay + uy
+        buf[k + 2, j] = vAx - w3 * uy
+        buf[k + 3, j] = vAy + w3 * ux
+        buf[k + 4, j] = aAx - al3 * uy - w3 * w3 * ux
+        buf[k + 5, j] = aAy + al3 * ux - w3 * w3 * uy
+
+    @_nb.njit(cache=True, error_model="numpy", inline="always")
+    def _fb_chunk(w2a, a2a, i0, m, a, b, c, d, cg, sg, K1, K2, K3, ib, ic, sig0, sig1, cpc, pc, ps, per,
+                  out, buf):  # pragma: no cover
+        """Samples i0 .. i0+m-1 into buf (rows, _CH): the row offsets are constants, so
+        LLVM needs no alias check between the rows and the loop vectorises."""
+        for j in range(m):
+            i = i0 + j
+            c2, s2 = out[0, i], out[1, i]
+            w2, al2 = _get(w2a, i), _get(a2a, i)
+            cp_, sp = c2 * cg + s2 * sg, s2 * cg - c2 * sg
+            Aq = cp_ - K1 - K2 * cp_ + K3
+            Bq = -2.0 * sp
+            Cq = K1 - (K2 + 1.0) * cp_ + K3
+            root = math.sqrt(Bq * Bq - 4.0 * Aq * Cq)  # the intrinsic (np.sqrt: a libm call)
+            Ax, Ay = a * c2, a * s2
+            ok = root == root  # a sample is assembled whole or not at all
+            buf[0, j] = Ax if ok else np.nan
+            buf[1, j] = Ay if ok else np.nan
+            vAx, vAy = -a * w2 * s2, a * w2 * c2
+            aAx = -a * (al2 * s2 + w2 * w2 * c2)
+            aAy = a * (al2 * c2 - w2 * w2 * s2)
+            v = _fb_branch(sig0, Aq, Bq, Cq, root, cg, sg, c, d, ib, ic, b, Ax, Ay, vAx, vAy, aAx, aAy)
+            _fb_put(buf, j, 2, v)
+            if cpc is not None:
+                _fb_put_cp(buf, j, 11, v, pc, ps, Ax, Ay, vAx, vAy, aAx, aAy)
+            if sig1 is not None:
+                v = _fb_branch(sig1, Aq, Bq, Cq, root, cg, sg, c, d, ib, ic, b, Ax, Ay, vAx, vAy, aAx, aAy)
+                _fb_put(buf, j, 2 + per, v)
+                if cpc is not None:
+                    _fb_put_cp(buf, j, 11 + per, v, pc, ps, Ax, Ay, vAx, vAy, aAx, aAy)
 
     @_jit
-    def _fourbar_kernel(c2a, s2a, w2a, a2a, geo, sig0, sig1, cpc, out):  # pragma: no cover
-        """Every output of one branch (sig0; sig1 None) or of both (sig0, then sig1) into the rows of
-        one C-contiguous block ``out`` (rows, n): Ax, Ay, then per branch the 9 rows of :func:`_fb_put`
-        and, with a coupler point (``cpc = (cpd cos cpa, cpd sin cpa)``; None without), its 6 rows.
+    def _fourbar_kernel(w2a, a2a, geo, sig0, sig1, cpc, outs):  # pragma: no cover
+        """Every output of one branch (sig0; sig1 None) or of both (sig0, then sig1) into the
+        C-contiguous blocks ``outs`` (each (rows, n), rows 1 or 2), whose rows in order are: Ax, Ay
+        (which hold cos and sin of the crank angle on entry: NumPy's SIMD loops fill them), then per
+        branch the 9 rows of :func:`_fb_put` and, with a coupler point (``cpc = (cpd cos cpa,
+        cpd sin cpa)``; None without), its 6 rows.
 
-        c2a, s2a : cos and sin of the crank angles (n,) (NumPy's SIMD loops; a libm call would keep the
-        loop from vectorising); w2a, a2a : (n,) arrays or scalars (each combination is its own
-        specialisation, as are one/both branches and with/without C, so the loop has no per-sample
-        branch and vectorises); geo = (a, b, c, d, cos gamma, sin gamma).
+        Chunks of _CH samples are computed into a scratch block whose row offsets are constants (so
+        LLVM needs no alias check between the rows and the loop vectorises), then copied out row by
+        row.  w2a, a2a : (n,) arrays or scalars; each combination is its own specialisation, as are
+        one/both branches (sig1 None or not) and with/without C (cpc None or not), so that the loop
+        has no per-sample branch.  geo = (a, b, c, d, cos gamma, sin gamma).
         """
         a, b, c, d, cg, sg = geo[0], geo[1], geo[2], geo[3], geo[4], geo[5]
         K1, K2, K3 = d / a, d / c, (a * a - b * b + c * c + d * d) / (2.0 * a * c)
@@ -271,72 +308,67 @@ if COMPILED:
         if cpc is not None:
             pc, ps = cpc[0], cpc[1]
             per = 15
-        n = c2a.shape[0]
-        for i in range(n):
-            c2, s2 = c2a[i], s2a[i]
-            w2, al2 = _get(w2a, i), _get(a2a, i)
-            cp_, sp = c2 * cg + s2 * sg, s2 * cg - c2 * sg
-            Aq = cp_ - K1 - K2 * cp_ + K3
-            Bq = -2.0 * sp
-            Cq = K1 - (K2 + 1.0) * cp_ + K3
-            root = np.sqrt(Bq * Bq - 4.0 * Aq * Cq)
-            Ax, Ay = a * c2, a * s2
-            ok = root == root  # a sample is assembled whole or not at all
-            out[0, i] = Ax if ok else np.nan
-            out[1, i] = Ay if ok else np.nan
-            vAx, vAy = -a * w2 * s2, a * w2 * c2
-            aAx = -a * (al2 * s2 + w2 * w2 * c2)
-            aAy = a * (al2 * c2 - w2 * w2 * s2)
-            v = _fb_branch(sig0, Aq, Bq, Cq, root, cg, sg, c, d, ib, ic, b, Ax, Ay, vAx, vAy, aAx, aAy)
-            _fb_put(out, i, 2, v)
-            if cpc is not None:
-                _fb_put_cp(out, i, 11, v, pc, ps, Ax, Ay, vAx, vAy, aAx, aAy)
-            if sig1 is not None:
-                v = _fb_branch(sig1, Aq, Bq, Cq, root, cg, sg, c, d, ib, ic, b, Ax, Ay, vAx, vAy, aAx, aAy)
-                _fb_put(out, i, 2 + per, v)
-                if cpc is not None:
-                    _fb_put_cp(out, i, 11 + per, v, pc, ps, Ax, Ay, vAx, vAy, aAx, aAy)
+        rows = 2 + per
+        if sig1 is not None:
+            rows = 2 + 2 * per
+        A = outs[0]
+        n = A.shape[1]
+        buf = np.empty((rows, _CH))
+        for ch in range((n + _CH - 1) // _CH):  # i0 visibly >= 0: no index wraparound, no scatter
+            i0 = ch * _CH
+            m = min(_CH, n - i0)
+            _fb_chunk(w2a, a2a, i0, m, a, b, c, d, cg, sg, K1, K2, K3, ib, ic, sig0, sig1, cpc, pc, ps, per,
+                      A, buf)
+            k = 0
+            for o in outs:
+                for r in range(o.shape[0]):
+                    for j in range(m):
+                        o[r, i0 + j] = buf[k, j]
+                    k += 1
 
 
-#: rows of the four-bar block: Ax, Ay, then per branch these (and the coupler point's)
-_FB_ROWS = ("theta3", "theta4", "omega3", "omega4", "alpha3", "alpha4", "transmission", "Bx", "By")
-_FB_CP_ROWS = ("Cx", "Cy", "vCx", "vCy", "aCx", "aCy")
+#: the blocks of the kernel's output, each (rows, n): A, then per branch these (and the coupler point's)
+_FB_BLOCKS = (("theta", 2), ("omega", 2), ("alpha", 2), ("transmission", 1), ("B", 2))
+_FB_CP_BLOCKS = (("C", 2), ("vC", 2), ("aC", 2))
 
 
-def _fourbar_block(a, b, c, d, gamma, th2, w2, a2, branches, cpd, cpa, c2=None, s2=None):
-    """The kernel's block (rows, n) for th2 (n,), w2 and a2 (n,) or scalars; c2, s2: cos, sin of th2
-    when the caller has them."""
+def _fourbar_blocks(a, b, c, d, gamma, th2, w2, a2, branches, cpd, cpa, c2=None, s2=None):
+    """The kernel's outputs for th2 (n,), w2 and a2 (n,) or scalars (c2, s2: cos and sin of th2 when
+    the caller has them): the block A (2, n) and per branch a dict of blocks (rows, n).  Blocks of
+    at most 2 rows, not one big one: a big one is a fresh mapping (page faults) at every call."""
     th2 = np.asarray(th2, dtype=float)
     n = th2.shape[0]
 
     def rate(v):
         v = np.asarray(v, dtype=float)
-        if v.ndim == 0 or v.size == 1:
-            return float(v.reshape(-1)[0]) if v.size else float(v)
-        return np.ascontiguousarray(v)
+        return float(v.reshape(-1)[0]) if v.size == 1 else np.ascontiguousarray(v)
 
     has_cp = cpd is not None
     cpc = (cpd * math.cos(cpa), cpd * math.sin(cpa)) if has_cp else None
     geo = np.array([a, b, c, d, math.cos(gamma), math.sin(gamma)])
-    per = 15 if has_cp else 9
-    out = np.empty((2 + per * len(branches), n))
+    layout = _FB_BLOCKS + (_FB_CP_BLOCKS if has_cp else ())
+    A = np.empty((2, n))
     if c2 is None:
-        c2, s2 = np.cos(th2), np.sin(th2)
+        np.cos(th2, out=A[0])
+        np.sin(th2, out=A[1])
+    else:
+        A[0], A[1] = c2, s2
+    per = [{k: np.empty((r, n)) for k, r in layout} for _ in branches]
+    outs = (A,) + tuple(v for p in per for v in p.values())
     sig1 = _FB_SIGN[branches[1]] if len(branches) == 2 else None
-    _fourbar_kernel(np.ascontiguousarray(c2), np.ascontiguousarray(s2), rate(w2), rate(a2), geo,
-                    _FB_SIGN[branches[0]], sig1, cpc, out)
-    return out, per
+    _fourbar_kernel(rate(w2), rate(a2), geo, _FB_SIGN[branches[0]], sig1, cpc, outs)
+    return A, per
 
 
 def _fourbar_compiled(a, b, c, d, gamma, th2, w2, a2, branches, cpd, cpa):
-    """Both or one branch by the kernel; the solutions' arrays are views of one block."""
-    out, per = _fourbar_block(a, b, c, d, gamma, th2, w2, a2, branches, cpd, cpa)
-    A = out[0:2].T
+    """Both or one branch by the kernel; the solutions' arrays are rows (or transposed blocks) of the
+    kernel's blocks."""
+    A, per = _fourbar_blocks(a, b, c, d, gamma, th2, w2, a2, branches, cpd, cpa)
     sols = []
-    for k, br in enumerate(branches):
-        o = out[2 + k * per: 2 + (k + 1) * per]
-        kw = dict(C=o[9:11].T, vC=o[11:13].T, aC=o[13:15].T) if cpd is not None else {}
-        sols.append(FourBarSolution(br, o[0], o[1], o[2], o[3], o[4], o[5], A, o[7:9].T, o[6], **kw))
+    for br, o in zip(branches, per):
+        kw = dict(C=o["C"].T, vC=o["vC"].T, aC=o["aC"].T) if cpd is not None else {}
+        sols.append(FourBarSolution(br, o["theta"][0], o["theta"][1], o["omega"][0], o["omega"][1],
+                                    o["alpha"][0], o["alpha"][1], A.T, o["B"].T, o["transmission"][0], **kw))
     return sols
 
 
