@@ -174,3 +174,24 @@ def test_design_numbers_in_the_summary(tmp_path, capsys):
     s = json.loads((tmp_path / "f" / "summary.json").read_text())
     assert s["design"]["transmission_angles"]["B"]["min_deg"] < 67.9 < s["design"]["transmission_angles"]["B"]["max_deg"]
     assert len(s["design"]["instant_centres"]["centres"]) == 6
+
+
+def test_analyze_adds_forces_when_masses_are_given(tmp_path, capsys):
+    text = (EX / "slider_crank.yaml").read_text().replace(
+        "bodies: {crank: null, rod: null, slider: null}",
+        "bodies:\n  crank: {mass: 0.1 kg, inertia: 1e-4 kg*m^2}\n  rod: {mass: 0.2 kg, inertia: 4e-4 kg*m^2}\n"
+        "  slider: {mass: 0.3 kg, inertia: 1e-5 kg*m^2}\ngravity: [0, -9.81 m/s^2]\n"
+        "loads:\n  gas: {type: force, body: slider, at: B, value: [-5 N, 0 N]}\n"
+        "  rub: {type: friction, joint: slide, coefficient: 0.2}")
+    p = tmp_path / "sc.yaml"
+    p.write_text(text)
+    out = tmp_path / "o"
+    code, stdout, err = run(["analyze", p, "-o", out], capsys)
+    assert code == 0, err
+    assert "driving effort crank" in stdout and "shaking force" in stdout
+    assert (out / "forces.png").stat().st_size > 10_000 and (out / "shaking.png").stat().st_size > 10_000
+    with open(out / "results.csv") as fh:
+        header = next(csv.reader(fh))
+    assert "crank.effort [N*m]" in header and "shaking.Fx [N]" in header and header[-1] == "singularity"
+    s = json.loads((out / "summary.json").read_text())
+    assert s["forces"]["driver_efforts"]["crank"]["max_abs"] > 0

@@ -83,7 +83,16 @@ def analyze(
         raise _Exit(EXIT_NUMERIC, f"{file}: nothing could be assembled: {res.message}")
     summary = summarize(res)
     summary["file"] = str(file)
-    _write_outputs(out, res, summary, plots)
+    forces = None
+    from .dynamics import force_summary, has_mass_properties, inverse_dynamics
+
+    if has_mass_properties(mech):  # masses given: forces and the input torque too
+        try:
+            forces = inverse_dynamics(res)
+        except Exception as exc:  # noqa: BLE001
+            _fail(exc)
+        summary["forces"] = force_summary(forces)
+    _write_outputs(out, res, summary, plots, forces)
     if as_json:
         print(json.dumps(summary, indent=2, default=float))
     elif not quiet:
@@ -120,24 +129,26 @@ class _progress:
         return False
 
 
-def _write_outputs(out: Path, res, summary, plots: bool):
+def _write_outputs(out: Path, res, summary, plots: bool, forces=None):
     """Write everything into a temporary folder first, then move the files into *out*.
 
     A failure on the way leaves *out* exactly as it was.
     """
-    from .report import write_plots, write_table
+    from .report import write_force_plots, write_plots, write_table
 
     out = Path(out)
     parent = out.resolve().parent
     parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=parent))
     try:
-        files = write_table(res, tmp)
+        files = write_table(res, tmp, forces.columns() if forces is not None else None)
         (tmp / "summary.json").write_text(json.dumps(summary, indent=2, default=float) + "\n", encoding="utf-8")
         (tmp / "summary.txt").write_text(_summary_text(summary) + "\n", encoding="utf-8")
         files += [tmp / "summary.json", tmp / "summary.txt"]
         if plots:
             files += write_plots(res, tmp)
+            if forces is not None:
+                files += write_force_plots(forces, tmp)
         out.mkdir(parents=True, exist_ok=True)
         for f in files:
             f.replace(out / f.name)
@@ -184,6 +195,25 @@ def _design_lines(s: dict) -> list[str]:
     return lines
 
 
+def _force_lines(s: dict) -> list[str]:
+    f = s.get("forces")
+    if not f:
+        return []
+    lines = []
+    for name, e in f["driver_efforts"].items():
+        if e.get("max_abs") is not None:
+            lines.append(f"driving effort {name}: {e['min']:.5g} … {e['max']:.5g} (peak |{e['max_abs']:.5g}| "
+                         f"at t = {e['at_t']:.4g} s)")
+    worst = max(f["joint_forces"].items(), key=lambda kv: kv[1].get("max_abs") or 0.0)
+    lines.append(f"largest joint force: {worst[1]['max_abs']:.5g} N at {worst[0]}")
+    lines.append(f"shaking force: peak {f['shaking_force']['max_abs']:.5g} N; shaking moment about "
+                 f"({f['shaking_moment']['about'][0]:.4g}, {f['shaking_moment']['about'][1]:.4g}) m: "
+                 f"peak {f['shaking_moment']['max_abs']:.5g} N·m")
+    if "mean_input_power" in f:
+        lines.append(f"input power: mean {f['mean_input_power']:.5g} W, peak {f['input_power']['max_abs']:.5g} W")
+    return lines
+
+
 def _summary_text(s: dict) -> str:
     lines = [f"mechanism: {s['mechanism']}"]
     m = s["mobility"]
@@ -198,6 +228,7 @@ def _summary_text(s: dict) -> str:
         ins = ", ".join(f"{k} = {v:.6g}" for k, v in p.items() if k.endswith("_deg"))
         lines.append(f"  {p['kind']} at t = {p['t']:.9g} s ({ins})" + (f", dyad {p['dyad']}" if p.get("dyad") else ""))
     lines += _design_lines(s)
+    lines += _force_lines(s)
     lines.append("body ranges (angle deg, omega rad/s, alpha rad/s²):")
     for name, b in s["bodies"].items():
         lines.append(f"  {name:14s} angle {b['angle_deg'][0]:9.3f} … {b['angle_deg'][1]:9.3f}   "
@@ -220,7 +251,7 @@ def _print_summary(s: dict, out: Path):
     for p in s["singular_positions"]:
         ins = ", ".join(f"{k[:-4]} = {v:.4g}°" for k, v in p.items() if k.endswith("_deg"))
         out_console.print(f"  [yellow]{p['kind']}[/] at t = {p['t']:.4g} s ({ins})")
-    for line in _design_lines(s):
+    for line in _design_lines(s) + _force_lines(s):
         out_console.print("  " + line, highlight=False)
     tab = Table(title="ranges over the sweep", show_lines=False)
     for col in ("body", "angle [deg]", "ω [rad/s]", "α [rad/s²]"):

@@ -279,3 +279,46 @@ def inverse_dynamics(res: KinematicResult, *, friction_tol: float = 1e-12, max_i
     rows = _row_names(mech)
     return ForceResult(res, lam, rows, efforts, frame[:, :2], frame[:, 2], p_in, T, V, dT, dV, p_ext,
                        p_diss + f_diss, iters, forces)
+
+
+def has_mass_properties(mech: Mechanism) -> bool:
+    """True when every moving body has a mass and a moment of inertia."""
+    return all(b.mass is not None and b.inertia is not None for b in mech.bodies)
+
+
+def force_summary(f: ForceResult) -> dict:
+    """Peaks of the driving efforts, joint forces, shaking force and moment, and power (JSON-ready)."""
+    res = f.kinematics
+    mech = res.mechanism
+
+    def peak(x):
+        x = np.where(np.isfinite(x), x, np.nan)
+        if not np.isfinite(x).any():
+            return {"max": None}
+        k = int(np.nanargmax(np.abs(x)))
+        return {"max_abs": float(abs(x[k])), "at_t": float(res.t[k]), "min": float(np.nanmin(x)),
+                "max": float(np.nanmax(x))}
+
+    out = {"driver_efforts": {n: peak(e) for n, e in f.driver_efforts.items()}}
+    joints = {}
+    seen = set()
+    for n, e in enumerate(mech.joints):
+        key = f"{e.name} ({mech.body_name(e.i)}-{mech.body_name(e.j)})"
+        if key in seen:
+            continue
+        seen.add(key)
+        joints[key] = peak(np.hypot(*f._forces[n].T))
+    out["joint_forces"] = joints
+    out["shaking_force"] = peak(np.hypot(*f.shaking_force.T))
+    pivot = next((d for d in mech.drivers if d.kind == "angle" and GROUND in (d.i, d.j)), None)
+    about = (0.0, 0.0)
+    if pivot is not None:
+        about = next(e.at for e in mech.joints if e.name == pivot.joint)
+    out["shaking_moment"] = {"about": list(about), **peak(f.shaking_moment(about))}
+    out["input_power"] = peak(f.input_power)
+    ok = np.isfinite(f.input_power)
+    if ok.sum() > 1:
+        from scipy.integrate import trapezoid
+
+        out["mean_input_power"] = float(trapezoid(f.input_power[ok], res.t[ok]) / (res.t[ok][-1] - res.t[ok][0]))
+    return out

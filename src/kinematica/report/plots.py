@@ -131,3 +131,50 @@ def _draw_sketch(ax, mech, res=None, positions=3):
         for k in ok[np.linspace(0, len(ok) - 1, positions + 1).astype(int)[:-1]] if len(ok) else []:
             _draw_pose(ax, mech, res, int(k), colour="tab:blue", alpha=0.3)
     _draw_pose(ax, mech)
+
+
+def write_force_plots(f, folder: Path, dpi: int = 110) -> list[Path]:
+    """Write forces.png (driving efforts and joint-force magnitudes against the input) and
+    shaking.png (polar plot of the shaking force, and the shaking moment)."""
+    plt = _pyplot()
+    folder = Path(folder)
+    res = f.kinematics
+    mech = res.mechanism
+    x, xlabel = input_axis(res)
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(7.5, 7), sharex=True)
+    for name, eff in f.driver_efforts.items():
+        d = next(dd for dd in mech.drivers if dd.name == name)
+        a1.plot(x, eff, label=f"{name} [{'N·m' if d.kind == 'angle' else 'N'}]")
+    a1.set_ylabel("driving effort")
+    a1.set_title(f"Driving effort and joint forces — {mech.name}")
+    a1.grid(True, alpha=0.3)
+    a1.legend(fontsize="small")
+    seen = set()
+    for n, e in enumerate(mech.joints):
+        key = (e.name, e.j)
+        if key in seen:
+            continue
+        seen.add(key)
+        a2.plot(x, np.hypot(*f._forces[n].T), label=f"{e.name} ({mech.body_name(e.i)}–{mech.body_name(e.j)})")
+    a2.set_xlabel(xlabel)
+    a2.set_ylabel("joint force magnitude [N]")
+    a2.grid(True, alpha=0.3)
+    a2.legend(fontsize="small", ncol=2)
+    fig.tight_layout()
+    fig.savefig(folder / "forces.png", dpi=dpi)
+    plt.close(fig)
+    fig = plt.figure(figsize=(10, 4.5))
+    ax = fig.add_subplot(1, 2, 1, projection="polar")
+    F = f.shaking_force
+    ax.plot(np.arctan2(F[:, 1], F[:, 0]), np.hypot(F[:, 0], F[:, 1]))
+    ax.set_title("shaking force [N] (polar)", fontsize=10)
+    ax2 = fig.add_subplot(1, 2, 2)
+    ax2.plot(x, f.shaking_moment_origin)
+    ax2.set_xlabel(xlabel)
+    ax2.set_ylabel("shaking moment about the origin [N·m]")
+    ax2.grid(True, alpha=0.3)
+    fig.suptitle(f"Forces on the frame — {mech.name}")
+    fig.tight_layout()
+    fig.savefig(folder / "shaking.png", dpi=dpi)
+    plt.close(fig)
+    return [folder / "forces.png", folder / "shaking.png"]

@@ -10,13 +10,17 @@ import numpy as np
 from ..kinematics.results import KinematicResult
 
 
-def write_table(res: KinematicResult, folder: Path) -> list[Path]:
+def write_table(res: KinematicResult, folder: Path, extra: dict | None = None) -> list[Path]:
     """Write ``results.csv`` (and ``results.parquet`` if pyarrow is present) into *folder*.
 
+    *extra* columns (name -> array of shape (n,)), such as forces, are added.
     Columns are SI with the unit in the name (``crank.angle [rad]``); failed
     samples are empty cells in CSV and nulls in Parquet, with their ``status``.
     """
     cols = res.columns()
+    status = cols.pop("status"), cols.pop("singularity")
+    cols.update(extra or {})  # e.g. forces, before the status columns
+    cols["status"], cols["singularity"] = status
     names = list(cols)
     data = np.column_stack([np.asarray(cols[n], dtype=float) for n in names])
     folder = Path(folder)
