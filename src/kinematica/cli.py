@@ -331,7 +331,7 @@ def catalogue(
 
 
 #: domain packages whose ``cli.register(app)`` adds their commands (cams, gears, spatial arms, ...)
-_DOMAIN_COMMANDS: tuple[str, ...] = ()
+_DOMAIN_COMMANDS: tuple[str, ...] = ("kinematica.cams.cli", "kinematica.spatial.cli", "kinematica.gears.cli")
 
 
 def _register_domain_commands():

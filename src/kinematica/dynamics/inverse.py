@@ -20,7 +20,7 @@ from ..errors import KinematicaError
 from ..kinematics import constraints as C
 from ..kinematics.results import NOT_ASSEMBLED, KinematicResult
 from ..model.mechanism import GROUND, AngleDriver, JointFriction, Mechanism, PinInSlot, Prismatic, Revolute
-from .system import (_add_point_force, _point, _sliding, applied_forces, check_masses, energies, energy_rates,
+from .system import (_add_point_force, _add_torque, _point, _sliding, applied_forces, check_masses, energies, energy_rates,
                      mass_matrix, quadratic_velocity_forces)
 
 
@@ -160,8 +160,9 @@ def _row_names(mech):
     return rows
 
 
-def _friction_forces(mech, q, qd, lam, starts):
-    """Generalised friction forces from the current reactions (Coulomb), and their dissipation."""
+def _friction_forces(mech, q, qd, lam, starts, frame=None):
+    """Generalised friction forces from the current reactions (Coulomb), and their dissipation;
+    the reactions on the ground are added to *frame* (Fx, Fy, M about the origin)."""
     Q = np.zeros(q.shape)
     diss = np.zeros(q.shape[:-1])
     joints = {e.name: (n, e) for n, e in enumerate(mech.joints)}
@@ -172,20 +173,18 @@ def _friction_forces(mech, q, qd, lam, starts):
         r0 = starts[n]
         if isinstance(el, Prismatic):
             N = np.abs(lam[:, r0 + 1])
-            vrel, u, Ai, Aj = _sliding(mech, el, q, qd)
+            vrel, u, Ai, Aj, pi, pj = _sliding(mech, el, q, qd, points=True)
             F = -(ld.coefficient * N * np.sign(vrel))[:, None] * u
-            _add_point_force(Q, el.j, Aj, F)
-            _add_point_force(Q, el.i, Ai, -F)
+            _add_point_force(Q, el.j, Aj, F, frame, pj)
+            _add_point_force(Q, el.i, Ai, -F, frame, pj)
             diss += ld.coefficient * N * np.abs(vrel)
         elif isinstance(el, Revolute):
             Fmag = np.hypot(lam[:, r0], lam[:, r0 + 1])
             wi = 0.0 if el.i == GROUND else qd[:, 3 * el.i + 2]
             wj = 0.0 if el.j == GROUND else qd[:, 3 * el.j + 2]
             tau = -ld.coefficient * ld.pin_radius * Fmag * np.sign(wj - wi)
-            if el.j != GROUND:
-                Q[:, 3 * el.j + 2] += tau
-            if el.i != GROUND:
-                Q[:, 3 * el.i + 2] -= tau
+            _add_torque(Q, el.j, tau, frame)
+            _add_torque(Q, el.i, -tau, frame)
             diss += -tau * (wj - wi)
         else:
             raise KinematicaError(f"friction in the {type(el).__name__} joint {el.name!r} is not supported")
@@ -219,7 +218,9 @@ def inverse_dynamics(res: KinematicResult, *, friction_tol: float = 1e-12, max_i
     n = len(t)
     _, (jac, jac_g), _, _ = C.evaluate(mech, np.where(ok[:, None], q, 0.0), t, ground_columns=True)
     M = mass_matrix(mech, np.where(ok[:, None], q, 0.0))
-    Qa, p_ext, p_diss = applied_forces(mech, np.where(ok[:, None], q, 0.0), np.where(ok[:, None], qd, 0.0), t)
+    load_frame = np.zeros((n, 3))  # reactions of springs, dampers and friction on the ground
+    Qa, p_ext, p_diss = applied_forces(mech, np.where(ok[:, None], q, 0.0), np.where(ok[:, None], qd, 0.0), t,
+                                       frame_out=load_frame)
     Qv = quadratic_velocity_forces(mech, np.where(ok[:, None], q, 0.0), np.where(ok[:, None], qd, 0.0))
     rhs0 = Qa + Qv - np.einsum("nij,nj->ni", M, np.where(ok[:, None], qdd, 0.0))
     JT = np.swapaxes(jac, -1, -2)
@@ -249,10 +250,10 @@ def inverse_dynamics(res: KinematicResult, *, friction_tol: float = 1e-12, max_i
         else:
             raise KinematicaError(f"the friction iteration did not converge in {max_iter} steps "
                                   f"(relative change {change:.2g}); is the friction coefficient too large?")
-        Qf, f_diss = _friction_forces(mech, qs, qds, lam, starts)
+        Qf, f_diss = _friction_forces(mech, qs, qds, lam, starts, load_frame)
     lam[~ok] = np.nan
-    # forces on the frame: -Phi_g^T lambda = (Fx, Fy, moment about the origin)
-    frame = -np.einsum("nmi,nm->ni", jac_g, lam)
+    # forces on the frame: -Phi_g^T lambda = (Fx, Fy, moment about the origin), plus the loads' reactions
+    frame = -np.einsum("nmi,nm->ni", jac_g, lam) + np.where(ok[:, None], load_frame, np.nan)
     forces = {}
     for k, e in enumerate(mech.joints):
         r0 = starts[k]

@@ -108,19 +108,31 @@ def _point(q, qd, b, local):
     return q[..., k:k + 2] + As, qd[..., k:k + 2] + qd[..., k + 2:k + 3] * perp(As), As
 
 
-def _add_point_force(Q, b, As, F):
+def _add_point_force(Q, b, As, F, frame=None, p=None):
+    """Add force F (at body vector As of body b) to Q; on the ground, to *frame* (Fx, Fy, M about O)."""
     if b == GROUND:
+        if frame is not None:
+            frame[..., :2] += F
+            frame[..., 2] += cross(np.broadcast_to(p, np.shape(F)), F)
         return
     k = 3 * b
     Q[..., k:k + 2] += F
     Q[..., k + 2] += cross(As, F)
 
 
+def _add_torque(Q, b, tau, frame=None):
+    if b == GROUND:
+        if frame is not None:
+            frame[..., 2] += tau
+        return
+    Q[..., 3 * b + 2] += tau
+
+
 def _joint(mech, name):
     return next(e for e in mech.joints if e.name == name)
 
 
-def applied_forces(mech: Mechanism, q, qd, t):
+def applied_forces(mech: Mechanism, q, qd, t, frame_out=None):
     """Generalised forces of gravity and of every load except friction, shape (..., nq).
 
     Returns
@@ -130,6 +142,9 @@ def applied_forces(mech: Mechanism, q, qd, t):
         Power of the point forces and torques (not of gravity or springs, which have potentials), W.
     power_dissipated : ndarray, shape (...)
         Power lost in dampers (>= 0), W.
+
+    If *frame_out* (shape (..., 3)) is given, the loads' reactions on the ground (springs and
+    dampers attached to it) are added to it: force, N, and moment about the origin, N·m.
     """
     q, qd = np.asarray(q, dtype=float), np.asarray(qd, dtype=float)
     batch = q.shape[:-1]
@@ -170,8 +185,8 @@ def applied_forces(mech: Mechanism, q, qd, t):
             e = d / L[..., None]
             Ld = np.sum(e * (vb - va), axis=-1)
             f = ld.stiffness * (L - ld.free_length) + ld.damping * Ld  # tension
-            _add_point_force(Q, ld.body_a, Aa, f[..., None] * e)
-            _add_point_force(Q, ld.body_b, Ab, -f[..., None] * e)
+            _add_point_force(Q, ld.body_a, Aa, f[..., None] * e, frame_out, pa)
+            _add_point_force(Q, ld.body_b, Ab, -f[..., None] * e, frame_out, pb)
             p_diss += ld.damping * Ld ** 2
         elif isinstance(ld, JointDamper):
             el = _joint(mech, ld.joint)
@@ -179,21 +194,19 @@ def applied_forces(mech: Mechanism, q, qd, t):
                 wi = 0.0 if el.i == GROUND else qd[..., 3 * el.i + 2]
                 wj = 0.0 if el.j == GROUND else qd[..., 3 * el.j + 2]
                 tau = -ld.coefficient * (wj - wi)  # on j; the reaction on i
-                if el.j != GROUND:
-                    Q[..., 3 * el.j + 2] += tau
-                if el.i != GROUND:
-                    Q[..., 3 * el.i + 2] -= tau
+                _add_torque(Q, el.j, tau, frame_out)
+                _add_torque(Q, el.i, -tau, frame_out)
                 p_diss += ld.coefficient * (wj - wi) ** 2
             else:
-                vrel, u, Ai, Aj = _sliding(mech, el, q, qd)
+                vrel, u, Ai, Aj, pi, pj = _sliding(mech, el, q, qd, points=True)
                 F = -ld.coefficient * vrel[..., None] * u
-                _add_point_force(Q, el.j, Aj, F)
-                _add_point_force(Q, el.i, Ai, -F)
+                _add_point_force(Q, el.j, Aj, F, frame_out, pj)
+                _add_point_force(Q, el.i, Ai, -F, frame_out, pj)
                 p_diss += ld.coefficient * vrel ** 2
     return Q, p_ext, p_diss
 
 
-def _sliding(mech, el, q, qd):
+def _sliding(mech, el, q, qd, points=False):
     """Sliding velocity of a prismatic joint, its axis, and the joint points' body vectors."""
     pi, vi, Ai = _point(q, qd, el.i, el.s_i)
     pj, vj, Aj = _point(q, qd, el.j, el.s_j)
@@ -206,6 +219,8 @@ def _sliding(mech, el, q, qd):
         wi = qd[..., 3 * el.i + 2]
     # velocity of j's point relative to the guide's coincident point
     vc = vi + (wi[..., None] * perp(pj - pi) if el.i != GROUND else 0.0)
+    if points:
+        return np.sum((vj - vc) * u, axis=-1), u, Ai, Aj, pi, pj
     return np.sum((vj - vc) * u, axis=-1), u, Ai, Aj
 
 

@@ -159,12 +159,10 @@ def element_rows(el, st: BodyStates, t=None, need_gamma=False, mech=None):
     batch = st.batch
     if isinstance(el, Gear):
         return _gear_rows(el, st, mech, need_gamma)
-    if isinstance(el, Cam):
-        raise UnsupportedError(
-            f"joint {el.name!r} is a {type(el).__name__.lower()} joint; the planar solver does not solve "
-            f"{type(el).__name__.lower()} joints yet (they are declared for the "
-            f"{'gears' if isinstance(el, Gear) else 'cams'} module)"
-        )
+    if isinstance(el, Cam):  # the follower point on the cam's pitch curve r(psi) (kinematica.cams.joint)
+        from ..cams.joint import cam_rows
+
+        return cam_rows(el, st, need_gamma)
     if isinstance(el, AngleDriver):
         f, fd, fdd = el.motion.evaluate(np.broadcast_to(t, batch))
         phi = (st.phi[..., j] - st.phi[..., i] + el.offset - f)[..., None]

@@ -91,7 +91,10 @@ def design_summary(res: KinematicResult) -> dict:
     if classic is not None:
         out["classic"] = classic
     tas = {}
-    for key, ta in transmission_angles(res).items():
+    from .sweep import dyad_plan
+
+    groups = transmission_angles(res).items() if dyad_plan(mech) is not None else ()
+    for key, ta in groups:
         tas[key] = {
             "kind": ta.kind, "bodies": list(ta.bodies),
             "min_deg": _deg(ta.min), "max_deg": _deg(ta.max),
@@ -105,7 +108,10 @@ def design_summary(res: KinematicResult) -> dict:
     out["toggle_positions"] = [{"t": float(p.t), **_inputs_deg(mech, p.inputs), "kind": p.kind, "dyad": p.key,
                                 "margin": float(p.margin)} for p in find_toggle_positions(res)]
     ok = np.nonzero(res.status < NOT_ASSEMBLED)[0]
-    if len(ok) and mech.n_bodies >= 2:
+    from ..model.mechanism import Cam, Gear
+
+    higher_pairs = any(isinstance(e, (Cam, Gear)) for e in mech.joints)  # Kennedy handles R, P, slot joints
+    if len(ok) and mech.n_bodies >= 2 and not higher_pairs:
         k = int(ok[0])
         ics = instant_centres(mech, res.q[k], res.qd[k])
         out["instant_centres"] = {

@@ -91,7 +91,7 @@ def _problems_from_validation(exc: pydantic.ValidationError, data, lines) -> lis
             msg = f"unknown field {field!r}"
             if isinstance(pnode, dict):
                 known = [k for k in pnode if k != field]
-            close = difflib.get_close_matches(str(field), _all_field_names(), n=1)
+            close = difflib.get_close_matches(str(field), [n for n in _all_field_names() if n != field], n=1)
             if close:
                 msg += f" (did you mean {close[0]!r}?)"
         elif typ == "missing":
