@@ -1,0 +1,139 @@
+"""``kinematica gears FILE``: geometry and train tables, pictures and exports of a gear file.
+
+Thin: it loads the file (:func:`~.files.load_gear_file`), calls the library,
+prints rich tables and writes SVG/DXF/PNG into ``-o OUT``.  Errors are
+:class:`~kinematica.errors.KinematicaError` subclasses; the main CLI turns
+them into a message and exit code 2.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Optional
+
+import typer
+from rich.console import Console
+from rich.table import Table
+
+RPM = 60 / (2 * math.pi)
+
+
+def _mm(v):
+    return f"{v * 1e3:.4f}"
+
+
+def gear_table(gears: dict) -> Table:
+    t = Table(title="gear geometry (mm, deg)")
+    cols = ["gear", "z", "m", "x", "α_t", "β", "r", "r_b", "r_a", "r_f", "p", "p_b", "s", "s_a"]
+    for c in cols:
+        t.add_column(c, justify="right")
+    for n, g in gears.items():
+        t.add_row(n + (" (int)" if g.internal else ""), str(g.teeth), f"{g.module * 1e3:g}", f"{g.shift:g}",
+                  f"{math.degrees(g.pressure_angle):.4f}", f"{math.degrees(g.helix_angle):g}",
+                  *(_mm(v) for v in (g.pitch_radius, g.base_radius, g.tip_radius, g.root_radius, g.circular_pitch,
+                                     g.base_pitch, g.tooth_thickness, g.tip_thickness)))
+    return t
+
+
+def pair_table(pairs: dict) -> Table:
+    t = Table(title="gear pairs (mm, deg)")
+    for c in ("pair", "ratio", "a", "a_w", "α_w", "r_a1", "r_a2", "ε_α", "ε_β", "backlash", "problems"):
+        t.add_column(c, justify="right")
+    for n, p in pairs.items():
+        s = p.summary()
+        t.add_row(n, f"{p.ratio:+.5f}", _mm(s["standard_centre_distance"]), _mm(s["working_centre_distance"]),
+                  f"{math.degrees(s['working_pressure_angle']):.4f}", _mm(s["tip_radius_1"]), _mm(s["tip_radius_2"]),
+                  f"{s['contact_ratio']:.4f}", f"{s['overlap_ratio']:.4f}", _mm(s["backlash"]),
+                  str(len(p.problems())))
+    return t
+
+
+def register(app: typer.Typer):
+    """Add the ``gears`` command to the kinematica app."""
+
+    @app.command("gears")
+    def gears(
+        file: Path = typer.Argument(..., help="gear file (YAML or JSON): gears, pairs, trains, planetary, bicycles"),
+        out: Optional[Path] = typer.Option(None, "-o", "--out", help="folder for SVG, DXF and PNG files"),
+        quiet: bool = typer.Option(False, "--quiet", "-q", help="print nothing but errors"),
+    ):
+        """Gear geometry, trains, planetary sets, bicycle tables and design searches from a gear file."""
+        from .design import design
+        from .files import load_gear_file
+        from .trains import bicycle_ratios
+
+        gs = load_gear_file(file)
+        con = Console(quiet=quiet)
+        if not con.is_terminal:
+            con = Console(quiet=quiet, width=160)
+        con.print(f"[bold]{gs.name}[/bold]")
+        if gs.gears:
+            con.print(gear_table(gs.gears))
+        if gs.pairs:
+            con.print(pair_table(gs.pairs))
+        for n, (tr, w) in gs.trains.items():
+            res = tr.solve(w)
+            t = Table(title=f"train {n}: ratio ω_out/ω_in = {res.ratio:+.6g}" if res.ratio is not None else f"train {n}")
+            for c in ("shaft", "speed, rpm", "direction"):
+                t.add_column(c, justify="right")
+            for s, v in res.shaft_speeds.items():
+                t.add_row(s, f"{v * RPM:+.6g}", res.direction(s))
+            con.print(t)
+        for n, (pt, known) in gs.planetary.items():
+            tab = pt.table(**known)
+            t = Table(title=f"planetary {n}: train value e = {pt.train_value:+.6g} (tabular method, rpm)")
+            t.add_column("row")
+            for mbr in ("sun", "planet", "ring", "arm"):
+                t.add_column(mbr, justify="right")
+            for row, vals in (*tab["rows"].items(), ("total", tab["total"])):
+                t.add_row(row, *(f"{vals[mb] * RPM:+.6g}" for mb in ("sun", "planet", "ring", "arm")))
+            con.print(t)
+        for n, b in gs.bicycles.items():
+            for hub in b.hubs:
+                table = bicycle_ratios(b.chainrings, b.sprockets, hub)
+                t = Table(title=f"bicycle {n}: n = N_rear / (N_front · hub), hub {hub:g}")
+                t.add_column("front \\ rear")
+                for s in b.sprockets:
+                    t.add_column(str(s), justify="right")
+                for f, row in zip(b.chainrings, table):
+                    t.add_row(str(f), *(f"{v:.2f}" for v in row))
+                con.print(t)
+        for n, d in gs.design.items():
+            kw = {"teeth": tuple(d.teeth), "min_teeth": d.min_teeth, "n": d.count}
+            if d.kind == "compound":
+                kw["stages"] = d.stages
+            if d.kind == "planetary":
+                kw["n_planets"] = d.n_planets
+            cands = design(d.kind, d.target, **kw)
+            t = Table(title=f"design {n}: {d.kind} train for {d.target:g}")
+            for c in ("rank", "teeth", "ratio", "error"):
+                t.add_column(c, justify="right")
+            for k, c in enumerate(cands, 1):
+                t.add_row(str(k), " ".join(map(str, c.teeth)), f"{c.ratio:.6g}", f"{c.error:+.3e}")
+            con.print(t)
+        if out is not None:
+            written = write_outputs(gs, out)
+            for w in written:
+                con.print(f"wrote {w}")
+
+    return gears
+
+
+def write_outputs(gs, out: Path) -> list:
+    """Write SVG/DXF outlines of every gear and a PNG of every pair into *out*; return the paths."""
+    from .profile import plot_mesh, tooth_outline, write_dxf, write_svg
+
+    out.mkdir(parents=True, exist_ok=True)
+    written = []
+    for n, g in gs.gears.items():
+        o = tooth_outline(g)
+        circles = [((0.0, 0.0), g.pitch_radius), ((0.0, 0.0), g.base_radius)]
+        if gs.output.svg:
+            p = out / f"{n}.svg"; write_svg(p, [o], circles=circles); written.append(p)
+        if gs.output.dxf:
+            p = out / f"{n}.dxf"; write_dxf(p, [o], circles=circles); written.append(p)
+    if gs.output.picture:
+        for n, pair in gs.pairs.items():
+            p = out / f"{n}.png"; plot_mesh(pair, p); written.append(p)
+    return written

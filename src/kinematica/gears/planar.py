@@ -1,0 +1,148 @@
+"""Geared mechanisms for the planar solver: a planetary train and a geared five-bar.
+
+Builders in the manner of :mod:`kinematica.model.catalogue`: dimensions in,
+a compiled :class:`~kinematica.model.Mechanism` out, with gear joints
+(``type: gear``) that the general solver (``method="newton"``) solves as
+rolling pitch circles on fixed or moving centres.  The same mechanisms are
+in ``examples/gears/*.yaml``.
+"""
+
+from __future__ import annotations
+
+import math
+
+from ..model.mechanism import Mechanism, compile_mechanism
+from ..model.spec import MechanismSpec
+from ..units import parse_quantity
+from .trains import PlanetaryTrain
+
+
+def _speed(x) -> float:
+    return parse_quantity(x, "angular_velocity")
+
+
+def _len(x) -> float:
+    return parse_quantity(x, "length")
+
+
+def planetary_data(sun=32, planet=20, ring=72, *, module="2 mm", arm_speed="18 rpm", fixed="ring",
+                   n_planets=1, name="planetary train") -> dict:
+    """The mechanism-file data (a dict, lengths in mm) of :func:`planetary_train`."""
+    PlanetaryTrain(sun, planet, ring, n_planets=n_planets, module=_len(module)).check()
+    m = _len(module) * 1e3                                         # mm
+    rs, rp, rr = sun * m / 2, planet * m / 2, ring * m / 2
+    a = rs + rp
+    if fixed not in ("ring", "sun"):
+        raise ValueError(f"fixed must be 'ring' or 'sun', got {fixed!r}")
+    bodies = {"arm": None, "sun": None} if fixed == "ring" else {"arm": None, "ring": None}
+    moving = "sun" if fixed == "ring" else "ring"
+    joints = {
+        "O_arm": {"type": "revolute", "links": ["ground", "arm"], "at": [0.0, 0.0]},
+        f"O_{moving}": {"type": "revolute", "links": ["ground", moving], "at": [0.0, 0.0]},
+    }
+    sun_link = "sun" if fixed == "ring" else "ground"
+    ring_link = "ground" if fixed == "ring" else "ring"
+    for k in range(n_planets):
+        ang = 2 * math.pi * k / n_planets
+        c = [round(a * math.cos(ang), 12), round(a * math.sin(ang), 12)]
+        pl = f"planet{k + 1}" if n_planets > 1 else "planet"
+        bodies[pl] = {"line": [f"P{k + 1}" if n_planets > 1 else "P", f"mark_{pl}"]}
+        joints[f"P{k + 1}" if n_planets > 1 else "P"] = {"type": "revolute", "links": ["arm", pl], "at": list(c)}
+        joints[f"sun_{pl}"] = {"type": "gear", "links": [sun_link, pl], "centres": [[0.0, 0.0], list(c)],
+                               "radii": [rs, rp], "mesh": "external"}
+        joints[f"{pl}_ring"] = {"type": "gear", "links": [pl, ring_link], "centres": [list(c), [0.0, 0.0]],
+                                "radii": [rp, rr], "mesh": "internal"}
+    points = {f"mark_{pl}": {"body": pl, "at": [c[0] + rp * math.cos(ang), c[1] + rp * math.sin(ang)]}
+              for pl, c, ang in [(f"planet{k + 1}" if n_planets > 1 else "planet",
+                                  [a * math.cos(2 * math.pi * k / n_planets), a * math.sin(2 * math.pi * k / n_planets)],
+                                  2 * math.pi * k / n_planets) for k in range(n_planets)]}
+    points[f"mark_{moving}"] = {"body": moving, "at": [rs if moving == "sun" else rr, 0.0]}
+    bodies[moving] = {"line": [f"O_{moving}", f"mark_{moving}"]}
+    bodies["arm"] = {"line": ["O_arm", "P1" if n_planets > 1 else "P"]}
+    w = _speed(arm_speed)
+    return {
+        "name": name,
+        "description": f"planetary train: sun {sun}, planets {planet} (x{n_planets}), ring {ring}, "
+                       f"module {m:g} mm, {fixed} fixed, arm driven",
+        "units": {"length": "mm", "angle": "deg"},
+        "bodies": bodies,
+        "joints": joints,
+        "points": points,
+        "drivers": {"arm": {"type": "angle", "joint": "O_arm",
+                            "motion": {"type": "constant_speed",
+                                       "speed": arm_speed if isinstance(arm_speed, str) else f"{w!r} rad/s"}}},
+        "analysis": {"method": "newton", "steps": 181},
+    }
+
+
+def planetary_train(sun=32, planet=20, ring=72, **kw) -> Mechanism:
+    """A planetary train as a planar mechanism: the arm driven, ring (or sun) fixed.
+
+    Parameters
+    ----------
+    sun, planet, ring : int
+        Teeth.
+    module : float or str
+        m (or ``"2 mm"``).
+    arm_speed : float or str
+        rad/s (or ``"18 rpm"``).
+    fixed : {"ring", "sun"}
+    n_planets : int
+        More than one planet makes the gear constraints redundant (the solver
+        handles them by least squares).
+
+    Returns
+    -------
+    Mechanism
+        Bodies ``arm``, ``sun`` (or ``ring``), ``planet`` (``planet1``, ...);
+        body angles are measured from the sketch.
+    """
+    return compile_mechanism(MechanismSpec.model_validate(planetary_data(sun, planet, ring, **kw)))
+
+
+def geared_five_bar_data(*, ground=60.0, r2=24.0, link3=70.0, link4=60.0, crank2=20.0, crank5=20.0,
+                         theta2=60.0, theta5=120.0, speed="60 rpm", name="geared five-bar") -> dict:
+    """Mechanism-file data of :func:`geared_five_bar` (lengths mm, angles deg)."""
+    if not 0 < r2 < ground:
+        raise ValueError(f"the pitch radius r2 must be between 0 and the ground length, got {r2!r}")
+    r5 = ground - r2
+    O2, O5 = (0.0, 0.0), (ground, 0.0)
+    t2, t5 = math.radians(theta2), math.radians(theta5)
+    A = (O2[0] + crank2 * math.cos(t2), O2[1] + crank2 * math.sin(t2))
+    B = (O5[0] + crank5 * math.cos(t5), O5[1] + crank5 * math.sin(t5))
+    dx, dy = B[0] - A[0], B[1] - A[1]
+    d2 = dx * dx + dy * dy
+    aa = 0.5 + (link3 ** 2 - link4 ** 2) / (2 * d2)
+    h2 = link3 ** 2 / d2 - aa * aa
+    if h2 < 0:
+        raise ValueError("the five-bar cannot be assembled in the sketch position: links 3 and 4 do not reach")
+    h = math.sqrt(h2)
+    C = (A[0] + aa * dx - h * dy, A[1] + aa * dy + h * dx)
+    return {
+        "name": name,
+        "description": "five-bar linkage whose two cranks are geared together (one degree of freedom)",
+        "units": {"length": "mm", "angle": "deg"},
+        "bodies": {"crank2": None, "link3": None, "link4": None, "crank5": None},
+        "joints": {
+            "O2": {"type": "revolute", "links": ["ground", "crank2"], "at": list(O2)},
+            "O5": {"type": "revolute", "links": ["ground", "crank5"], "at": list(O5)},
+            "A": {"type": "revolute", "links": ["crank2", "link3"], "at": list(A)},
+            "B": {"type": "revolute", "links": ["crank5", "link4"], "at": list(B)},
+            "C": {"type": "revolute", "links": ["link3", "link4"], "at": list(C)},
+            "G": {"type": "gear", "links": ["crank2", "crank5"], "centres": [[*O2], [*O5]],
+                  "radii": [r2, r5], "mesh": "external"},
+        },
+        "drivers": {"crank2": {"type": "angle", "joint": "O2",
+                               "motion": {"type": "constant_speed",
+                                          "speed": speed if isinstance(speed, str) else f"{_speed(speed)!r} rad/s"}}},
+        "analysis": {"method": "newton", "steps": 181},
+    }
+
+
+def geared_five_bar(**kw) -> Mechanism:
+    """A geared five-bar: cranks O2A and O5B geared (pitch radii ``r2`` and ``ground − r2``), links AC, BC.
+
+    Gruebler: 3·4 − 2·5 − 1 = 1 degree of freedom; ``ω5 = −(r2 / r5) ω2``.
+    Keyword arguments as :func:`geared_five_bar_data` (mm, deg, a speed).
+    """
+    return compile_mechanism(MechanismSpec.model_validate(geared_five_bar_data(**kw)))
