@@ -1,0 +1,220 @@
+"""kinematica arm files: a serial chain as a DH table with links, in YAML or JSON, with units.
+
+Quantities take units (``"0.5 m"``, ``"-90 deg"``, ``"2 kg"``; SI when bare).  Errors name the
+file, the line and the field, and list every problem at once (like mechanism files)::
+
+    name: Horn's chain
+    convention: standard            # or modified
+    gravity: [0, 0, -9.81]          # m/s^2, world
+    joints:
+      - name: waist
+        type: revolute
+        dh: {a: 0, alpha: -90 deg, d: 0.5 m, theta: 0}
+        link:
+          parts:
+            - {type: solid_cylinder, mass: 10 kg, radius: 0.1 m, length: 0.5 m, centre: [0, 0.25 m, 0], axis: [0, 1, 0]}
+      - name: shoulder
+        dh: {a: 0.5 m, theta: -90 deg}
+        link:
+          parts:
+            - {type: thin_rod, mass: 4 kg, start: [-0.5 m, 0, 0], end: [0, 0, 0]}
+            - {type: point_mass, mass: 1 kg, at: [0, 0, 0]}
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Annotated, List, Literal, Optional, Union
+
+import pydantic
+from pydantic import BaseModel, ConfigDict, Field
+
+from ..errors import MechanismFileError, ModelError, Problem
+from ..model.files import _locate, _problems_from_validation, read_mechanism_data
+from ..units import UnitError, parse_quantity
+from .model import SerialChain, box, dh_chain, link, point_mass, rigid_body, solid_cylinder, thin_rod
+
+__all__ = ["ArmSpec", "load_arm", "arm_from_data", "ArmFileError"]
+
+Q = Union[float, int, str]
+
+
+class ArmFileError(MechanismFileError):
+    """An arm file could not be read, parsed or validated (file, line, field for each problem)."""
+
+    def __str__(self):
+        return super().__str__().replace("mechanism description", "arm file")
+
+
+class _Base(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class DHSpec(_Base):
+    a: Q = 0.0
+    alpha: Q = 0.0
+    d: Q = 0.0
+    theta: Q = 0.0
+
+
+class ThinRodSpec(_Base):
+    type: Literal["thin_rod"]
+    mass: Q
+    start: List[Q]
+    end: List[Q]
+
+
+class CylinderSpec(_Base):
+    type: Literal["solid_cylinder"]
+    mass: Q
+    radius: Q
+    length: Q
+    centre: List[Q] = [0, 0, 0]
+    axis: List[float] = [0, 0, 1]
+
+
+class BoxSpec(_Base):
+    type: Literal["box"]
+    mass: Q
+    size: List[Q]
+    centre: List[Q] = [0, 0, 0]
+
+
+class PointMassSpec(_Base):
+    type: Literal["point_mass"]
+    mass: Q
+    at: List[Q]
+
+
+class RigidBodySpec(_Base):
+    type: Literal["rigid_body"]
+    mass: Q
+    com: List[Q] = [0, 0, 0]
+    inertia: List = Field(description="(Ixx, Iyy, Izz[, Ixy, Iyz, Ixz]) or a 3x3 tensor, kg m^2, about the com")
+
+
+Part = Annotated[Union[ThinRodSpec, CylinderSpec, BoxSpec, PointMassSpec, RigidBodySpec], Field(discriminator="type")]
+
+
+class LinkSpec(_Base):
+    name: Optional[str] = None
+    parts: List[Part] = []
+
+
+class JointSpec(_Base):
+    name: str
+    type: Literal["revolute", "prismatic"] = "revolute"
+    dh: DHSpec = DHSpec()
+    link: LinkSpec = LinkSpec()
+
+
+class ArmSpec(_Base):
+    """The schema of an arm file."""
+
+    name: str = "arm"
+    description: str = ""
+    convention: Literal["standard", "modified"] = "standard"
+    gravity: List[Q] = [0.0, 0.0, -9.81]
+    joints: List[JointSpec]
+
+
+def _compile(spec: ArmSpec) -> SerialChain:
+    problems: list[Problem] = []
+
+    def qty(v, kind, loc):
+        try:
+            return parse_quantity(v, kind)
+        except UnitError as exc:
+            problems.append(Problem(loc, str(exc)))
+            return 0.0
+
+    def vec(v, kind, loc, n=3):
+        if len(v) != n:
+            problems.append(Problem(loc, f"expected {n} values, got {len(v)}"))
+            return [0.0] * n
+        return [qty(x, kind, (*loc, k)) for k, x in enumerate(v)]
+
+    rows, links, names, types = [], [], [], []
+    for i, j in enumerate(spec.joints):
+        loc = ("joints", i)
+        rows.append([qty(j.dh.a, "length", (*loc, "dh", "a")), qty(j.dh.alpha, "angle", (*loc, "dh", "alpha")),
+                     qty(j.dh.d, "length", (*loc, "dh", "d")), qty(j.dh.theta, "angle", (*loc, "dh", "theta"))])
+        parts = []
+        for k, p in enumerate(j.link.parts):
+            pl = (*loc, "link", "parts", k)
+            m = qty(p.mass, "mass", (*pl, "mass"))
+            if m < 0:
+                problems.append(Problem((*pl, "mass"), f"mass must be >= 0 kg, got {p.mass!r}"))
+            if isinstance(p, ThinRodSpec):
+                parts.append(thin_rod(m, vec(p.start, "length", (*pl, "start")), vec(p.end, "length", (*pl, "end"))))
+            elif isinstance(p, CylinderSpec):
+                if sum(abs(x) for x in p.axis) == 0:
+                    problems.append(Problem((*pl, "axis"), "the axis must be non-zero"))
+                    continue
+                parts.append(solid_cylinder(m, qty(p.radius, "length", (*pl, "radius")),
+                                            qty(p.length, "length", (*pl, "length")),
+                                            vec(p.centre, "length", (*pl, "centre")), p.axis))
+            elif isinstance(p, BoxSpec):
+                parts.append(box(m, vec(p.size, "length", (*pl, "size")), vec(p.centre, "length", (*pl, "centre"))))
+            elif isinstance(p, PointMassSpec):
+                parts.append(point_mass(m, vec(p.at, "length", (*pl, "at"))))
+            else:
+                flat = [x for row in p.inertia for x in (row if isinstance(row, list) else [row])]
+                if len(flat) not in (3, 6, 9):
+                    problems.append(Problem((*pl, "inertia"), f"expected 3, 6 or 9 values, got {len(flat)}"))
+                    continue
+                vals = [qty(x, "inertia", (*pl, "inertia", n)) for n, x in enumerate(flat)]
+                I = vals if len(vals) != 9 else [vals[0:3], vals[3:6], vals[6:9]]
+                parts.append(rigid_body(m, vec(p.com, "length", (*pl, "com")), I))
+        links.append(link(j.link.name or j.name, parts))
+        names.append(j.name)
+        types.append(j.type)
+    g = vec(spec.gravity, "acceleration", ("gravity",))
+    if problems:
+        raise ModelError(problems)
+    try:
+        return dh_chain(rows, links, convention=spec.convention, types=types, names=names, gravity=g,
+                        name=spec.name, description=spec.description)
+    except ModelError as exc:
+        # build_chain names joints by name; map back to list indices for line numbers
+        fixed = []
+        for p in exc.problems:
+            loc = list(p.location)
+            if len(loc) > 1 and loc[0] == "joints" and loc[1] in names:
+                loc[1] = names.index(loc[1])
+            fixed.append(Problem(tuple(loc), p.message))
+        raise ModelError(fixed) from None
+
+
+def arm_from_data(data, source: str | None = None, lines=None) -> SerialChain:
+    """Validate and compile plain data (as parsed from an arm file) into a :class:`SerialChain`."""
+    lines = lines or {}
+    if not isinstance(data, dict):
+        raise ArmFileError([Problem((), "the file must hold a mapping of fields", 1)], source)
+    try:
+        spec = ArmSpec.model_validate(data)
+    except pydantic.ValidationError as exc:
+        raise ArmFileError(_problems_from_validation(exc, data, lines), source) from None
+    try:
+        return _compile(spec)
+    except ModelError as exc:
+        problems = []
+        for p in exc.problems:
+            _, line, _ = _locate(data, p.location, lines)
+            problems.append(Problem(p.location, p.message, line))
+        raise ArmFileError(problems, source) from None
+
+
+def load_arm(path: str | os.PathLike) -> SerialChain:
+    """Read, validate and compile an arm file (YAML or JSON).
+
+    Raises
+    ------
+    ArmFileError
+        Naming the file, line and field of every problem.
+    """
+    try:
+        data, lines = read_mechanism_data(path)
+    except MechanismFileError as exc:
+        raise ArmFileError(exc.problems, str(path)) from None
+    return arm_from_data(data, str(path), lines)

@@ -1,0 +1,568 @@
+"""Frozen models of serial chains: joints, links, mass properties, gravity.
+
+A chain is built once — from a DH table (:func:`dh_chain`), a URDF file
+(:func:`~kinematica.spatial.urdf.load_urdf`), a kinematica arm file
+(:func:`~kinematica.spatial.files.load_arm`) or the catalogue — and never changes.
+Algorithms take it as their first argument and return arrays (Model/Data separation).
+
+Frames.  Joint i connects link i−1 (the base for i = 0) to link i.  Its placement is
+``T_i(q) = A_i · M_i(q) · B_i``: a fixed ``parent_transform`` A_i, the joint motion M_i
+(rotation about / translation along the unit ``axis`` by q), and a fixed ``child_transform``
+B_i that ends in the *link frame* i, in which the link's mass properties are given.
+
+* standard DH (``a, alpha, d, theta``): ``Rz(θ+q) Tz(d) Tx(a) Rx(α)`` (revolute) —
+  A = 1, axis z, B = ``Rz(θ) Tz(d) Tx(a) Rx(α)``; link frame i is DH frame i, at the far end of
+  link i;
+* modified DH (Craig): ``Rx(α) Tx(a) Rz(θ+q) Tz(d)`` — A = ``Rx(α) Tx(a) Rz(θ) Tz(d)``, B = 1;
+* URDF: A = the joint's ``<origin>``, axis = ``<axis>``, B = 1.
+
+For prismatic joints the DH ``d`` is the offset and q adds to it.  Units: m, rad, kg, kg m².
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Literal, Sequence
+
+import numpy as np
+
+from ..errors import KinematicaError, ModelError, Problem
+
+JointType = Literal["revolute", "prismatic"]
+_KINDS = {"revolute": 0, "prismatic": 1}
+
+
+class ArmModelError(ModelError):
+    """A serial-chain description is invalid; lists every problem (joint, field) at once."""
+
+    def __init__(self, problems, source=None):
+        super().__init__(problems, source)
+        self.args = (str(self).replace("mechanism description", "arm description"),)
+
+    def __str__(self):
+        return super().__str__().replace("mechanism description", "arm description")
+
+
+class StateError(KinematicaError, ValueError):
+    """A joint state (q, qd, qdd, tau) has the wrong shape or is not finite."""
+
+
+def _ro(a) -> np.ndarray:
+    a = np.array(a, dtype=float)
+    a.setflags(write=False)
+    return a
+
+
+# ----------------------------------------------------------------------------- mass properties
+
+@dataclass(frozen=True)
+class Shape:
+    """A rigid piece of a link with its mass properties, in the link frame.
+
+    Attributes
+    ----------
+    kind : str
+        ``"thin_rod"``, ``"solid_cylinder"``, ``"box"``, ``"point_mass"`` or ``"rigid_body"``.
+    mass : float
+        kg.
+    com : ndarray, shape (3,)
+        Centre of mass, m, link frame.
+    inertia : ndarray, shape (3, 3)
+        Inertia tensor about the centre of mass, kg m², link-frame axes.
+    params : dict
+        The defining dimensions (m) and directions, e.g. ``{"start": ..., "end": ...}``.
+    """
+
+    kind: str
+    mass: float
+    com: np.ndarray
+    inertia: np.ndarray
+    params: dict = field(default_factory=dict, compare=False)
+
+
+def _unit(v, what="axis"):
+    v = np.asarray(v, dtype=float)
+    nv = np.linalg.norm(v)
+    if v.shape != (3,) or not np.isfinite(nv) or nv == 0:
+        raise ArmModelError([Problem((what,), f"expected a non-zero 3-vector, got {v.tolist()}")])
+    return v / nv
+
+
+def thin_rod(mass, start, end) -> Shape:
+    """A uniform thin rod from ``start`` to ``end`` (m, link frame): I = m L²/12 (1 − u uᵀ)."""
+    s, e = np.asarray(start, float), np.asarray(end, float)
+    d = e - s
+    L = float(np.linalg.norm(d))
+    u = d / L if L > 0 else np.zeros(3)
+    inertia = mass * L**2 / 12.0 * (np.eye(3) - np.outer(u, u))
+    return Shape("thin_rod", float(mass), _ro((s + e) / 2), _ro(inertia), {"start": s.tolist(), "end": e.tolist()})
+
+
+def solid_cylinder(mass, radius, length, centre=(0.0, 0.0, 0.0), axis=(0.0, 0.0, 1.0)) -> Shape:
+    """A uniform solid cylinder (radius, length in m) about ``axis`` through ``centre``.
+
+    I = m R²/2 along the axis, m (3R² + L²)/12 across it (Horn's column: I₁ = m R²/2).
+    """
+    u = _unit(axis)
+    inertia = mass * radius**2 / 2 * np.outer(u, u) + mass * (3 * radius**2 + length**2) / 12 * (
+        np.eye(3) - np.outer(u, u))
+    return Shape("solid_cylinder", float(mass), _ro(centre), _ro(inertia),
+                 {"radius": float(radius), "length": float(length), "axis": u.tolist()})
+
+
+def box(mass, size, centre=(0.0, 0.0, 0.0)) -> Shape:
+    """A uniform box with edges ``size`` = (x, y, z), m, along the link-frame axes."""
+    x, y, z = (float(s) for s in size)
+    inertia = mass / 12 * np.diag([y * y + z * z, x * x + z * z, x * x + y * y])
+    return Shape("box", float(mass), _ro(centre), _ro(inertia), {"size": [x, y, z]})
+
+
+def point_mass(mass, at) -> Shape:
+    """A point mass (kg) at ``at`` (m, link frame) — e.g. Horn's M₂, M₃ at the link ends."""
+    return Shape("point_mass", float(mass), _ro(at), _ro(np.zeros((3, 3))), {})
+
+
+def rigid_body(mass, com, inertia) -> Shape:
+    """A body given by its mass, centre of mass and full inertia tensor about the centre of mass.
+
+    ``inertia`` is a (3, 3) tensor or the six values ``(Ixx, Iyy, Izz, Ixy, Iyz, Ixz)``, kg m².
+    """
+    return Shape("rigid_body", float(mass), _ro(com), _ro(inertia_tensor(inertia)), {})
+
+
+def inertia_tensor(value) -> np.ndarray:
+    """A (3, 3) tensor from a tensor, or from ``(Ixx, Iyy, Izz, Ixy, Iyz, Ixz)`` (kg m²)."""
+    a = np.asarray(value, dtype=float)
+    if a.shape == (6,):
+        xx, yy, zz, xy, yz, xz = a
+        return np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
+    if a.shape == (3,):
+        return np.diag(a)
+    return a
+
+
+def combine(parts: Sequence[Shape]) -> tuple[float, np.ndarray, np.ndarray]:
+    """Total mass (kg), centre of mass (m) and inertia about it (kg m²) of rigidly joined parts."""
+    m = float(sum(p.mass for p in parts))
+    if m == 0:
+        return 0.0, np.zeros(3), np.zeros((3, 3))
+    c = sum(p.mass * np.asarray(p.com) for p in parts) / m
+    inertia = np.zeros((3, 3))
+    for p in parts:
+        d = np.asarray(p.com) - c
+        inertia += p.inertia + p.mass * (d @ d * np.eye(3) - np.outer(d, d))
+    return m, c, inertia
+
+
+@dataclass(frozen=True)
+class Link:
+    """The mass properties of one link, in its link frame.
+
+    Attributes
+    ----------
+    name : str
+    parts : tuple of Shape
+        Distributed bodies (rods, cylinders, boxes, tensors) and point masses.
+    mass : float
+        Total mass, kg (parts and point masses).
+    com : ndarray, shape (3,)
+        Centre of mass of the whole link, m.
+    inertia : ndarray, shape (3, 3)
+        Inertia of the whole link about ``com``, kg m².
+    """
+
+    name: str
+    parts: tuple = ()
+    mass: float = 0.0
+    com: np.ndarray = field(default_factory=lambda: _ro(np.zeros(3)))
+    inertia: np.ndarray = field(default_factory=lambda: _ro(np.zeros((3, 3))))
+
+    @property
+    def point_masses(self) -> tuple:
+        """The parts that are point masses."""
+        return tuple(p for p in self.parts if p.kind == "point_mass")
+
+    @property
+    def bodies(self) -> tuple:
+        """The parts that are not point masses."""
+        return tuple(p for p in self.parts if p.kind != "point_mass")
+
+
+def link(name: str = "", parts: Sequence[Shape] = (), *, mass=None, com=None, inertia=None) -> Link:
+    """A link from parts and/or a full rigid body (``mass`` kg, ``com`` m, ``inertia`` kg m²)."""
+    parts = list(parts)
+    if mass is not None:
+        parts.insert(0, rigid_body(mass, com if com is not None else np.zeros(3),
+                                   inertia if inertia is not None else np.zeros((3, 3))))
+    m, c, inertia_c = combine(parts)
+    return Link(name, tuple(parts), m, _ro(c), _ro(inertia_c))
+
+
+# ----------------------------------------------------------------------------- joints
+
+@dataclass(frozen=True)
+class DH:
+    """One row of a DH table: a (m), alpha (rad), d (m), theta (rad), convention.
+
+    For a revolute joint ``theta`` is the joint offset (DH angle at q = 0); for a prismatic
+    joint ``d`` is.
+    """
+
+    a: float
+    alpha: float
+    d: float
+    theta: float
+    convention: Literal["standard", "modified"] = "standard"
+
+
+@dataclass(frozen=True)
+class Joint:
+    """One joint: type, fixed transforms, axis, and the DH row it came from (if any).
+
+    Attributes
+    ----------
+    name : str
+    type : {"revolute", "prismatic"}
+    parent_transform : ndarray, shape (4, 4)
+        A: link frame i−1 (the world for the first joint) to the joint's motion frame.
+    axis : ndarray, shape (3,)
+        Unit axis of the motion, in the motion frame.
+    child_transform : ndarray, shape (4, 4)
+        B: motion frame to link frame i.
+    offset : float
+        Joint offset, rad or m (already inside A or B).
+    dh : DH or None
+    limits : tuple of float or None
+        (lower, upper), rad or m; informative only.
+    """
+
+    name: str
+    type: JointType
+    parent_transform: np.ndarray
+    axis: np.ndarray
+    child_transform: np.ndarray
+    offset: float = 0.0
+    dh: DH | None = None
+    limits: tuple | None = None
+
+
+def rot_x(a):
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[1, 0, 0, 0], [0, c, -s, 0], [0, s, c, 0], [0, 0, 0, 1.0]])
+
+
+def rot_z(a):
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[c, -s, 0, 0], [s, c, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1.0]])
+
+
+def trans(x, y, z):
+    T = np.eye(4)
+    T[:3, 3] = (x, y, z)
+    return T
+
+
+def dh_joint(name, type: JointType, a, alpha, d, theta, convention="standard", limits=None) -> Joint:
+    """A joint from a DH row (a, d in m; alpha, theta in rad); ``theta``/``d`` is the offset."""
+    fixed = rot_z(theta) @ trans(0, 0, d)
+    tail = trans(a, 0, 0) @ rot_x(alpha)
+    if convention == "standard":
+        A, B = np.eye(4), fixed @ tail
+    else:
+        A, B = rot_x(alpha) @ trans(a, 0, 0) @ fixed, np.eye(4)
+    off = theta if type == "revolute" else d
+    return Joint(name, type, _ro(A), _ro([0.0, 0.0, 1.0]), _ro(B), float(off),
+                 DH(float(a), float(alpha), float(d), float(theta), convention), limits)
+
+
+# ----------------------------------------------------------------------------- the chain
+
+@dataclass(frozen=True)
+class ChainArrays:
+    """Packed, read-only arrays the kernels use (joint frames; see ``_kernels``).
+
+    ``Rp`` (n, 3, 3), ``pp`` (n, 3): joint frame i at q = 0 in joint frame i−1 (world for i = 0);
+    every joint frame is turned so that its z axis is the joint axis, so ``axis`` (n, 3) is all
+    ``(0, 0, 1)``; ``kind`` (n,) 0 revolute / 1 prismatic; ``mass`` (n,) kg; ``h`` (n, 3) first
+    moments m c, kg m; ``Io`` (n, 3, 3) inertia about the joint-frame origin, kg m²;
+    ``B`` (n, 4, 4) link frame in joint frame; ``gravity`` (3,) m/s², world.
+    """
+
+    Rp: np.ndarray
+    pp: np.ndarray
+    axis: np.ndarray
+    kind: np.ndarray
+    mass: np.ndarray
+    h: np.ndarray
+    Io: np.ndarray
+    B: np.ndarray
+    gravity: np.ndarray
+
+    def kernel_args(self):
+        return (self.Rp, self.pp, self.axis, self.kind, self.mass, self.h, self.Io)
+
+
+@dataclass(frozen=True)
+class SerialChain:
+    """A frozen serial chain of revolute and prismatic joints.
+
+    Attributes
+    ----------
+    name : str
+    joints : tuple of Joint, length n
+    links : tuple of Link, length n
+        Link i is moved by joint i; its mass properties are in link frame i.
+    gravity : ndarray, shape (3,)
+        Gravitational acceleration, m/s², world frame (e.g. ``(0, 0, -9.81)``).
+    base : ndarray, shape (4, 4)
+        Placement of the chain's base in the world.
+    arrays : ChainArrays
+        Derived packed arrays for the compiled algorithms.
+    description : str
+    """
+
+    name: str
+    joints: tuple
+    links: tuple
+    gravity: np.ndarray
+    base: np.ndarray
+    arrays: ChainArrays = field(repr=False, compare=False)
+    description: str = ""
+
+    @property
+    def n(self) -> int:
+        """Number of joints (degrees of freedom)."""
+        return len(self.joints)
+
+    nq = n
+
+    @property
+    def joint_names(self) -> tuple:
+        return tuple(j.name for j in self.joints)
+
+    @property
+    def link_names(self) -> tuple:
+        return tuple(lk.name for lk in self.links)
+
+    @property
+    def joint_types(self) -> tuple:
+        return tuple(j.type for j in self.joints)
+
+    @property
+    def dh_table(self):
+        """``(n, 4)`` array of (a, alpha, d, theta) when every joint has a DH row, else None."""
+        if any(j.dh is None for j in self.joints):
+            return None
+        return np.array([[j.dh.a, j.dh.alpha, j.dh.d, j.dh.theta] for j in self.joints])
+
+    def symbolic_description(self) -> dict:
+        """Plain data for :mod:`kinematica.spatial.symbolic`: standard DH rows with mass properties.
+
+        Each row: ``a, alpha, d, theta, joint, name``; ``mass``, ``com`` (m) and ``inertia``
+        (kg m², about ``com``) of the link's distributed parts, and ``point_masses`` as
+        ``(mass, position)`` pairs, all in the link (DH) frame; plus ``gravity`` and ``name``.
+        """
+        if any(j.dh is None or j.dh.convention != "standard" for j in self.joints) or not np.allclose(self.base, np.eye(4)):
+            raise ArmModelError([Problem(("joints",), "a symbolic description needs a standard DH table "
+                                                      "and the base at the world origin")])
+        rows = []
+        for j, lk in zip(self.joints, self.links):
+            m, c, inertia = combine(lk.bodies)
+            rows.append({"a": j.dh.a, "alpha": j.dh.alpha, "d": j.dh.d, "theta": j.dh.theta, "joint": j.type,
+                         "name": j.name, "mass": m, "com": tuple(c), "inertia": inertia,
+                         "point_masses": tuple((p.mass, tuple(p.com)) for p in lk.point_masses)})
+        return {"links": rows, "gravity": tuple(self.gravity), "name": self.name}
+
+    def with_gravity(self, gravity) -> "SerialChain":
+        """The same chain under another gravity vector (m/s², world)."""
+        return build_chain(self.joints, self.links, gravity=gravity, base=self.base, name=self.name,
+                           description=self.description)
+
+    def with_payload(self, mass, at=(0.0, 0.0, 0.0)) -> "SerialChain":
+        """The same chain with a point mass (kg) added to the last link at ``at`` (m, link frame)."""
+        last = self.links[-1]
+        links = self.links[:-1] + (link(last.name, last.parts + (point_mass(mass, at),)),)
+        return build_chain(self.joints, links, gravity=self.gravity, base=self.base, name=self.name,
+                           description=self.description)
+
+
+def _check_vec(x, shape, loc, what, problems):
+    try:
+        a = np.asarray(x, dtype=float)
+    except (TypeError, ValueError):
+        problems.append(Problem(loc, f"{what}: expected numbers of shape {shape}, got {x!r}"))
+        return None
+    if a.shape != shape:
+        problems.append(Problem(loc, f"{what}: expected shape {shape}, got {a.shape}"))
+        return None
+    if not np.all(np.isfinite(a)):
+        problems.append(Problem(loc, f"{what}: values must be finite, got {a.tolist()}"))
+        return None
+    return a
+
+
+def _check_transform(T, loc, what, problems):
+    a = _check_vec(T, (4, 4), loc, what, problems)
+    if a is None:
+        return None
+    R = a[:3, :3]
+    if not np.allclose(R @ R.T, np.eye(3), atol=1e-9) or np.linalg.det(R) < 0 or not np.allclose(a[3], [0, 0, 0, 1]):
+        problems.append(Problem(loc, f"{what}: not a rigid transform (rotation must be orthonormal, det +1)"))
+        return None
+    return a
+
+
+def build_chain(joints: Sequence[Joint], links: Sequence[Link], *, gravity=(0.0, 0.0, -9.81), base=None,
+                name: str = "arm", description: str = "", source: str | None = None) -> SerialChain:
+    """Validate joints and links and compile them into a frozen :class:`SerialChain`.
+
+    Parameters
+    ----------
+    joints : sequence of Joint, length n
+    links : sequence of Link, length n
+    gravity : array_like, shape (3,)
+        m/s², world frame.
+    base : array_like, shape (4, 4), optional
+        Base placement in the world (identity by default).
+
+    Raises
+    ------
+    ArmModelError
+        Listing every problem, each located by joint (``joints.<name>.<field>``).
+    """
+    problems: list[Problem] = []
+    joints, links = tuple(joints), tuple(links)
+    if len(joints) == 0:
+        problems.append(Problem(("joints",), "a chain needs at least one joint"))
+    if len(links) != len(joints):
+        problems.append(Problem(("links",), f"expected one link per joint ({len(joints)}), got {len(links)}"))
+    g = _check_vec(gravity, (3,), ("gravity",), "gravity", problems)
+    base = np.eye(4) if base is None else base
+    Tb = _check_transform(base, ("base",), "base", problems)
+    seen = set()
+    for i, j in enumerate(joints):
+        key = j.name or i
+        if j.name in seen:
+            problems.append(Problem(("joints", key, "name"), f"joint name {j.name!r} is used twice"))
+        seen.add(j.name)
+        if j.type not in _KINDS:
+            problems.append(Problem(("joints", key, "type"),
+                                    f"joint type must be 'revolute' or 'prismatic', got {j.type!r}"))
+        _check_transform(j.parent_transform, ("joints", key, "parent_transform"), "parent transform", problems)
+        _check_transform(j.child_transform, ("joints", key, "child_transform"), "child transform", problems)
+        ax = _check_vec(j.axis, (3,), ("joints", key, "axis"), "axis", problems)
+        if ax is not None and abs(np.linalg.norm(ax) - 1) > 1e-9:
+            problems.append(Problem(("joints", key, "axis"), f"axis must be a unit vector, got {ax.tolist()}"))
+    for i, lk in enumerate(links):
+        key = (joints[i].name if i < len(joints) else None) or lk.name or i
+        loc = ("joints", key, "link")
+        if not np.isfinite(lk.mass) or lk.mass < 0:
+            problems.append(Problem((*loc, "mass"), f"mass must be finite and >= 0 kg, got {lk.mass!r}"))
+        for k, p in enumerate(lk.parts):
+            if not np.isfinite(p.mass) or p.mass < 0:
+                problems.append(Problem((*loc, "parts", k, "mass"),
+                                        f"{p.kind} mass must be finite and >= 0 kg, got {p.mass!r}"))
+            I = _check_vec(p.inertia, (3, 3), (*loc, "parts", k, "inertia"), "inertia", problems)
+            if I is None:
+                continue
+            if not np.allclose(I, I.T, atol=1e-12 * max(1.0, np.abs(I).max())):
+                problems.append(Problem((*loc, "parts", k, "inertia"), "inertia tensor must be symmetric"))
+            elif np.linalg.eigvalsh(I).min() < -1e-12 * max(1.0, np.abs(I).max()):
+                problems.append(Problem((*loc, "parts", k, "inertia"),
+                                        f"inertia tensor must be positive semi-definite, eigenvalues "
+                                        f"{np.round(np.linalg.eigvalsh(I), 12).tolist()} kg m^2"))
+            _check_vec(p.com, (3,), (*loc, "parts", k, "com"), "centre of mass", problems)
+    if problems:
+        raise ArmModelError(problems, source)
+
+    n = len(joints)
+    Rp = np.empty((n, 3, 3))
+    pp = np.empty((n, 3))
+    axis = np.empty((n, 3))
+    kind = np.empty(n, dtype=np.int64)
+    mass = np.empty(n)
+    h = np.empty((n, 3))
+    Io = np.empty((n, 3, 3))
+    Bs = np.empty((n, 4, 4))
+    prev_B = Tb
+    for i, (j, lk) in enumerate(zip(joints, links)):
+        # turn the joint frame so that its z axis is the joint axis: A Rot_a(q) B = (A Q) Rot_z(q) (Q^T B)
+        Q = np.eye(4)
+        Q[:3, :3] = _z_to(np.asarray(j.axis, float))
+        P = prev_B @ j.parent_transform @ Q
+        Rp[i], pp[i] = P[:3, :3], P[:3, 3]
+        axis[i] = (0.0, 0.0, 1.0)
+        kind[i] = _KINDS[j.type]
+        B = Q.T @ np.asarray(j.child_transform, float)
+        Bs[i] = B
+        c = B[:3, :3] @ lk.com + B[:3, 3]
+        Ic = B[:3, :3] @ lk.inertia @ B[:3, :3].T
+        mass[i] = lk.mass
+        h[i] = lk.mass * c
+        Io[i] = Ic + lk.mass * (c @ c * np.eye(3) - np.outer(c, c))
+        prev_B = B
+    arrays = ChainArrays(*(_ro(x) for x in (Rp, pp, axis)), _ro_int(kind),
+                         *(_ro(x) for x in (mass, h, Io, Bs, g)))
+    return SerialChain(name, joints, links, _ro(g), _ro(Tb), arrays, description)
+
+
+def _z_to(a):
+    """A rotation Q with Q e_z = a (a unit)."""
+    a = a / np.linalg.norm(a)
+    if a[2] > 1 - 1e-15:
+        return np.eye(3)
+    if a[2] < -1 + 1e-15:
+        return np.diag([1.0, -1.0, -1.0])
+    k = np.cross([0.0, 0.0, 1.0], a)
+    s, c = np.linalg.norm(k), a[2]
+    k = k / s
+    Kx = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+    return np.eye(3) + s * Kx + (1 - c) * Kx @ Kx
+
+
+def _ro_int(a):
+    a = np.array(a, dtype=np.int64)
+    a.setflags(write=False)
+    return a
+
+
+def dh_chain(rows, links=None, *, convention: str = "standard", types=None, names=None,
+             gravity=(0.0, 0.0, -9.81), base=None, name: str = "arm", description: str = "") -> SerialChain:
+    """A serial chain from a DH table.
+
+    Parameters
+    ----------
+    rows : array_like, shape (n, 4)
+        ``(a, alpha, d, theta)`` per joint: m, rad, m, rad.  ``theta`` (revolute) or ``d``
+        (prismatic) is the joint offset.
+    links : sequence of Link, length n, optional
+        Mass properties in each link frame (massless links when omitted).
+    convention : {"standard", "modified"}
+    types : sequence of {"revolute", "prismatic"}, optional
+        Default: all revolute.
+    names : sequence of str, optional
+        Joint names (``q1``, ``q2``, ... by default).
+    gravity : array_like, shape (3,)
+        m/s², world.
+
+    Returns
+    -------
+    SerialChain
+    """
+    rows = np.asarray(rows, dtype=float)
+    if rows.ndim != 2 or rows.shape[1] != 4:
+        raise ArmModelError([Problem(("dh",), f"a DH table has rows (a, alpha, d, theta): expected shape (n, 4), "
+                                              f"got {rows.shape}")])
+    if convention not in ("standard", "modified"):
+        raise ArmModelError([Problem(("convention",), f"choose 'standard' or 'modified', got {convention!r}")])
+    n = len(rows)
+    types = list(types) if types is not None else ["revolute"] * n
+    names = list(names) if names is not None else [f"q{i + 1}" for i in range(n)]
+    if len(types) != n or len(names) != n:
+        raise ArmModelError([Problem(("types" if len(types) != n else "names",),
+                                     f"expected {n} entries, one per DH row")])
+    links = list(links) if links is not None else [link(f"link{i + 1}") for i in range(n)]
+    joints = [dh_joint(names[i], types[i], *rows[i], convention=convention) for i in range(n)]
+    links = [lk if lk.name else Link(f"link{i + 1}", lk.parts, lk.mass, lk.com, lk.inertia)
+             for i, lk in enumerate(links)]
+    return build_chain(joints, links, gravity=gravity, base=base, name=name, description=description)
