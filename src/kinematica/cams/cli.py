@@ -38,7 +38,7 @@ def _table(path: Path, cols: dict):
 
 def register(app: typer.Typer) -> None:
     """Add the ``cam`` and ``geneva`` commands to the kinematica CLI."""
-    from ..cli import _error, _Exit, _fail, out_console
+    from ..cli import _error, _fail, out_console
 
     @app.command("cam")
     def cam_command(

@@ -43,7 +43,7 @@ def write_csv(profile: CamProfile, path, units: str = "m") -> Path:
     k = from_si(1.0, "length", units)
     path = Path(path)
     cols = [np.degrees(profile.theta), profile.surface[:, 0] * k, profile.surface[:, 1] * k]
-    head = [f"theta_deg", f"x_{units}", f"y_{units}"]
+    head = ["theta_deg", f"x_{units}", f"y_{units}"]
     if profile.pitch is not None:
         cols += [profile.pitch[:, 0] * k, profile.pitch[:, 1] * k]
         head += [f"pitch_x_{units}", f"pitch_y_{units}"]

@@ -8,10 +8,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import pint
-import pydantic
 
-from ..errors import MechanismFileError, Problem
-from ..model.files import _locate, _problems_from_validation, read_mechanism_data
+from ..errors import Problem
+from ..model.files import read_file_data, validate_and_compile
 from ..units import UnitError, parse_quantity, ureg
 from .errors import CamError, CamFileError
 from .profile import Follower
@@ -152,22 +151,8 @@ def design_from_data(data, source: str | None = None, lines=None) -> CamDesign:
     CamFileError
         Every problem, each with its field path and (with *lines*) its line.
     """
-    lines = lines or {}
-    if not isinstance(data, dict):
-        raise CamFileError([Problem((), f"a cam description must be a mapping of fields, found "
-                                        f"{type(data).__name__}")], source)
-    try:
-        spec = CamFileSpec.model_validate(data)
-    except pydantic.ValidationError as exc:
-        raise CamFileError(_problems_from_validation(exc, data, lines), source) from None
-    try:
-        return design_from_spec(spec, source)
-    except CamError as exc:
-        problems = []
-        for p in exc.problems:
-            _, line, _ = _locate(data, p.location, lines)
-            problems.append(Problem(p.location, p.message, line))
-        raise CamFileError(problems, source) from None
+    return validate_and_compile(data, CamFileSpec, lambda spec: design_from_spec(spec, source), CamFileError,
+                                source, lines, compile_errors=(CamError,), what="a cam description")
 
 
 def load_cam(path: str | os.PathLike) -> CamDesign:
@@ -178,10 +163,7 @@ def load_cam(path: str | os.PathLike) -> CamDesign:
     CamFileError
         Naming the file, line, field (and segment) of every problem.
     """
-    try:
-        data, lines = read_mechanism_data(path)
-    except MechanismFileError as exc:
-        raise CamFileError(exc.problems, str(path)) from None
+    data, lines = read_file_data(path, CamFileError)
     return design_from_data(data, str(path), lines)
 
 

@@ -19,8 +19,8 @@ import numpy as np
 from ..errors import KinematicaError
 from ..kinematics import constraints as C
 from ..kinematics.results import NOT_ASSEMBLED, KinematicResult
-from ..model.mechanism import GROUND, AngleDriver, JointFriction, Mechanism, PinInSlot, Prismatic, Revolute
-from .system import (_add_point_force, _add_torque, _point, _sliding, applied_forces, check_masses, energies, energy_rates,
+from ..model.mechanism import GROUND, JointFriction, Mechanism, Prismatic, Revolute
+from .system import (_add_point_force, _add_torque, _sliding, applied_forces, check_masses, energies, energy_rates,
                      mass_matrix, quadratic_velocity_forces)
 
 

@@ -43,8 +43,7 @@ from ..errors import KinematicaError
 from ..kinematics import closed_form as CF
 from ..kinematics.classic import recognize
 from ..kinematics.results import KinematicResult
-from ..model.mechanism import (GROUND, AngleDriver, BodyTorque, JointFriction, Mechanism, PointForce, Prismatic,
-                               Revolute)
+from ..model.mechanism import (AngleDriver, BodyTorque, JointFriction, Mechanism, PointForce, Revolute)
 from .system import check_masses
 
 __all__ = ["LinkByLinkResult", "link_by_link", "single_link_forces", "four_bar_forces", "slider_crank_forces",

@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ModelError, Problem
-from ..model.mechanism import (GROUND, BodyTorque, JointDamper, Mechanism, PointForce, Prismatic, Revolute,
+from ..model.mechanism import (GROUND, BodyTorque, JointDamper, Mechanism, PointForce, Revolute,
                                SpringDamper)
 from ..kinematics.constraints import cross, perp, rotate
 

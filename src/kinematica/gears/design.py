@@ -8,7 +8,6 @@ of each candidate's speed ratio is reported in ``signed_ratio``.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np

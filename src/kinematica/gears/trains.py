@@ -11,7 +11,7 @@ ratio.  Speeds are in rad/s (any unit works: they are all scaled alike).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from fractions import Fraction
 
 import numpy as np

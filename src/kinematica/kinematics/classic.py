@@ -250,7 +250,7 @@ def _isc_stage(top, gp):
     slide = top.pri_between(rocker, block)
     if slide is None or len([e for e in top.mech.joints if block in (e.i, e.j)]) != 2:
         return None
-    O2, O4, A = p2.at, p4.at, jA.at
+    O4, A = p4.at, jA.at
     u = slide.axis  # fixed in slide.i; rocker and block share the rotation, so in the sketch it is global
     if abs(_cross(u, _sub(A, O4))) > top.tol or math.dist(O4, A) <= top.tol:
         return None  # an offset slide: not this closed form
@@ -417,7 +417,7 @@ def _sweep_four_bar(desc, t, mirrored, fill):
     branch = desc.branch if not mirrored else ("crossed" if desc.branch == "open" else "open")
     s = CF.four_bar(L["ground"], L["crank"], L["coupler"], L["rocker"], th2, w2, a2, branch=branch,
                     ground_angle=desc.ground_angle)
-    A, B = s.A + O2, s.B + O2
+    A = s.A + O2
     vA = L["crank"] * np.stack((-np.sin(th2), np.cos(th2)), -1) * w2[:, None]
     aA = L["crank"] * (np.stack((-np.sin(th2), np.cos(th2)), -1) * a2[:, None]
                        - np.stack((np.cos(th2), np.sin(th2)), -1) * (w2 * w2)[:, None])
@@ -610,7 +610,6 @@ def _sweep_isc(desc, t, mirrored, fill):
 
 
 def _sweep_shaper(desc, t, modes, fill):
-    n = len(t)
     L, g = desc.lengths, desc.geometry
     crank, block, lever, link, ram = g["idx"]
     p2, jA, p4, jB, jC = g["pins"]

@@ -385,7 +385,6 @@ def scissor_lift(*, arm=1.0, stages=2, angle=30.0, cylinder_speed=0.05, unit="m"
     """
     L = _len(arm)
     a = _ang(angle)
-    half = L / 2
     dx, dy = L * math.cos(a), L * math.sin(a)
     bodies, joints = {}, {}
     w = _Writer(unit)

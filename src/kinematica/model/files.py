@@ -86,11 +86,7 @@ def _problems_from_validation(exc: pydantic.ValidationError, data, lines) -> lis
         if typ == "extra_forbidden":
             field = err["loc"][-1]
             path, line, _ = _locate(data, err["loc"], lines)
-            parent, _, pnode = _locate(data, err["loc"][:-1], lines)
-            known = []
             msg = f"unknown field {field!r}"
-            if isinstance(pnode, dict):
-                known = [k for k in pnode if k != field]
             close = difflib.get_close_matches(str(field), [n for n in _all_field_names() if n != field], n=1)
             if close:
                 msg += f" (did you mean {close[0]!r}?)"
@@ -142,6 +138,51 @@ def spec_from_data(data, source: str | None = None, lines=None) -> MechanismSpec
         raise MechanismFileError(_problems_from_validation(exc, data, lines), source) from None
 
 
+def locate_problems(problems, data, lines) -> list[Problem]:
+    """The same problems with the file line of each one's field."""
+    return [Problem(p.location, p.message, _locate(data, p.location, lines)[1]) for p in problems]
+
+
+def validate_and_compile(data, spec_class, compile_fn, error_class, source=None, lines=None,
+                         compile_errors=(ModelError,), what="the file"):
+    """Validate file data with a pydantic spec class and compile it, reporting every problem by line.
+
+    Shared by every file kind (mechanisms, cams, arms, ...).
+
+    Parameters
+    ----------
+    data : object
+        Plain data from :func:`read_mechanism_data`.
+    spec_class : type of pydantic.BaseModel
+    compile_fn : callable
+        ``compile_fn(spec) -> object``; raises one of *compile_errors* (with ``.problems``).
+    error_class : type
+        A :class:`~kinematica.errors.ModelError` subclass, raised as ``error_class(problems, source)``.
+    """
+    lines = lines or {}
+    if not isinstance(data, dict):
+        raise error_class([Problem((), f"{what} must hold a mapping of fields, found {type(data).__name__}", 1)],
+                          source)
+    try:
+        spec = spec_class.model_validate(data)
+    except pydantic.ValidationError as exc:
+        raise error_class(_problems_from_validation(exc, data, lines), source) from None
+    try:
+        return compile_fn(spec)
+    except compile_errors as exc:
+        raise error_class(locate_problems(exc.problems, data, lines), source) from None
+
+
+def read_file_data(path, error_class):
+    """:func:`read_mechanism_data`, raising *error_class* instead (same problems)."""
+    try:
+        return read_mechanism_data(path)
+    except MechanismFileError as exc:
+        if error_class is MechanismFileError:
+            raise
+        raise error_class(exc.problems, str(path)) from None
+
+
 def read_mechanism_data(path: str | os.PathLike):
     """Parse a YAML or JSON file into plain data and a map of path -> line."""
     path = Path(path)
@@ -190,15 +231,8 @@ def load_mechanism(path: str | os.PathLike) -> Mechanism:
     """
     source = str(path)
     data, lines = read_mechanism_data(path)
-    spec = spec_from_data(data, source, lines)
-    try:
-        return compile_mechanism(spec, source)
-    except ModelError as exc:
-        problems = []
-        for p in exc.problems:
-            _, line, _ = _locate(data, p.location, lines)
-            problems.append(Problem(p.location, p.message, line))
-        raise MechanismFileError(problems, source) from None
+    return validate_and_compile(data, MechanismSpec, lambda spec: compile_mechanism(spec, source),
+                                MechanismFileError, source, lines)
 
 
 def spec_to_data(spec: MechanismSpec) -> dict:

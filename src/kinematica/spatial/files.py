@@ -26,11 +26,10 @@ from __future__ import annotations
 import os
 from typing import Annotated, List, Literal, Optional, Union
 
-import pydantic
 from pydantic import BaseModel, ConfigDict, Field
 
 from ..errors import MechanismFileError, ModelError, Problem
-from ..model.files import _locate, _problems_from_validation, read_mechanism_data
+from ..model.files import read_file_data, validate_and_compile
 from ..units import UnitError, parse_quantity
 from .model import SerialChain, box, dh_chain, link, point_mass, rigid_body, solid_cylinder, thin_rod
 
@@ -188,21 +187,7 @@ def _compile(spec: ArmSpec) -> SerialChain:
 
 def arm_from_data(data, source: str | None = None, lines=None) -> SerialChain:
     """Validate and compile plain data (as parsed from an arm file) into a :class:`SerialChain`."""
-    lines = lines or {}
-    if not isinstance(data, dict):
-        raise ArmFileError([Problem((), "the file must hold a mapping of fields", 1)], source)
-    try:
-        spec = ArmSpec.model_validate(data)
-    except pydantic.ValidationError as exc:
-        raise ArmFileError(_problems_from_validation(exc, data, lines), source) from None
-    try:
-        return _compile(spec)
-    except ModelError as exc:
-        problems = []
-        for p in exc.problems:
-            _, line, _ = _locate(data, p.location, lines)
-            problems.append(Problem(p.location, p.message, line))
-        raise ArmFileError(problems, source) from None
+    return validate_and_compile(data, ArmSpec, _compile, ArmFileError, source, lines)
 
 
 def load_arm(path: str | os.PathLike) -> SerialChain:
@@ -213,8 +198,5 @@ def load_arm(path: str | os.PathLike) -> SerialChain:
     ArmFileError
         Naming the file, line and field of every problem.
     """
-    try:
-        data, lines = read_mechanism_data(path)
-    except MechanismFileError as exc:
-        raise ArmFileError(exc.problems, str(path)) from None
+    data, lines = read_file_data(path, ArmFileError)
     return arm_from_data(data, str(path), lines)
