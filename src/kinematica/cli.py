@@ -20,6 +20,9 @@ from rich.console import Console
 from rich.table import Table
 
 from .errors import AssemblyError, KinematicaError, MechanismFileError, MobilityError, ModelError
+from .report.text import design_lines as _design_lines  # shared with the HTML report
+from .report.text import force_lines as _force_lines
+from .report.text import summary_text as _summary_text
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
                   help="kinematica: kinematic analysis of planar mechanisms.")
@@ -64,10 +67,13 @@ def analyze(
     method: str = typer.Option("auto", "--method", help="auto, dyads or newton"),
     assembly: List[str] = typer.Option([], "--assembly", help="JOINT=mirrored to flip a dyad's assembly mode"),
     plots: bool = typer.Option(True, "--plots/--no-plots", help="write PNG plots"),
+    html_report: bool = typer.Option(True, "--report/--no-report",
+                                help="write report.html, diagram.png/svg and animation.gif"),
+    frames: int = typer.Option(36, "--frames", min=1, help="frames of animation.gif"),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="print nothing but errors"),
     as_json: bool = typer.Option(False, "--json", help="print the summary as JSON on stdout"),
 ):
-    """Solve a mechanism over a full input cycle; write a table, a summary and plots."""
+    """Solve a mechanism over a full input cycle; write a table, a summary, plots and an HTML report."""
     from .kinematics import solve_sweep
     from .kinematics.summary import summarize
     from .model import load_mechanism
@@ -92,7 +98,7 @@ def analyze(
         except Exception as exc:  # noqa: BLE001
             _fail(exc)
         summary["forces"] = force_summary(forces)
-    _write_outputs(out, res, summary, plots, forces)
+    _write_outputs(out, res, summary, plots, forces, report=html_report, frames=frames)
     if as_json:
         print(json.dumps(summary, indent=2, default=float))
     elif not quiet:
@@ -129,12 +135,12 @@ class _progress:
         return False
 
 
-def _write_outputs(out: Path, res, summary, plots: bool, forces=None):
+def _write_outputs(out: Path, res, summary, plots: bool, forces=None, report: bool = False, frames: int = 36):
     """Write everything into a temporary folder first, then move the files into *out*.
 
     A failure on the way leaves *out* exactly as it was.
     """
-    from .report import write_force_plots, write_plots, write_table
+    from .report import write_animation, write_diagram, write_force_plots, write_plots, write_report, write_table
 
     out = Path(out)
     parent = out.resolve().parent
@@ -149,96 +155,20 @@ def _write_outputs(out: Path, res, summary, plots: bool, forces=None):
             files += write_plots(res, tmp)
             if forces is not None:
                 files += write_force_plots(forces, tmp)
+        if report:
+            mech = res.mechanism
+            for name in ("diagram.png", "diagram.svg"):
+                write_diagram(mech, tmp / name, res)
+                files.append(tmp / name)
+            anim = write_animation(res, tmp / "animation.gif", frames=frames)
+            files.append(anim.path)
+            pngs = {f.name: f.read_bytes() for f in files if f.suffix == ".png" and f.name != "diagram.png"} or None
+            files.append(write_report(res, tmp / "report.html", summary, forces, plot_pngs=pngs))
         out.mkdir(parents=True, exist_ok=True)
         for f in files:
             f.replace(out / f.name)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
-
-
-def _design_lines(s: dict) -> list[str]:
-    """The design numbers of a summary, as plain lines."""
-    d = s.get("design", {})
-    lines = []
-    c = d.get("classic")
-    if c:
-        kind = c["kind"].replace("_", "-")
-        lines.append(f"{kind}, {c['branch']} branch; lengths "
-                     + ", ".join(f"{k} {v:.6g} m" for k, v in c["lengths"].items()))
-        g = c.get("grashof")
-        if g:
-            turn = "the crank turns fully" if g["crank_turns_fully"] else (
-                "the crank cannot turn fully: it assembles for "
-                + ", ".join(f"{lo:.4f}° … {hi:.4f}°" for lo, hi in g["crank_ranges_deg"]))
-            lines.append(f"Grashof: {g['kind']} ({g['barker']}); {turn}")
-        lp = c.get("limit_positions") or {}
-        if "note" in lp:
-            lines.append(f"limit positions: {lp['note']}")
-        elif lp:
-            parts = []
-            if "rocker_deg" in lp:
-                parts.append("rocker " + " / ".join(f"{a:.4f}°" for a in lp["rocker_deg"])
-                             + f" (swing {lp['swing_deg']:.4f}°)")
-            if "slider_x" in lp:
-                parts.append("slider " + " / ".join(f"{x:.6g} m" for x in lp["slider_x"])
-                             + f" (stroke {lp['stroke']:.6g} m)")
-            if "lever_deg" in lp:
-                parts.append("lever " + " / ".join(f"{a:.4f}°" for a in lp["lever_deg"]))
-                if lp.get("stroke") is not None:
-                    parts.append(f"ram stroke {lp['stroke']:.6g} m")
-            parts.append("at crank " + " / ".join(f"{a:.4f}°" for a in lp["crank_deg"]))
-            parts.append(f"time ratio {lp['time_ratio']:.5f}, imbalance {lp['imbalance_deg']:.4f}°")
-            lines.append("limit positions: " + "; ".join(parts))
-    for key, ta in d.get("transmission_angles", {}).items():
-        flag = " — leaves 40°–140°" if ta["outside_40_140"] else ""
-        lines.append(f"transmission angle at {key} ({ta['kind']}): {ta['min_deg']:.3f}° … {ta['max_deg']:.3f}°{flag}")
-    return lines
-
-
-def _force_lines(s: dict) -> list[str]:
-    f = s.get("forces")
-    if not f:
-        return []
-    lines = []
-    for name, e in f["driver_efforts"].items():
-        if e.get("max_abs") is not None:
-            lines.append(f"driving effort {name}: {e['min']:.5g} … {e['max']:.5g} (peak |{e['max_abs']:.5g}| "
-                         f"at t = {e['at_t']:.4g} s)")
-    worst = max(f["joint_forces"].items(), key=lambda kv: kv[1].get("max_abs") or 0.0)
-    lines.append(f"largest joint force: {worst[1]['max_abs']:.5g} N at {worst[0]}")
-    lines.append(f"shaking force: peak {f['shaking_force']['max_abs']:.5g} N; shaking moment about "
-                 f"({f['shaking_moment']['about'][0]:.4g}, {f['shaking_moment']['about'][1]:.4g}) m: "
-                 f"peak {f['shaking_moment']['max_abs']:.5g} N·m")
-    if "mean_input_power" in f:
-        lines.append(f"input power: mean {f['mean_input_power']:.5g} W, peak {f['input_power']['max_abs']:.5g} W")
-    return lines
-
-
-def _summary_text(s: dict) -> str:
-    lines = [f"mechanism: {s['mechanism']}"]
-    m = s["mobility"]
-    lines.append(f"mobility: {m['numerical']} (Gruebler count {m['gruebler']})"
-                 + (f" — {m['explanation']}" if m["explanation"] else ""))
-    lines.append(f"solver: {s['method']}; assembly: "
-                 + (", ".join(f"{k} {v}" for k, v in s["assembly"].items()) or "as sketched"))
-    lines.append(f"samples: {s['samples']}, assembled: {s['assembled']} — {s['message']}")
-    for r in s["failed_ranges"]:
-        lines.append(f"  cannot assemble from t = {r['from']['t']:.6g} s to t = {r['to']['t']:.6g} s")
-    for p in s["singular_positions"]:
-        ins = ", ".join(f"{k} = {v:.6g}" for k, v in p.items() if k.endswith("_deg"))
-        lines.append(f"  {p['kind']} at t = {p['t']:.9g} s ({ins})" + (f", dyad {p['dyad']}" if p.get("dyad") else ""))
-    lines += _design_lines(s)
-    lines += _force_lines(s)
-    lines.append("body ranges (angle deg, omega rad/s, alpha rad/s²):")
-    for name, b in s["bodies"].items():
-        lines.append(f"  {name:14s} angle {b['angle_deg'][0]:9.3f} … {b['angle_deg'][1]:9.3f}   "
-                     f"omega {b['omega'][0]:10.4g} … {b['omega'][1]:10.4g}   "
-                     f"alpha {b['alpha'][0]:10.4g} … {b['alpha'][1]:10.4g}")
-    lines.append("point ranges (m, m/s, m/s²):")
-    for name, p in s["points"].items():
-        lines.append(f"  {name:14s} x {p['x'][0]:9.4g} … {p['x'][1]:9.4g}   y {p['y'][0]:9.4g} … {p['y'][1]:9.4g}"
-                     f"   |v| max {p['max_speed']:9.4g}   |a| max {p['max_acceleration']:9.4g}")
-    return "\n".join(lines)
 
 
 def _print_summary(s: dict, out: Path):
@@ -330,8 +260,63 @@ def catalogue(
         out_console.print(f"wrote {out}")
 
 
+EXAMPLE_SUFFIXES = (".yaml", ".yml", ".json", ".urdf")
+
+
+def _examples_folder() -> Path:
+    """The bundled examples: ``kinematica/examples_data`` (a link to the repository's
+    ``examples/`` in a checkout, a copy in a wheel), else the repository's ``examples/``."""
+    here = Path(__file__).resolve().parent
+    for folder in (here / "examples_data", here.parents[1] / "examples"):
+        if folder.is_dir():
+            return folder
+    raise _Exit(EXIT_INTERNAL, f"the bundled examples are missing (looked in {here / 'examples_data'})")
+
+
+def _example_files(folder: Path) -> list[Path]:
+    return sorted(p for p in folder.rglob("*") if p.is_file() and p.suffix in EXAMPLE_SUFFIXES)
+
+
+def _example_title(path: Path) -> str:
+    """The first comment line of an example file, else its name field."""
+    for line in path.read_text(encoding="utf-8").splitlines()[:5]:
+        if line.startswith("#"):
+            return line.lstrip("# ").strip()
+        if line.startswith("name:"):
+            return line[5:].strip()
+    return ""
+
+
+@app.command()
+def examples(
+    names: List[str] = typer.Argument(None, help="examples to copy (as listed); all when none is given"),
+    out: Optional[Path] = typer.Option(None, "-o", "--out", help="folder to copy them into"),
+):
+    """List the bundled example files, or copy them (keeping their folders) into a folder."""
+    folder = _examples_folder()
+    files = {p.relative_to(folder).as_posix(): p for p in _example_files(folder)}
+    if out is None and not names:
+        for rel, p in files.items():
+            print(f"{rel:36s} {_example_title(p)}")
+        return
+    if out is None:
+        raise _Exit(EXIT_INPUT, "give -o FOLDER to copy examples into")
+    chosen = []
+    for n in names or list(files):
+        key = n if n in files else next((k for k in files if Path(k).stem == n or Path(k).name == n), None)
+        if key is None:
+            raise _Exit(EXIT_INPUT, f"no bundled example {n!r}; `kinematica examples` lists them")
+        chosen.append(key)
+    for key in chosen:
+        dest = Path(out) / key
+        dest.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(files[key], dest)
+    out_console.print(f"copied {len(chosen)} example(s) into {out}/", highlight=False)
+
+
 #: domain packages whose ``cli.register(app)`` adds their commands (cams, gears, spatial arms, ...)
-_DOMAIN_COMMANDS: tuple[str, ...] = ("kinematica.cams.cli", "kinematica.spatial.cli", "kinematica.gears.cli")
+_DOMAIN_COMMANDS: tuple[str, ...] = ("kinematica.cams.cli", "kinematica.spatial.cli", "kinematica.gears.cli",
+                                     "kinematica.synthesis.sweep_cli")
 
 
 def _register_domain_commands():

@@ -31,12 +31,24 @@ def input_axis(res: KinematicResult):
 
 
 def write_plots(res: KinematicResult, folder: Path, dpi: int = 110) -> list[Path]:
-    """Write angles.png, angular_velocities.png, angular_accelerations.png and paths.png."""
+    """Write angles.png, angular_velocities.png, angular_accelerations.png, paths.png
+    (and point_speeds.png when the mechanism has named points)."""
     plt = _pyplot()
     folder = Path(folder)
+    written = []
+    for fname, fig in kinematic_figures(res):
+        fig.savefig(folder / fname, dpi=dpi)
+        plt.close(fig)
+        written.append(folder / fname)
+    return written
+
+
+def kinematic_figures(res: KinematicResult) -> list:
+    """The plots of a sweep as ``(file name, matplotlib Figure)`` pairs (units on every axis)."""
+    plt = _pyplot()
     x, xlabel = input_axis(res)
     mech = res.mechanism
-    written = []
+    figs = []
     specs = [
         ("angles.png", "angle", np.degrees, "link angle [deg]", "Link angles"),
         ("angular_velocities.png", "omega", lambda v: v, "angular velocity [rad/s]", "Angular velocities"),
@@ -53,9 +65,7 @@ def write_plots(res: KinematicResult, folder: Path, dpi: int = 110) -> list[Path
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize="small", ncol=2)
         fig.tight_layout()
-        fig.savefig(folder / fname, dpi=dpi)
-        plt.close(fig)
-        written.append(folder / fname)
+        figs.append((fname, fig))
 
     fig, ax = plt.subplots(figsize=(7, 6))
     for p in mech.points:
@@ -69,10 +79,23 @@ def write_plots(res: KinematicResult, folder: Path, dpi: int = 110) -> list[Path
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize="small", ncol=2)
     fig.tight_layout()
-    fig.savefig(folder / "paths.png", dpi=dpi)
-    plt.close(fig)
-    written.append(folder / "paths.png")
-    return written
+    figs.append(("paths.png", fig))
+    if mech.points:
+        fig, (a1, a2) = plt.subplots(2, 1, figsize=(7.5, 7), sharex=True)
+        for p in mech.points:
+            _, v, a = res.point_state(p.name)
+            a1.plot(x, np.hypot(v[:, 0], v[:, 1]), label=p.name)
+            a2.plot(x, np.hypot(a[:, 0], a[:, 1]), label=p.name)
+        a1.set_ylabel("speed [m/s]")
+        a2.set_ylabel("acceleration magnitude [m/s²]")
+        a2.set_xlabel(xlabel)
+        a1.set_title(f"Speeds and accelerations of the named points — {mech.name}")
+        for a in (a1, a2):
+            a.grid(True, alpha=0.3)
+            a.legend(fontsize="small", ncol=3)
+        fig.tight_layout()
+        figs.append(("point_speeds.png", fig))
+    return figs
 
 
 def pose_points(mech, res=None, k=None) -> dict[int, np.ndarray]:
@@ -138,6 +161,17 @@ def write_force_plots(f, folder: Path, dpi: int = 110) -> list[Path]:
     shaking.png (polar plot of the shaking force, and the shaking moment)."""
     plt = _pyplot()
     folder = Path(folder)
+    written = []
+    for fname, fig in force_figures(f):
+        fig.savefig(folder / fname, dpi=dpi)
+        plt.close(fig)
+        written.append(folder / fname)
+    return written
+
+
+def force_figures(f) -> list:
+    """The force plots of a :class:`ForceResult` as ``(file name, Figure)`` pairs."""
+    plt = _pyplot()
     res = f.kinematics
     mech = res.mechanism
     x, xlabel = input_axis(res)
@@ -161,13 +195,12 @@ def write_force_plots(f, folder: Path, dpi: int = 110) -> list[Path]:
     a2.grid(True, alpha=0.3)
     a2.legend(fontsize="small", ncol=2)
     fig.tight_layout()
-    fig.savefig(folder / "forces.png", dpi=dpi)
-    plt.close(fig)
+    figs = [("forces.png", fig)]
     fig = plt.figure(figsize=(10, 4.5))
     ax = fig.add_subplot(1, 2, 1, projection="polar")
     F = f.shaking_force
     ax.plot(np.arctan2(F[:, 1], F[:, 0]), np.hypot(F[:, 0], F[:, 1]))
-    ax.set_title("shaking force [N] (polar)", fontsize=10)
+    ax.set_title("shaking force [N] (polar; angle of the force, magnitude in N)", fontsize=9)
     ax2 = fig.add_subplot(1, 2, 2)
     ax2.plot(x, f.shaking_moment_origin)
     ax2.set_xlabel(xlabel)
@@ -175,6 +208,5 @@ def write_force_plots(f, folder: Path, dpi: int = 110) -> list[Path]:
     ax2.grid(True, alpha=0.3)
     fig.suptitle(f"Forces on the frame — {mech.name}")
     fig.tight_layout()
-    fig.savefig(folder / "shaking.png", dpi=dpi)
-    plt.close(fig)
-    return [folder / "forces.png", folder / "shaking.png"]
+    figs.append(("shaking.png", fig))
+    return figs

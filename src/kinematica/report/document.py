@@ -1,0 +1,141 @@
+"""The HTML report of a sweep: one self-contained file (images embedded as base64 PNG and
+SVG, the interactive player inline) with the summary, the kinematic diagram, the animation
+and every plot."""
+
+from __future__ import annotations
+
+import base64
+import html as _html
+import io
+from pathlib import Path
+
+from .diagram import _pyplot, diagram_bytes
+from .html import page, player_fragment
+from .plots import force_figures, kinematic_figures
+from .text import design_lines, force_lines
+
+_CSS = """
+body{font-family:system-ui,sans-serif;margin:1.5em auto;max-width:980px;color:#1f2d3d;padding:0 1em}
+h1{font-size:1.5em} h2{font-size:1.15em;border-bottom:1px solid #dde;padding-bottom:.2em;margin-top:1.6em}
+table{border-collapse:collapse;font-size:.9em} td,th{padding:.2em .7em;border-bottom:1px solid #eef;text-align:left}
+th{background:#f4f6fa} td.n{text-align:right;font-variant-numeric:tabular-nums}
+.warn{color:#a33} .fig{margin:.8em 0} .fig img{max-width:100%;border:1px solid #eef}
+.note{color:#667;font-size:.85em}
+"""
+
+
+def _b64(data: bytes, mime: str) -> str:
+    return f"data:{mime};base64," + base64.b64encode(data).decode("ascii")
+
+
+def _figure_png(fig, dpi=100) -> bytes:
+    plt = _pyplot()
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=dpi)
+    plt.close(fig)
+    return buf.getvalue()
+
+
+def warnings_of(summary: dict) -> list[str]:
+    """What a reader must not miss: failed ranges, singular positions, poor transmission."""
+    out = []
+    if summary["assembled"] < summary["samples"]:
+        out.append(f"{summary['samples'] - summary['assembled']} of {summary['samples']} samples cannot be "
+                   f"assembled — {summary['message']}")
+    for r in summary.get("failed_ranges", []):
+        out.append(f"cannot assemble from t = {r['from']['t']:.6g} s to t = {r['to']['t']:.6g} s ({r['status']})")
+    for p in summary.get("singular_positions", []):
+        ins = ", ".join(f"{k[:-4]} = {v:.4f}°" for k, v in p.items() if k.endswith("_deg"))
+        out.append(f"{p['kind']} at t = {p['t']:.6g} s ({ins})" + (f", dyad {p['dyad']}" if p.get("dyad") else ""))
+    for key, ta in summary.get("design", {}).get("transmission_angles", {}).items():
+        if ta.get("outside_40_140"):
+            out.append(f"transmission angle at {key} leaves 40°–140°: {ta['min_deg']:.2f}° … {ta['max_deg']:.2f}°")
+    return out
+
+
+def _rows(pairs) -> str:
+    return "".join(f"<tr><th>{_html.escape(k)}</th><td>{_html.escape(str(v))}</td></tr>" for k, v in pairs)
+
+
+def report_html(res, summary: dict | None = None, forces=None, title: str | None = None,
+                plot_pngs: dict | None = None) -> str:
+    """The HTML text of the report (see :func:`write_report`); *plot_pngs* (file name -> PNG
+    bytes) reuses plots already rendered instead of drawing them again."""
+    from ..kinematics.summary import summarize
+
+    s = summary if summary is not None else summarize(res)
+    mech = res.mechanism
+    m = s["mobility"]
+    e = _html.escape
+    parts = [f"<style>{_CSS}</style><h1>{e(title or mech.name)}</h1>"]
+    if s.get("file"):
+        parts.append(f"<p class=\"note\">from {e(str(s['file']))}</p>")
+    classic = s.get("design", {}).get("classic") or {}
+    g = classic.get("grashof") or {}
+    facts = [
+        ("mobility", f"{m['numerical']} (Gruebler count {m['gruebler']})"
+         + (f" — {m['explanation']}" if m.get("explanation") else "")),
+        ("solver", s["method"]),
+        ("assembly (branch)", ", ".join(f"{k} {v}" for k, v in s["assembly"].items()) or "as sketched"),
+        ("samples", f"{s['assembled']} of {s['samples']} assembled"),
+    ]
+    if classic:
+        facts.append(("recognised as", f"{classic['kind'].replace('_', '-')}, {classic['branch']} branch"))
+    if g:
+        facts.append(("Grashof class", f"{g['kind']} ({g['barker']})"))
+    parts.append("<h2>Summary</h2><table>" + _rows(facts) + "</table>")
+    lines = design_lines(s) + force_lines(s)
+    if lines:
+        parts.append("<h2>Design numbers</h2><ul>" + "".join(f"<li>{e(x)}</li>" for x in lines) + "</ul>")
+    tas = s.get("design", {}).get("transmission_angles", {})
+    if tas:
+        parts.append("<table><tr><th>transmission angle at</th><th>kind</th><th>min [deg]</th><th>max [deg]</th>"
+                     "<th>40°–140°</th></tr>" + "".join(
+                         f"<tr><td>{e(k)}</td><td>{e(str(t['kind']))}</td><td class=n>{t['min_deg']:.3f}</td>"
+                         f"<td class=n>{t['max_deg']:.3f}</td><td>{'leaves it' if t['outside_40_140'] else 'inside'}"
+                         f"</td></tr>" for k, t in tas.items()) + "</table>")
+    warns = warnings_of(s)
+    parts.append("<h2>Warnings</h2>" + ("<ul class=warn>" + "".join(f"<li>{e(w)}</li>" for w in warns) + "</ul>"
+                                         if warns else "<p>none: every sample assembled away from toggle positions."
+                                                       "</p>"))
+    parts.append("<h2>Kinematic diagram</h2><div class=fig><img alt=\"kinematic diagram\" src=\""
+                 + _b64(diagram_bytes(mech, res, fmt="svg"), "image/svg+xml") + "\"></div>"
+                 "<p class=note>1 is the ground; links are numbered in body order; open circles are pins, "
+                 "blocks are sliders on their guides, filled dots are points of interest (their paths dashed).</p>")
+    parts.append("<h2>Animation</h2>" + player_fragment(res, "player"))
+    parts.append("<h2>Plots</h2>")
+    if plot_pngs is None:
+        figs = kinematic_figures(res) + (force_figures(forces) if forces is not None else [])
+        plot_pngs = {name: _figure_png(fig) for name, fig in figs}
+    for name, png in plot_pngs.items():
+        parts.append(f"<div class=fig><img alt=\"{e(name)}\" src=\"{_b64(png, 'image/png')}\"></div>")
+    parts.append("<h2>Ranges over the sweep</h2><table><tr><th>body</th><th>angle [deg]</th><th>ω [rad/s]</th>"
+                 "<th>α [rad/s²]</th></tr>" + "".join(
+                     f"<tr><td>{e(n)}</td><td class=n>{b['angle_deg'][0]:.3f} … {b['angle_deg'][1]:.3f}</td>"
+                     f"<td class=n>{b['omega'][0]:.4g} … {b['omega'][1]:.4g}</td>"
+                     f"<td class=n>{b['alpha'][0]:.4g} … {b['alpha'][1]:.4g}</td></tr>"
+                     for n, b in s["bodies"].items()) + "</table>")
+    if s["points"]:
+        parts.append("<table><tr><th>point</th><th>x [m]</th><th>y [m]</th><th>|v| max [m/s]</th>"
+                     "<th>|a| max [m/s²]</th></tr>" + "".join(
+                         f"<tr><td>{e(n)}</td><td class=n>{p['x'][0]:.4g} … {p['x'][1]:.4g}</td>"
+                         f"<td class=n>{p['y'][0]:.4g} … {p['y'][1]:.4g}</td><td class=n>{p['max_speed']:.4g}</td>"
+                         f"<td class=n>{p['max_acceleration']:.4g}</td></tr>" for n, p in s["points"].items())
+                     + "</table>")
+    return page(title or mech.name, "\n".join(parts))
+
+
+def write_report(res, path, summary: dict | None = None, forces=None, plot_pngs: dict | None = None) -> Path:
+    """Write the self-contained HTML report of a sweep to *path*.
+
+    Parameters
+    ----------
+    res : KinematicResult
+    summary : dict, optional
+        :func:`~kinematica.kinematics.summary.summarize` of *res* (computed when not given).
+    forces : ForceResult, optional
+        Adds the force plots.
+    """
+    path = Path(path)
+    path.write_text(report_html(res, summary, forces, plot_pngs=plot_pngs), encoding="utf-8")
+    return path
