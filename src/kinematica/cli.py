@@ -316,7 +316,7 @@ def examples(
 
 #: domain packages whose ``cli.register(app)`` adds their commands (cams, gears, spatial arms, ...)
 _DOMAIN_COMMANDS: tuple[str, ...] = ("kinematica.cams.cli", "kinematica.spatial.cli", "kinematica.gears.cli",
-                                     "kinematica.synthesis.sweep_cli")
+                                     "kinematica.synthesis.sweep_cli", "kinematica.synthesis.cli")
 
 
 def _register_domain_commands():

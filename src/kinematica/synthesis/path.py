@@ -1,0 +1,476 @@
+"""Path generation: a four-bar whose coupler point passes through given points.
+
+The design variables are the ground pivots O2 and O4 (so *pivot regions* are simple
+bounds), the crank, coupler and rocker lengths, the coupler point ``(u, v)`` in the
+coupler's frame (``u`` along A->B from A, ``v`` to its left) and, **with prescribed
+timing** (the crank's rotation from the first target to each of the others), the crank
+angle at the first target.  The objective is the RMS distance between the coupler point
+and the targets, divided by the targets' size:
+
+* with timing: the distance at the prescribed crank angles;
+* without: the distance from each target to the traced coupler curve (a polyline of
+  ``samples`` crank angles over a turn) -- this also fits points *close to a traced curve*.
+
+Constraints are penalties added to it (so that whole populations are evaluated in one
+call): the Grashof type, a minimum transmission angle over the working range, a largest
+link-length ratio, assembly over the working range (with timing: no toggle between the
+first and the last target) and, without timing, the order of the targets along the curve.
+
+SciPy's :func:`~scipy.optimize.differential_evolution` searches with
+``vectorized=True``: each generation is one call of the vectorised closed form
+(:func:`kinematica.kinematics.closed_form.four_bar`, lengths broadcast over the
+population, both branches at once).  The best member is then polished by
+:func:`scipy.optimize.least_squares` on the exact distances (without timing, the crank
+angle of each target joins the variables) and kept when it is no worse.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..kinematics import closed_form as cf
+from .defects import DefectReport
+from .design import TWO_PI, FourBarDesign, SynthesisError
+
+__all__ = ["GRASHOF_TYPES", "PathSynthesis", "evaluate_population", "path_four_bar"]
+
+#: the Grashof types a design can be asked to be ("input-turns": crank-rocker or double-crank)
+GRASHOF_TYPES = ("crank-rocker", "double-crank", "rocker-crank", "double-rocker", "grashof", "non-grashof",
+                 "input-turns")
+
+#: weight of the constraint penalties against the (dimensionless) distance
+PENALTY = 10.0
+
+
+@dataclass(frozen=True)
+class PathSynthesis:
+    """A path generator from :func:`path_four_bar`.
+
+    Attributes
+    ----------
+    design : FourBarDesign
+    targets : ndarray, shape (n, 2)
+        m.
+    input_angles : ndarray, shape (n,)
+        Absolute crank angle at which the coupler point is nearest each target, rad.
+    errors : ndarray, shape (n,)
+        Distance from each target to the coupler point at those angles, m.
+    max_error : float
+        m.
+    constraints : dict
+        ``{name: {"value": ..., "limit": ..., "ok": bool}}`` for each constraint asked for.
+    defects : DefectReport
+        Circuit, branch and order defects at the targets.
+    success : bool
+        ``max_error <= tol`` and every constraint met.
+    message : str
+    nfev, nit : int
+        Evaluations (population members) and generations of the evolution.
+    objective : float
+        The final value of the penalised objective.
+    """
+
+    design: FourBarDesign
+    targets: np.ndarray
+    input_angles: np.ndarray
+    errors: np.ndarray
+    max_error: float
+    constraints: dict
+    defects: DefectReport
+    success: bool
+    message: str
+    nfev: int
+    nit: int
+    objective: float
+    timing: np.ndarray | None = field(default=None)
+
+    def mechanism(self, name: str = "path generator"):
+        """The design as a :class:`~kinematica.model.Mechanism` (sketched at the first target)."""
+        return self.design.mechanism(name)
+
+    def times(self):
+        """Times (s) at which :meth:`mechanism` passes the targets."""
+        return self.design.times(self.input_angles)
+
+    def curve(self, n: int = 361):
+        """The coupler curve over one crank turn: shape (n, 2), m (NaN where it does not assemble)."""
+        th = self.design.theta + self.design.direction * np.linspace(0, TWO_PI, n)
+        return self.design.solve(th)["C"]
+
+
+# --------------------------------------------------------------------- evaluation
+
+def _unpack(X):
+    """Geometry of a population X (P, k): O2 (P, 2), d, gamma, a, b, c, dist, ang (P,)."""
+    O2 = X[:, 0:2]
+    dx, dy = X[:, 2] - X[:, 0], X[:, 3] - X[:, 1]
+    d, g = np.hypot(dx, dy), np.arctan2(dy, dx)
+    a, b, c = X[:, 4], X[:, 5], X[:, 6]
+    u, v = X[:, 7], X[:, 8]
+    return O2, d, g, a, b, c, np.hypot(u, v), np.arctan2(v, u)
+
+
+def _solve_pop(X, theta, branch):
+    """Coupler point (P, m, 2) and transmission angle (P, m) of each member at crank angles theta (P, m)."""
+    O2, d, g, a, b, c, dist, ang = _unpack(X)
+    col = lambda v: v[:, None]
+    with np.errstate(all="ignore"):
+        s = cf.four_bar(col(d), col(a), col(b), col(c), theta, branch=branch, ground_angle=col(g),
+                        coupler_point=(col(dist), col(ang)), engine="numpy")
+    return s.C + O2[:, None, :], s.transmission
+
+
+def _seg_dist(curve, T):
+    """Distance from each target T (n, 2) to the polyline curve (P, m, 2) (closed, NaN gaps skipped): (P, n),
+    and the index of the nearest vertex, (P, n)."""
+    p0 = curve
+    p1 = np.roll(curve, -1, axis=1)
+    e = p1 - p0                                               # (P, m, 2)
+    w = T[None, None, :, :] - p0[:, :, None, :]               # (P, m, n, 2)
+    ee = np.einsum("pmk,pmk->pm", e, e)[:, :, None]
+    with np.errstate(all="ignore"):
+        t = np.clip(np.einsum("pmnk,pmk->pmn", w, e) / ee, 0.0, 1.0)
+    t = np.where(ee > 0, t, 0.0)
+    r = w - t[..., None] * e[:, :, None, :]
+    dist = np.sqrt(np.einsum("pmnk,pmnk->pmn", r, r))
+    dist = np.where(np.isfinite(dist), dist, np.inf)
+    vd = np.linalg.norm(w, axis=-1)
+    vd = np.where(np.isfinite(vd), vd, np.inf)
+    return dist.min(axis=1), vd.argmin(axis=1)
+
+
+def _grashof_penalty(d, a, b, c, kind, L):
+    if kind is None:
+        return 0.0
+    Ls = np.sort(np.stack([d, a, b, c]), axis=0)
+    g1 = (Ls[0] + Ls[3] - Ls[1] - Ls[2]) / L                 # < 0: Grashof
+    lo = lambda *v: np.minimum.reduce(v)
+    shortest = {"crank-rocker": a - lo(d, b, c), "double-crank": d - lo(a, b, c), "rocker-crank": c - lo(d, a, b),
+                "double-rocker": b - lo(d, a, c), "input-turns": np.minimum(a, d) - lo(b, c)}
+    if kind == "grashof":
+        return np.maximum(g1, 0)
+    if kind == "non-grashof":
+        return np.maximum(-g1, 0)
+    return np.maximum(g1, 0) + np.maximum(shortest[kind] / L, 0)
+
+
+def evaluate_population(X, problem) -> np.ndarray:
+    """The penalised objective of a population.
+
+    Parameters
+    ----------
+    X : ndarray, shape (k, P)
+        Design vectors as :func:`scipy.optimize.differential_evolution` passes them with
+        ``vectorized=True``: k variables along the first axis, P members.
+    problem : _Problem
+
+    Returns
+    -------
+    ndarray, shape (P,)
+    """
+    return problem.objective(np.asarray(X).reshape(problem.k, -1).T)
+
+
+@dataclass
+class _Problem:
+    targets: np.ndarray
+    timing: np.ndarray | None
+    samples: int
+    grashof: str | None
+    min_transmission: float | None
+    max_length_ratio: float | None
+    ordered: bool
+    L: float
+    details: bool = False
+
+    @property
+    def k(self):
+        return 9 if self.timing is None else 10
+
+    def _branch_terms(self, X, branch):
+        T = self.targets
+        P = X.shape[0]
+        m = self.samples
+        if self.timing is None:
+            th = np.broadcast_to(np.linspace(-np.pi, np.pi, m, endpoint=False)[None, :], (P, m))
+            C, mu = _solve_pop(X, th, branch)
+            dist, idx = _seg_dist(C, T)
+            nan_frac = np.zeros(P)
+            no_curve = ~np.any(np.isfinite(C[..., 0]), axis=1)
+            err = np.sqrt(np.mean(np.minimum(dist, 1e3 * self.L) ** 2, axis=1)) / self.L
+            err = np.where(no_curve, 1e3, err)
+            pen = np.zeros(P)
+            if self.ordered and len(T) > 2:
+                fw = np.mod(np.diff(idx, axis=1), m).sum(axis=1)
+                bw = np.mod(-np.diff(idx, axis=1), m).sum(axis=1)
+                pen += np.maximum(np.minimum(fw, bw) - m, 0) / m
+            work_mu = mu
+        else:
+            th1 = X[:, 9:10]
+            tau = self.timing[None, :]
+            span = np.linspace(self.timing.min(), self.timing.max(), m)[None, :]
+            th = np.concatenate([th1 + tau, th1 + span], axis=1)
+            C, mu = _solve_pop(X, th, branch)
+            n = len(T)
+            diff = C[:, :n] - T[None]
+            dist = np.linalg.norm(diff, axis=-1)
+            nan_frac = np.mean(~np.isfinite(C[:, :, 0]), axis=1)
+            dist = np.where(np.isfinite(dist), dist, 10 * self.L)
+            err = np.sqrt(np.mean(dist ** 2, axis=1)) / self.L
+            pen = 10 * nan_frac
+            work_mu = mu[:, n:]
+        if self.min_transmission is not None:
+            dev = np.minimum(work_mu, np.pi - work_mu)
+            worst = np.nanmin(np.where(np.isfinite(dev), dev, np.inf), axis=1)
+            worst = np.where(np.isfinite(worst), worst, 0.0)
+            pen += np.maximum(self.min_transmission - worst, 0) / max(self.min_transmission, 1e-9)
+        return err, pen, nan_frac
+
+    def objective(self, X):
+        X = np.atleast_2d(np.asarray(X, dtype=float))
+        _O2, d, _g, a, b, c, _, _ = _unpack(X)
+        pen = _grashof_penalty(d, a, b, c, self.grashof, self.L)
+        if self.max_length_ratio is not None:
+            Ls = np.stack([d, a, b, c])
+            ratio = Ls.max(axis=0) / np.maximum(Ls.min(axis=0), 1e-300)
+            pen = pen + np.maximum(ratio - self.max_length_ratio, 0) / self.max_length_ratio
+        best = np.full(X.shape[0], np.inf)
+        for br in ("open", "crossed"):
+            e, p, _ = self._branch_terms(X, br)
+            best = np.minimum(best, e + PENALTY * (p + pen))
+        return np.where(np.isfinite(best), best, 1e6)
+
+    def best_branch(self, x):
+        X = np.atleast_2d(x)
+        vals = []
+        for br in ("open", "crossed"):
+            e, p, _ = self._branch_terms(X, br)
+            vals.append(float(e[0] + PENALTY * p[0]))
+        return ("open", "crossed")[int(np.argmin(vals))]
+
+
+def _region(reg, name, default):
+    if reg is None:
+        return default
+    try:
+        (x0, x1), (y0, y1) = reg
+        x0, x1, y0, y1 = map(float, (x0, x1, y0, y1))
+    except (TypeError, ValueError):
+        raise SynthesisError(f"the pivot region of {name} must be ((x_min, x_max), (y_min, y_max)), m; got {reg!r}") \
+            from None
+    if not (x0 < x1 and y0 < y1):
+        raise SynthesisError(f"the pivot region of {name} is empty: x in [{x0}, {x1}], y in [{y0}, {y1}] m")
+    return [(x0, x1), (y0, y1)]
+
+
+def _design_from(x, branch, direction=1, theta=None):
+    O2, O4 = (float(x[0]), float(x[1])), (float(x[2]), float(x[3]))
+    cp = (float(math.hypot(x[7], x[8])), float(math.atan2(x[8], x[7])))
+    return FourBarDesign(O2, O4, float(x[4]), float(x[5]), float(x[6]), float(theta), branch, cp,
+                         direction=direction)
+
+
+def path_four_bar(targets, *, timing=None, pivot_regions=None, length_bounds=None, grashof=None,
+                  min_transmission=None, max_length_ratio=None, ordered=True, samples: int = 90,
+                  popsize: int = 15, maxiter: int = 300, seed=None, tol: float = 1e-3, polish: bool = True,
+                  n_polish: int = 8, de_tol: float = 1e-8) -> PathSynthesis:
+    """Synthesise a four-bar whose coupler point passes through (or near) target points.
+
+    Parameters
+    ----------
+    targets : array_like, shape (n, 2)
+        Points the coupler point is to pass through, m, in order (n >= 3).
+    timing : array_like, shape (n,), optional
+        Prescribed crank rotation from the first target to each target, rad
+        (``timing[0] == 0``); without it the crank angles are free.
+    pivot_regions : dict, optional
+        ``{"O2": ((x_min, x_max), (y_min, y_max)), "O4": ...}``, m; default: the targets'
+        bounding box widened by 1.5 times its size on every side.
+    length_bounds : (float, float), optional
+        Bounds of the crank, coupler and rocker lengths, m (default 0.05 to 3 times the targets' size).
+    grashof : str, optional
+        One of :data:`GRASHOF_TYPES`.
+    min_transmission : float, optional
+        Smallest acceptable transmission angle (deviation from 0 or pi), rad, over the
+        working range (the whole turn without timing; between the first and last target with).
+    max_length_ratio : float, optional
+        Largest acceptable ratio of the longest to the shortest link (ground included).
+    ordered : bool
+        Without timing: penalise designs whose curve meets the targets out of order.
+    samples : int
+        Crank angles per evaluation of the curve (or of the working range).
+    popsize, maxiter : int
+        Of :func:`scipy.optimize.differential_evolution` (population ``popsize * n_variables``).
+    seed : int or numpy.random.Generator, optional
+    tol : float
+        Largest distance from a target, m, for ``success``.
+    polish : bool
+        Refine the best members by least squares.
+    n_polish : int
+        How many of the best members of the final population to refine (the best one kept).
+    de_tol : float
+        Relative convergence tolerance of the evolution.
+
+    Returns
+    -------
+    PathSynthesis
+
+    Raises
+    ------
+    SynthesisError
+        Too few or coincident targets, a bad timing, an empty pivot region, an unknown
+        Grashof type.
+    """
+    from scipy.optimize import differential_evolution, least_squares
+
+    T = np.asarray(targets, dtype=float)
+    if T.ndim != 2 or T.shape[1] != 2:
+        raise SynthesisError(f"targets must have shape (n, 2), m; got shape {T.shape}")
+    if len(T) < 3:
+        raise SynthesisError(f"path generation needs at least 3 target points, got {len(T)}")
+    if not np.all(np.isfinite(T)):
+        raise SynthesisError("every target must be finite numbers")
+    L = float(np.ptp(T, axis=0).max())
+    if not L > 0:
+        raise SynthesisError("the targets all coincide: there is no path to generate")
+    for i in range(len(T)):
+        for j in range(i + 1, len(T)):
+            if np.hypot(*(T[i] - T[j])) < 1e-9 * L and timing is None:
+                raise SynthesisError(f"targets {i + 1} and {j + 1} coincide; without timing a point can be met once")
+    tau = None
+    if timing is not None:
+        tau = np.asarray(timing, dtype=float).ravel()
+        if tau.shape != (len(T),):
+            raise SynthesisError(f"timing must give one crank rotation per target ({len(T)}), got {tau.size}")
+        if not np.all(np.isfinite(tau)) or abs(tau[0]) > 1e-15:
+            raise SynthesisError("timing must be finite and start at 0 (the rotation from the first target)")
+        if np.ptp(tau) >= TWO_PI + 1e-12:
+            raise SynthesisError("the timing spans more than a turn of the crank")
+    if grashof is not None and grashof not in GRASHOF_TYPES:
+        raise SynthesisError(f"unknown Grashof type {grashof!r}; choose one of {', '.join(GRASHOF_TYPES)}")
+    if min_transmission is not None and not 0 <= min_transmission < np.pi / 2:
+        raise SynthesisError(f"min_transmission must be in [0, 90) deg, got {math.degrees(min_transmission):g} deg")
+    if max_length_ratio is not None and not max_length_ratio >= 1:
+        raise SynthesisError(f"max_length_ratio must be >= 1, got {max_length_ratio!r}")
+    if samples < 8:
+        raise SynthesisError(f"samples must be at least 8, got {samples}")
+    lo_xy, hi_xy = T.min(axis=0) - 1.5 * L, T.max(axis=0) + 1.5 * L
+    default = [(lo_xy[0], hi_xy[0]), (lo_xy[1], hi_xy[1])]
+    regs = dict(pivot_regions or {})
+    unknown = set(regs) - {"O2", "O4"}
+    if unknown:
+        raise SynthesisError(f"pivot regions can be given for O2 and O4 only, not {', '.join(sorted(unknown))}")
+    r2, r4 = _region(regs.get("O2"), "O2", default), _region(regs.get("O4"), "O4", default)
+    lb = (0.05 * L, 3.0 * L) if length_bounds is None else tuple(map(float, length_bounds))
+    if not 0 < lb[0] < lb[1]:
+        raise SynthesisError(f"length_bounds must be 0 < low < high, m; got {length_bounds!r}")
+    cpb = (-2.5 * L, 2.5 * L)
+    bounds = [*r2, *r4, lb, lb, lb, cpb, cpb] + ([(-np.pi, np.pi)] if tau is not None else [])
+    prob = _Problem(T, tau, int(samples), grashof, min_transmission, max_length_ratio, bool(ordered), L)
+
+    rng = np.random.default_rng(seed)
+    res = differential_evolution(evaluate_population, bounds, args=(prob,), popsize=popsize, maxiter=maxiter,
+                                 rng=rng, tol=de_tol, polish=False, vectorized=True, updating="deferred",
+                                 init="latinhypercube")
+    x = np.array(res.x)
+    f_best = float(prob.objective(x[None])[0])
+    branch = prob.best_branch(x)
+
+    # crank angles at the targets: prescribed, or those of the nearest curve points
+    def angles_of(xv, br):
+        if tau is not None:
+            return xv[9] + tau
+        m = 4 * prob.samples
+        th = np.linspace(-np.pi, np.pi, m, endpoint=False)
+        C, _ = _solve_pop(xv[None], th[None], br)
+        d = np.linalg.norm(C[0][:, None, :] - T[None], axis=-1)
+        d = np.where(np.isfinite(d), d, np.inf)
+        return th[np.argmin(d, axis=0)]
+
+    th_t = angles_of(x, branch)
+    if polish:
+        lo = np.array([b[0] for b in bounds[:9]])
+        hi = np.array([b[1] for b in bounds[:9]])
+        pop = np.asarray(getattr(res, "population", x[None]))
+        en = np.asarray(getattr(res, "population_energies", [f_best]))
+        starts = [x] + [pop[i] for i in np.argsort(en)[:n_polish] if not np.allclose(pop[i], x)]
+        for xs in starts[:max(n_polish, 1)]:
+            br = prob.best_branch(xs)
+            th0 = angles_of(xs, br)
+            z0 = np.concatenate([np.clip(xs[:9], lo, hi), th0 if tau is None else [xs[9]]])
+            lo_z = np.concatenate([lo, np.full(len(z0) - 9, -np.inf)])
+            hi_z = np.concatenate([hi, np.full(len(z0) - 9, np.inf)])
+            pad = 1e-12 * (hi - lo)
+            z0[:9] = np.clip(z0[:9], lo + pad, hi - pad)
+
+            def resid(z, br=br):
+                th = (z[9] + tau) if tau is not None else z[9:]
+                C, _ = _solve_pop(z[None, :9], th[None], br)
+                r = (C[0] - T).ravel() / L
+                return np.where(np.isfinite(r), r, 10.0)
+
+            try:
+                ls = least_squares(resid, z0, bounds=(lo_z, hi_z), xtol=1e-15, ftol=1e-15, gtol=1e-15,
+                                   max_nfev=(100 if tau is not None else 20) * len(z0))
+            except ValueError:
+                continue
+            xz = ls.x[:9] if tau is None else ls.x[:10]
+            f_new = float(prob.objective(xz[None])[0])
+            if f_new < f_best:
+                x, f_best, branch = np.array(xz), f_new, prob.best_branch(xz)
+                th_t = np.asarray(ls.x[9:] if tau is None else ls.x[9] + tau, dtype=float)
+            if f_best < 1e-9:
+                break
+    th_t = np.pi - np.mod(np.pi - th_t, TWO_PI)
+    design0 = _design_from(x, branch, 1, th_t[0])
+    Ls = sorted(design0.lengths.values())
+    if not Ls[3] < Ls[0] + Ls[1] + Ls[2]:
+        raise SynthesisError("no four-bar within the bounds reaches the targets: the best design found cannot even "
+                             f"close its loop (links {', '.join(f'{v:.4g}' for v in Ls)} m); the targets are out of "
+                             "reach -- widen the pivot regions or the length bounds")
+    C = design0.solve(th_t)["C"]
+    errors = np.linalg.norm(C - T, axis=1)
+    errors = np.where(np.isfinite(errors), errors, np.inf)
+    defects = design0.defects(th_t)
+    direction = defects.direction or (1 if tau is None or tau[-1] >= 0 else -1)
+    if tau is not None:
+        direction = 1 if tau[np.argmax(np.abs(tau))] >= 0 else -1
+    design = _design_from(x, branch, direction, th_t[0])
+    cons = _constraint_report(design, prob, th_t, tau)
+    max_err = float(errors.max())
+    ok = max_err <= tol and all(c["ok"] for c in cons.values())
+    msg = (f"the coupler point passes within {max_err:.3g} m of every target" if max_err <= tol else
+           f"the best design misses a target by {max_err:.3g} m (more than tol = {tol:g} m): the targets may be "
+           "out of reach of a four-bar under these constraints")
+    bad = [k for k, c in cons.items() if not c["ok"]]
+    if bad:
+        msg += f"; constraints not met: {', '.join(bad)}"
+    return PathSynthesis(design, T, th_t, errors, max_err, cons, defects, bool(ok), msg, int(res.nfev),
+                         int(res.nit), f_best, tau)
+
+
+def _constraint_report(design, prob, th_t, tau):
+    out = {}
+    d, a, b, c = design.ground, design.crank, design.coupler, design.rocker
+    if prob.grashof is not None:
+        kind = design.classify().kind
+        pen = float(_grashof_penalty(np.array([d]), np.array([a]), np.array([b]), np.array([c]), prob.grashof,
+                                     prob.L)[0])
+        out["grashof"] = {"value": kind, "limit": prob.grashof, "ok": pen <= 1e-12}
+    if prob.max_length_ratio is not None:
+        r = max(d, a, b, c) / min(d, a, b, c)
+        out["max_length_ratio"] = {"value": r, "limit": prob.max_length_ratio, "ok": r <= prob.max_length_ratio + 1e-9}
+    if prob.min_transmission is not None:
+        if tau is None:
+            th = np.linspace(-np.pi, np.pi, 4 * prob.samples)
+        else:
+            th = th_t[0] + np.linspace(tau.min(), tau.max(), 4 * prob.samples)
+        mu = design.solve(th)["transmission"]
+        dev = np.minimum(mu, np.pi - mu)
+        worst = float(np.nanmin(dev)) if np.any(np.isfinite(dev)) else 0.0
+        out["min_transmission"] = {"value": worst, "limit": prob.min_transmission,
+                                   "ok": worst >= prob.min_transmission - 1e-3}
+    return out
