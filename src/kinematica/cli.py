@@ -201,6 +201,83 @@ def _print_summary(s: dict, out: Path):
 
 
 @app.command()
+def simulate(
+    file: Path = typer.Argument(..., help="mechanism file with masses (YAML or JSON)"),
+    t_end: float = typer.Option(..., "--t-end", help="final time, s"),
+    out: Path = typer.Option(Path("out"), "-o", "--out", help="results folder (created or updated)"),
+    effort: List[str] = typer.Option([], "--effort", help="DRIVER=VALUE: a constant torque (N·m) or force (N)"),
+    method: str = typer.Option("DOP853", "--method", help="DOP853, RK45, Radau, BDF or LSODA"),
+    rtol: float = typer.Option(1e-10, "--rtol"),
+    atol: float = typer.Option(1e-12, "--atol"),
+    samples: int = typer.Option(401, "--samples", min=2, help="output samples"),
+    quiet: bool = typer.Option(False, "--quiet", "-q"),
+):
+    """Simulate the motion under given efforts (drivers become actuators) from the sketch at rest."""
+    from .dynamics import simulate as run
+    from .model import load_mechanism
+    from .units import UnitError, parse_quantity
+
+    efforts = {}
+    for item in effort:
+        if "=" not in item:
+            raise _Exit(EXIT_INPUT, f"--effort expects DRIVER=VALUE, got {item!r}")
+        k, v = item.split("=", 1)
+        try:
+            efforts[k] = float(v)
+        except ValueError:
+            try:
+                efforts[k] = parse_quantity(v, "torque")
+            except UnitError:
+                try:
+                    efforts[k] = parse_quantity(v, "force")
+                except UnitError as exc:
+                    raise _Exit(EXIT_INPUT, f"--effort {k}: {exc}") from None
+    if not t_end > 0:
+        raise _Exit(EXIT_INPUT, f"--t-end must be positive, got {t_end}")
+    try:
+        mech = load_mechanism(file)
+        unknown = set(efforts) - {d.name for d in mech.drivers}
+        if unknown:
+            raise _Exit(EXIT_INPUT, f"--effort names no driver: {', '.join(sorted(unknown))} (drivers: "
+                                    f"{', '.join(d.name for d in mech.drivers) or 'none'})")
+        res = run(mech, t_end, efforts=efforts, method=method, rtol=rtol, atol=atol,
+                  t_eval=np.linspace(0.0, t_end, samples))
+    except _Exit:
+        raise
+    except Exception as exc:  # noqa: BLE001
+        _fail(exc)
+    out = Path(out)
+    parent = out.resolve().parent
+    parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=parent))
+    try:
+        cols = res.columns()
+        names = list(cols)
+        import csv
+
+        with open(tmp / "simulation.csv", "w", newline="", encoding="utf-8") as fh:
+            w = csv.writer(fh)
+            w.writerow(names)
+            for row in np.column_stack([np.asarray(cols[n], dtype=float) for n in names]):
+                w.writerow(["" if not np.isfinite(v) else repr(float(v)) for v in row])
+        summary = {"file": str(file), "t_end": t_end, "success": bool(res.success), "message": res.message,
+                   "steps": int(res.n_steps), "max_constraint_violation": float(np.nanmax(res.constraint_violation)),
+                   "energy": {"initial": float(res.energy[0]), "final": float(res.energy[-1])},
+                   "singular_passages": [float(x) for x in res.singular_passages]}
+        (tmp / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
+        out.mkdir(parents=True, exist_ok=True)
+        for f in (tmp / "simulation.csv", tmp / "summary.json"):
+            f.replace(out / f.name)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    if not quiet:
+        out_console.print(f"{mech.name}: {res.message}; {res.n_steps} steps, constraint violation ≤ "
+                          f"{summary['max_constraint_violation']:.2g}; results written to {out}/", highlight=False)
+    if not res.success:
+        raise _Exit(EXIT_NUMERIC if res.status < 0 else 0, "" if res.status >= 0 else res.message)
+
+
+@app.command()
 def check(file: Path = typer.Argument(..., help="mechanism file (YAML or JSON)")):
     """Validate a mechanism file and report every problem at once, with its mobility."""
     from .kinematics import check_drivers, dyad_plan, mobility

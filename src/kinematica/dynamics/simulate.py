@@ -1,0 +1,841 @@
+"""Direct dynamics: the motion of a mechanism under given efforts, from a given state.
+
+The general path integrates the Cartesian equations of motion (the augmented, index-1 form)::
+
+    [ M      Phi_q^T ] [ q''    ]   [ Q + Q_v + Q_e + Q_f ]
+    [ Phi_q  0       ] [ lambda ] = [ gamma               ]
+
+with ``Q`` gravity and the model's loads (:func:`~kinematica.dynamics.system.applied_forces`),
+``Q_v`` the quadratic-velocity forces, ``Q_e`` the efforts of the drivers (each dropped driver
+becomes an actuator whose torque or force is given) and ``Q_f`` Coulomb friction from the
+multipliers (fixed-point iteration).  The multipliers are found in the mass-weighted range
+space, ``(Phi_q M^-1 Phi_q^T) lambda = Phi_q M^-1 F - gamma``, by a truncated eigen-solve,
+so the accelerations stay defined where the constraint Jacobian loses rank (change points,
+redundant constraints).  After every accepted step the state is projected, in the metric of
+``M``, onto the position manifold ``Phi(q, t) = 0`` (Newton) and the velocity manifold
+``Phi_q q' = nu`` — which is what carries the integration through a change point along the
+smooth continuation, where a naive index-1 integration drifts, stalls or bounces back.
+
+The minimal-coordinate path (:func:`simulate_one_dof`) integrates Eksergian's equation of a
+one-degree-of-freedom mechanism in its driver coordinate ``theta``::
+
+    I(theta) theta'' + 1/2 I'(theta) theta'^2 = Q_theta(theta, theta', t)
+
+with the equivalent inertia ``I = q_theta^T M q_theta`` and the velocity coefficients
+``q_theta``, ``q_theta_theta`` from the kinematic solver (closed forms where the topology
+allows, see :func:`kinematica.solve_sweep`).
+"""
+
+from __future__ import annotations
+
+import inspect
+import math
+from dataclasses import dataclass, field, replace
+from typing import Callable
+
+import numpy as np
+from scipy.integrate import BDF, DOP853, LSODA, RK45, Radau
+from scipy.optimize import brentq
+
+from ..errors import KinematicaError, UnsupportedError
+from ..kinematics import constraints as C
+from ..model.mechanism import GROUND, JointFriction, Mechanism, Prismatic, Revolute
+from .system import applied_forces, check_masses, energies, mass_matrix, quadratic_velocity_forces
+
+METHODS = {"DOP853": DOP853, "RK45": RK45, "Radau": Radau, "BDF": BDF, "LSODA": LSODA}
+STABILISATIONS = ("projection", "none")
+
+#: status codes of a :class:`SimulationResult`
+FINISHED, STOPPED_BY_EVENT, FAILED = 0, 1, -1
+
+
+class SimulationError(KinematicaError, RuntimeError):
+    """A simulation could not be set up or started (bad state, unknown option, no mass)."""
+
+
+# --------------------------------------------------------------------- events
+
+@dataclass(frozen=True)
+class Event:
+    """A scalar function of the state whose sign change marks (or stops) a simulation.
+
+    Attributes
+    ----------
+    function : callable
+        ``function(t, q, qd) -> float`` with ``t`` in s and ``q``, ``qd`` of shape (nq,).
+    name : str
+    terminal : bool
+        Stop the run at the first crossing.
+    direction : float
+        0: any crossing; > 0: only from negative to positive; < 0: only from positive to negative.
+    """
+
+    function: Callable
+    name: str = "event"
+    terminal: bool = False
+    direction: float = 0.0
+
+
+@dataclass(frozen=True)
+class EventRecord:
+    """One crossing found during a run: event name, time (s), state, and whether it stopped the run."""
+
+    name: str
+    t: float
+    q: np.ndarray
+    qd: np.ndarray
+    terminal: bool
+
+
+def sign_change(function, name="sign change", *, terminal=False, direction=0.0) -> Event:
+    """An :class:`Event` at the zeros of ``function(t, q, qd)``."""
+    return Event(function, name, terminal, direction)
+
+
+def _joint_angle_fn(mech: Mechanism, joint: str):
+    el = next((e for e in mech.joints if e.name == joint), None)
+    if el is None:
+        raise SimulationError(f"no joint named {joint!r}; joints are: {', '.join(e.name for e in mech.joints)}")
+
+    def ang(b, q):
+        return 0.0 if b == GROUND else q[3 * b + 2] + mech.bodies[b].reference_angle
+
+    if isinstance(el, Revolute):
+        return lambda t, q, qd: ang(el.j, q) - ang(el.i, q), el
+    if isinstance(el, Prismatic):
+        def travel(t, q, qd):
+            st = C.BodyStates(q)
+            d = st.point(el.j, el.s_j) - st.point(el.i, el.s_i)
+            return float(C.dot(st.A(el.i, el.axis), d))
+        return travel, el
+    raise SimulationError(f"joint limits apply to revolute and prismatic joints; {joint!r} is a {type(el).__name__}")
+
+
+def joint_limit(mech: Mechanism, joint: str, lower=None, upper=None, *, terminal=True) -> list[Event]:
+    """Events at the limits of a joint's travel.
+
+    Parameters
+    ----------
+    joint : str
+        A revolute joint (the angle of its second link's line relative to its first link's, rad)
+        or a prismatic one (travel of the slider point along the axis from the guide point, m).
+    lower, upper : float, optional
+        Limits, rad or m.
+    """
+    fn, _ = _joint_angle_fn(mech, joint)
+    out = []
+    if lower is not None:
+        out.append(Event(lambda t, q, qd: fn(t, q, qd) - lower, f"{joint} lower limit", terminal, -1.0))
+    if upper is not None:
+        out.append(Event(lambda t, q, qd: fn(t, q, qd) - upper, f"{joint} upper limit", terminal, 1.0))
+    return out
+
+
+def position_reached(mech: Mechanism, point: str, axis: str, value: float, *, terminal=True,
+                     direction=0.0) -> Event:
+    """An event when a named point's ``axis`` ("x" or "y") coordinate reaches ``value`` (m)."""
+    p = mech.point(point)
+    k = {"x": 0, "y": 1}.get(axis)
+    if k is None:
+        raise SimulationError(f"axis must be 'x' or 'y', got {axis!r}")
+
+    def f(t, q, qd):
+        st = C.BodyStates(q)
+        return float(st.point(p.body, p.local)[k] - value)
+    return Event(f, f"{point}.{axis} = {value:g}", terminal, direction)
+
+
+def angle_reached(mech: Mechanism, body: str, angle: float, *, terminal=True, direction=0.0) -> Event:
+    """An event when a body's link angle (``phi + reference_angle``, rad, not wrapped) reaches ``angle``."""
+    b = mech.body_index(body)
+    ref = mech.bodies[b].reference_angle
+    return Event(lambda t, q, qd: q[3 * b + 2] + ref - angle, f"{body} angle = {angle:g}", terminal, direction)
+
+
+# --------------------------------------------------------------------- result
+
+@dataclass(frozen=True)
+class SimulationResult:
+    """The motion found by :func:`simulate`.
+
+    Attributes
+    ----------
+    mechanism : Mechanism
+    t : ndarray, shape (n,)
+        Times, s.
+    q, qd, qdd : ndarray, shape (n, nq)
+        Coordinates (m, rad), velocities, accelerations.
+    multipliers : ndarray, shape (n, m)
+        Lagrange multipliers of the constraint rows (joints, then prescribed drivers), N or N·m;
+        the joint forces are ``-Phi_q^T lambda``.
+    rows : list of (str, str)
+        ``(element, row kind)`` of each multiplier.
+    position_violation, velocity_violation : ndarray, shape (n,)
+        ``max |Phi|`` (m or rad) and ``max |Phi_q q' - nu|`` (m/s or rad/s) after stabilisation.
+    kinetic_energy, potential_energy : ndarray, shape (n,)
+        J (gravity and springs in the potential).
+    input_power, external_power, dissipated_power : ndarray, shape (n,)
+        Power of the drivers' efforts, of the point forces and torques, and lost in dampers and
+        friction, W: ``input + external = d(T + V)/dt + dissipated``.
+    efforts : dict
+        Driver name -> ndarray (n,): torque (N·m) or force (N) applied by each dropped driver.
+    events : list of EventRecord
+    singular_passages : list of float
+        Times (s) at which the constraint Jacobian lost rank (a change point or another
+        singular position) and the run passed through it.
+    singularity : ndarray, shape (n,)
+        ``sigma_min / sigma_max`` of the row-normalised constraint Jacobian (0 when singular).
+    status : int
+        0 reached ``t_end``; 1 stopped by a terminal event; -1 the integrator failed.
+    message : str
+    method : str
+    n_steps, n_rejected, nfev : int
+    """
+
+    mechanism: Mechanism
+    t: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+    multipliers: np.ndarray
+    rows: list
+    position_violation: np.ndarray
+    velocity_violation: np.ndarray
+    kinetic_energy: np.ndarray
+    potential_energy: np.ndarray
+    input_power: np.ndarray
+    external_power: np.ndarray
+    dissipated_power: np.ndarray
+    efforts: dict
+    events: list
+    singular_passages: list
+    singularity: np.ndarray
+    status: int
+    message: str
+    method: str
+    n_steps: int = 0
+    nfev: int = 0
+
+    @property
+    def success(self) -> bool:
+        return self.status >= 0
+
+    @property
+    def energy(self) -> np.ndarray:
+        """Total mechanical energy ``T + V``, J, shape (n,)."""
+        return self.kinetic_energy + self.potential_energy
+
+    @property
+    def constraint_violation(self) -> float:
+        """Largest position or velocity violation over the run."""
+        return float(max(np.max(self.position_violation), np.max(self.velocity_violation)))
+
+    def body_state(self, name: str) -> dict:
+        """``x``, ``y`` (m), ``angle`` (rad, not wrapped), ``vx``, ``vy``, ``omega``, ``ax``, ``ay``, ``alpha``
+        of a body's reference point and rotation, each shape (n,)."""
+        b = self.mechanism.body_index(name)
+        k = 3 * b
+        return {"x": self.q[:, k], "y": self.q[:, k + 1],
+                "angle": self.q[:, k + 2] + self.mechanism.bodies[b].reference_angle,
+                "vx": self.qd[:, k], "vy": self.qd[:, k + 1], "omega": self.qd[:, k + 2],
+                "ax": self.qdd[:, k], "ay": self.qdd[:, k + 1], "alpha": self.qdd[:, k + 2]}
+
+    def joint_force(self, name: str) -> np.ndarray:
+        """Force on a joint's first link from its second, N, shape (n, 2) (the first pair of a compound pin)."""
+        r0 = 0
+        for e in self.mechanism.joints:
+            if e.name == name:
+                if isinstance(e, Revolute):
+                    return -self.multipliers[:, r0:r0 + 2]
+                normal_local = np.array([-e.axis[1], e.axis[0]])
+                phi = np.zeros(len(self.t)) if e.i == GROUND else self.q[:, 3 * e.i + 2]
+                nrm = C.rotate(np.cos(phi), np.sin(phi), normal_local)
+                return self.multipliers[:, r0 + (1 if isinstance(e, Prismatic) else 0), None] * nrm
+            r0 += e.n_equations
+        raise KeyError(f"no joint named {name!r}")
+
+    def columns(self) -> dict:
+        """Named columns (SI) for tables."""
+        mech = self.mechanism
+        cols = {"t [s]": self.t}
+        for b in mech.bodies:
+            s = self.body_state(b.name)
+            cols.update({f"{b.name}.x [m]": s["x"], f"{b.name}.y [m]": s["y"], f"{b.name}.angle [rad]": s["angle"],
+                         f"{b.name}.omega [rad/s]": s["omega"], f"{b.name}.alpha [rad/s^2]": s["alpha"]})
+        for name, e in self.efforts.items():
+            cols[f"{name}.effort"] = e
+        cols["kinetic_energy [J]"] = self.kinetic_energy
+        cols["potential_energy [J]"] = self.potential_energy
+        cols["position_violation"] = self.position_violation
+        return cols
+
+
+# --------------------------------------------------------------------- the equations
+
+def _effort_function(spec, name):
+    """Normalise an effort to ``f(t, q, qd) -> float``."""
+    if callable(spec):
+        try:
+            n = len(inspect.signature(spec).parameters)
+        except (TypeError, ValueError):
+            n = 1
+        if n >= 3:
+            return spec
+        if n == 1:
+            return lambda t, q, qd: spec(t)
+        raise SimulationError(f"the effort of driver {name!r} must be a number, f(t) or f(t, q, qd)")
+    try:
+        v = float(spec)
+    except (TypeError, ValueError):
+        raise SimulationError(f"the effort of driver {name!r} must be a number, f(t) or f(t, q, qd); "
+                              f"got {type(spec).__name__}") from None
+    return lambda t, q, qd: v
+
+
+def _truncated_solve(S, r, rcond):
+    """Solve ``S x = r`` for symmetric positive semi-definite ``S``, dropping its null space."""
+    w, V = np.linalg.eigh(S)
+    keep = w > rcond * max(w[-1], 1e-300)
+    return V[:, keep] @ ((V[:, keep].T @ r) / w[keep])
+
+
+class _Equations:
+    """The mechanism's equations of motion with some drivers kept as prescribed motions."""
+
+    def __init__(self, mech: Mechanism, efforts, prescribed, rcond):
+        check_masses(mech)
+        if any(b.inertia <= 0 or b.mass <= 0 for b in mech.bodies):
+            bad = [b.name for b in mech.bodies if b.inertia <= 0 or b.mass <= 0]
+            raise SimulationError(f"direct dynamics needs a positive mass and inertia for every body; {bad} have not")
+        names = {d.name for d in mech.drivers}
+        for n in list(prescribed) + list(efforts):
+            if n not in names:
+                raise SimulationError(f"no driver named {n!r}; drivers are: {', '.join(sorted(names)) or '(none)'}")
+        both = set(prescribed) & set(efforts)
+        if both:
+            raise SimulationError(f"drivers {sorted(both)} are given both an effort and a prescribed motion")
+        self.mech = mech
+        self.cmech = replace(mech, drivers=tuple(d for d in mech.drivers if d.name in prescribed))
+        self.free = [d for d in mech.drivers if d.name not in prescribed]
+        self.efforts = {d.name: _effort_function(efforts.get(d.name, 0.0), d.name) for d in self.free}
+        self.friction = [ld for ld in mech.loads if isinstance(ld, JointFriction)]
+        self.starts = np.cumsum([0] + [e.n_equations for e in mech.joints])[:-1]
+        self.rcond = rcond
+        self.nfev = 0
+
+    def constraints(self, q, t, qd=None):
+        return C.evaluate(self.cmech, q, t, qd, need_gamma=qd is not None)
+
+    def minv(self, q):
+        M = mass_matrix(self.mech, q)
+        nb = self.mech.n_bodies
+        blocks = np.linalg.inv(np.stack([M[3 * k:3 * k + 3, 3 * k:3 * k + 3] for k in range(nb)]))
+        Mi = np.zeros_like(M)
+        for k in range(nb):
+            Mi[3 * k:3 * k + 3, 3 * k:3 * k + 3] = blocks[k]
+        return M, Mi
+
+    def effort_forces(self, t, q, qd):
+        Q = np.zeros_like(q)
+        values, power = {}, 0.0
+        st = C.BodyStates(q, qd)
+        for d in self.free:
+            u = float(self.efforts[d.name](t, q, qd))
+            values[d.name] = u
+            _, ji, jj, _, _ = C.element_rows(d, st, t)
+            if d.i != GROUND:
+                Q[3 * d.i:3 * d.i + 3] += u * ji[0]
+            if d.j != GROUND:
+                Q[3 * d.j:3 * d.j + 3] += u * jj[0]
+        power = float(Q @ qd)
+        return Q, values, power
+
+    def accelerations(self, t, q, qd, naive=False):
+        """``q''`` (nq,), ``lambda`` (m,) and the powers at one state."""
+        self.nfev += 1
+        M, Mi = self.minv(q)
+        _, J, nu, gamma = self.constraints(q, t, qd)
+        Qa, p_ext, p_diss = applied_forces(self.mech, q, qd, t)
+        Qe, eff, p_in = self.effort_forces(t, q, qd)
+        F = Qa + quadratic_velocity_forces(self.mech, q, qd) + Qe
+        if naive:  # the plain augmented system, for comparison
+            m = len(gamma)
+            K = np.block([[M, J.T], [J, np.zeros((m, m))]])
+            x = np.linalg.solve(K, np.concatenate([F, gamma]))
+            return x[:len(q)], x[len(q):], (eff, p_in, float(p_ext), float(p_diss))
+        S = J @ Mi @ J.T
+        lam = _truncated_solve(S, J @ (Mi @ F) - gamma, self.rcond)
+        f_diss = 0.0
+        if self.friction:
+            from .inverse import _friction_forces
+
+            for _ in range(200):
+                Qf, fd = _friction_forces(self.mech, q[None], qd[None], lam[None], self.starts)
+                new = _truncated_solve(S, J @ (Mi @ (F + Qf[0])) - gamma, self.rcond)
+                done = np.max(np.abs(new - lam)) <= 1e-12 * max(1.0, np.max(np.abs(new)))
+                lam = new
+                if done:
+                    break
+            Qf, fd = _friction_forces(self.mech, q[None], qd[None], lam[None], self.starts)
+            F = F + Qf[0]
+            f_diss = float(fd[0])
+        qdd = Mi @ (F - J.T @ lam)
+        return qdd, lam, (eff, p_in, float(p_ext), float(p_diss) + f_diss)
+
+    def project(self, q, qd, t, tol):
+        """Mass-weighted projection onto ``Phi = 0`` (Newton) and ``Phi_q q' = nu``."""
+        _, Mi = self.minv(q)
+        scale = tol * self.mech.characteristic_length
+        for _ in range(20):
+            phi, J, _, _ = self.constraints(q, t)
+            if np.max(np.abs(phi), initial=0.0) <= scale:
+                break
+            S = J @ Mi @ J.T
+            q = q - Mi @ (J.T @ _truncated_solve(S, phi, self.rcond))
+        phi, J, nu, _ = self.constraints(q, t)
+        S = J @ Mi @ J.T
+        qd = qd - Mi @ (J.T @ _truncated_solve(S, J @ qd - nu, self.rcond))
+        return q, qd, float(np.max(np.abs(phi), initial=0.0)), float(np.max(np.abs(J @ qd - nu), initial=0.0))
+
+    def singularity(self, q, t):
+        phi, J, _, _ = self.constraints(q, t)
+        if J.shape[0] == 0:
+            return 1.0
+        n = np.linalg.norm(J, axis=1, keepdims=True)
+        n[n == 0] = 1.0
+        sv = np.linalg.svd(J / n, compute_uv=False)
+        return float(sv[-1] / sv[0]) if J.shape[0] <= J.shape[1] else 1.0
+
+
+def _row_names(cmech):
+    rows = []
+    for e in cmech.joints:
+        rows += {Revolute: [(e.name, "x"), (e.name, "y")],
+                 Prismatic: [(e.name, "rotation"), (e.name, "normal")]}.get(type(e), [(e.name, "normal")])
+    return rows + [(d.name, "driver") for d in cmech.drivers]
+
+
+def _initial_state(eqs: _Equations, q0, qd0, t0, tol):
+    mech = eqs.mech
+    q = mech.sketch_q() if q0 is None else np.array(q0, dtype=float)
+    qd = np.zeros(mech.nq) if qd0 is None else np.array(qd0, dtype=float)
+    for name, v in (("q0", q), ("qd0", qd)):
+        if v.shape != (mech.nq,):
+            raise SimulationError(f"{name} must have shape ({mech.nq},) (x, y, phi of every body), got {v.shape}")
+        if not np.all(np.isfinite(v)):
+            raise SimulationError(f"{name} has non-finite entries")
+    qp, qdp, pv, vv = eqs.project(q, qd, t0, tol)
+    if not pv <= 1e-6 * mech.characteristic_length:
+        raise SimulationError(f"the initial coordinates cannot be assembled (residual {pv:.3g} after projection)")
+    return qp, qdp
+
+
+# --------------------------------------------------------------------- the general path
+
+def simulate(mech: Mechanism, t_end: float, *, q0=None, qd0=None, t0: float = 0.0, efforts: dict | None = None,
+             prescribed=(), method: str = "DOP853", rtol: float = 1e-10, atol: float = 1e-12,
+             events=(), t_eval=None, max_step: float = math.inf, first_step=None,
+             stabilisation: str = "projection", projection_tol: float = 1e-13, rcond: float = 1e-13,
+             singular_tol: float = 1e-3, max_steps: int = 1_000_000) -> SimulationResult:
+    """Simulate the motion of a mechanism under given efforts (direct dynamics).
+
+    Parameters
+    ----------
+    mech : Mechanism
+        With the mass and moment of inertia of every body; gravity and loads from the model.
+    t_end : float
+        Final time, s.
+    q0, qd0 : array_like, shape (nq,), optional
+        Initial coordinates (default: the sketch) and velocities (default: rest); both are
+        projected onto the constraints first.
+    t0 : float
+        Initial time, s.
+    efforts : dict, optional
+        Driver name -> torque (N·m, angle drivers: on the driver's second link, reacting on the
+        first) or force (N, travel drivers) as a number, ``f(t)`` or ``f(t, q, qd)``.  Drivers
+        that are neither given an effort nor prescribed are free (zero effort).
+    prescribed : sequence of str
+        Drivers kept as prescribed motions (rheonomic constraints).
+    method : {"DOP853", "RK45", "Radau", "BDF", "LSODA"}
+        The integrator: explicit Dormand–Prince 8(5,3) / 5(4), or implicit Radau IIA (order 5)
+        and BDF for stiff problems.
+    rtol, atol : float
+        Integrator tolerances (atol in the units of q and qd).
+    events : sequence of Event
+        Crossings are recorded; terminal ones stop the run at the crossing.
+    t_eval : array_like, shape (k,), optional
+        Output times, s (default: every accepted step).
+    stabilisation : {"projection", "none"}
+        "projection": project onto the position and velocity manifolds after every step, and
+        solve for the multipliers in the range space of the Jacobian (passes change points);
+        "none": the naive index-1 integration of the plain augmented system (for comparison).
+    projection_tol : float
+        Newton tolerance of the position projection, relative to the characteristic length.
+    rcond : float
+        Relative eigenvalue below which a direction of ``Phi_q M^-1 Phi_q^T`` counts as lost.
+    singular_tol : float
+        ``sigma_min / sigma_max`` below which a pose is reported as a singular passage.
+    max_steps : int
+        Step budget; the run stops with status -1 when it is spent (a stalled integration).
+
+    Returns
+    -------
+    SimulationResult
+
+    Raises
+    ------
+    ModelError
+        When a body has no mass or inertia.
+    SimulationError
+        For an unknown method, driver or bad initial state.
+    """
+    if method not in METHODS:
+        raise SimulationError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
+    if stabilisation not in STABILISATIONS:
+        raise SimulationError(f"unknown stabilisation {stabilisation!r}; choose one of {', '.join(STABILISATIONS)}")
+    if not t_end > t0:
+        raise SimulationError(f"t_end must be after t0 = {t0:g} s, got {t_end!r}")
+    efforts = dict(efforts or {})
+    eqs = _Equations(mech, efforts, tuple(prescribed), rcond)
+    naive = stabilisation == "none"
+    q, qd = _initial_state(eqs, q0, qd0, t0, projection_tol)
+    nq = mech.nq
+    events = list(events)
+
+    def fun(t, y):
+        qs, qds = y[:nq], y[nq:]
+        if not naive:  # evaluate on the constraint manifold: the stages stay consistent
+            qs, qds, _, _ = eqs.project(qs, qds, t, projection_tol)
+        qdd, _, _ = eqs.accelerations(t, qs, qds, naive)
+        return np.concatenate([qds, qdd])
+
+    solver = METHODS[method](fun, t0, np.concatenate([q, qd]), t_end, rtol=rtol, atol=atol, max_step=max_step,
+                             **({"first_step": first_step} if first_step else {}))
+    times, states = [t0], [np.concatenate([q, qd])]
+    ev_prev = [float(e.function(t0, q, qd)) for e in events]
+    records = []
+    status, message = FINISHED, "reached t_end"
+    sing = [eqs.singularity(q, t0)]
+    passages = []
+    t_eval = None if t_eval is None else np.asarray(t_eval, dtype=float)
+    out_t, out_y = [], []
+    if t_eval is not None and len(t_eval) and t_eval[0] <= t0:
+        out_t.append(t0); out_y.append(states[0])
+    n_steps = 0
+    while solver.status == "running":
+        if n_steps >= max_steps:
+            status, message = FAILED, f"the step budget ({max_steps}) was spent at t = {solver.t:.6g} s (stalled)"
+            break
+        msg = solver.step()
+        if solver.status == "failed":
+            status, message = FAILED, f"the integrator failed at t = {solver.t:.6g} s: {msg}"
+            break
+        n_steps += 1
+        t_old, t_new = solver.t_old, solver.t
+        dense = solver.dense_output()
+        y = solver.y
+        if not np.all(np.isfinite(y)):
+            status, message = FAILED, f"the state became non-finite at t = {t_new:.6g} s"
+            break
+        if not naive:
+            qn, qdn, _, _ = eqs.project(y[:nq], y[nq:], t_new, projection_tol)
+            y = np.concatenate([qn, qdn])
+            solver.y = y
+            if isinstance(solver, BDF):  # BDF keeps the state in its difference array
+                solver.D[0] = y
+            solver.f = fun(t_new, y)
+        stop_at = None
+        for k, e in enumerate(events):
+            g1 = float(e.function(t_new, y[:nq], y[nq:]))
+            g0 = ev_prev[k]
+            ev_prev[k] = g1
+            if g0 == 0 or np.sign(g0) == np.sign(g1) or (e.direction > 0 and g1 < g0) or (e.direction < 0 and g1 > g0):
+                continue
+            h = lambda s: float(e.function(s, dense(s)[:nq], dense(s)[nq:]))  # noqa: E731
+            ts = brentq(h, t_old, t_new, xtol=1e-14, rtol=4 * np.finfo(float).eps) if h(t_old) * h(t_new) < 0 else t_new
+            ys = dense(ts)
+            qs, qds = (ys[:nq], ys[nq:]) if naive else eqs.project(ys[:nq], ys[nq:], ts, projection_tol)[:2]
+            records.append(EventRecord(e.name, ts, qs, qds, e.terminal))
+            if e.terminal and (stop_at is None or ts < stop_at[0]):
+                stop_at = (ts, np.concatenate([qs, qds]), e.name)
+        if t_eval is not None:
+            upto = t_new if stop_at is None else stop_at[0]
+            for te in t_eval[(t_eval > t_old) & (t_eval <= upto)]:
+                ye = dense(te)
+                if not naive:
+                    qe, qde, _, _ = eqs.project(ye[:nq], ye[nq:], te, projection_tol)
+                    ye = np.concatenate([qe, qde])
+                out_t.append(te); out_y.append(ye)
+        if stop_at is not None:
+            t_new, y = stop_at[0], stop_at[1]
+            status, message = STOPPED_BY_EVENT, f"stopped by the event {stop_at[2]!r} at t = {t_new:.9g} s"
+        s_new = eqs.singularity(y[:nq], t_new)
+        # a singular passage: the measure dips below the threshold and rises again; refine on the step
+        if len(sing) >= 2 and sing[-1] <= sing[-2] and s_new > sing[-1]:
+            tp, sp = _refine_passage(eqs, times[-2], t_new, times[-1], dense_prev, dense)
+            if sp < singular_tol:
+                passages.append(tp)
+        sing.append(s_new)
+        times.append(t_new); states.append(y)
+        dense_prev = dense
+        if stop_at is not None:
+            break
+    if t_eval is not None:
+        times, states = out_t, out_y
+    t_arr = np.array(times)
+    Y = np.array(states).reshape(len(t_arr), 2 * nq)
+    return _finish(eqs, mech, t_arr, Y, records, passages, status, message, method, n_steps, naive)
+
+
+def _refine_passage(eqs, ta, tb, tm, dense_a, dense_b):
+    """Time of least ``sigma_min/sigma_max`` on the two steps around a dip (golden-section search)."""
+    def sval(s):
+        d = dense_a if s <= tm else dense_b
+        return eqs.singularity(d(s)[:eqs.mech.nq], s)
+    from scipy.optimize import minimize_scalar
+
+    r = minimize_scalar(sval, bounds=(ta, tb), method="bounded", options={"xatol": 1e-12})
+    return float(r.x), float(r.fun)
+
+
+def _finish(eqs, mech, t, Y, records, passages, status, message, method, n_steps, naive):
+    nq = mech.nq
+    n = len(t)
+    q, qd = Y[:, :nq], Y[:, nq:]
+    m = eqs.cmech.n_equations
+    qdd = np.zeros((n, nq)); lam = np.zeros((n, m))
+    pv = np.zeros(n); vv = np.zeros(n); sing = np.zeros(n)
+    p_in = np.zeros(n); p_ext = np.zeros(n); p_diss = np.zeros(n)
+    eff = {d.name: np.zeros(n) for d in eqs.free}
+    for k in range(n):
+        qdd[k], lam[k], (ev, p_in[k], p_ext[k], p_diss[k]) = eqs.accelerations(t[k], q[k], qd[k], naive)
+        for name, v in ev.items():
+            eff[name][k] = v
+        phi, J, nu, _ = eqs.constraints(q[k], t[k])
+        pv[k] = np.max(np.abs(phi), initial=0.0)
+        vv[k] = np.max(np.abs(J @ qd[k] - nu), initial=0.0)
+        sing[k] = eqs.singularity(q[k], t[k])
+    T, V = energies(mech, q, qd)
+    if passages:
+        message += "; passed through " + ", ".join(f"a singular position at t = {p:.6g} s" for p in passages)
+    return SimulationResult(mech, t, q, qd, qdd, lam, _row_names(eqs.cmech), pv, vv, T, V, p_in, p_ext, p_diss,
+                            eff, records, passages, sing, status, message, method, n_steps, eqs.nfev)
+
+
+# --------------------------------------------------------------------- minimal coordinates
+
+@dataclass(frozen=True)
+class OneDofResult:
+    """The motion found by :func:`simulate_one_dof` in the driver coordinate.
+
+    Attributes
+    ----------
+    t : ndarray, shape (n,)
+        s.
+    theta, theta_d, theta_dd : ndarray, shape (n,)
+        Driver coordinate (rad or m), its rate and second rate.
+    q, qd : ndarray, shape (n, nq)
+        The body coordinates and velocities rebuilt from the coefficients.
+    equivalent_inertia : ndarray, shape (n,)
+        ``I(theta) = q_theta^T M q_theta``, kg·m² (angle driver) or kg (travel driver).
+    status : int
+    message : str
+    """
+
+    mechanism: Mechanism
+    driver: str
+    t: np.ndarray
+    theta: np.ndarray
+    theta_d: np.ndarray
+    theta_dd: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    equivalent_inertia: np.ndarray
+    status: int
+    message: str
+
+    @property
+    def success(self) -> bool:
+        return self.status >= 0
+
+
+def sweep_coefficients(mech: Mechanism, method: str = "auto"):
+    """Velocity coefficients of a one-degree-of-freedom mechanism from the kinematic solver.
+
+    Returns ``coefficients(theta) -> (q, q_theta, q_theta_theta)``, each shape (nq,), with
+    ``theta`` the driver's value (rad or m): the pose, and the first and second derivatives
+    of the coordinates with respect to ``theta``, found by :func:`kinematica.solve_sweep`
+    with the driver moving at unit rate (closed forms where the topology allows; the
+    assembly branch is the sketch's).
+    """
+    from ..kinematics.sweep import solve_sweep
+    from ..model.motion import ConstantSpeed
+
+    if len(mech.drivers) != 1:
+        raise SimulationError(f"the minimal-coordinate path needs exactly one driver; {mech.name!r} has "
+                              f"{len(mech.drivers)}")
+    d = mech.drivers[0]
+    unit = replace(mech, drivers=(replace(d, motion=ConstantSpeed(start=0.0, speed=1.0)),))
+
+    def coefficients(theta):
+        r = solve_sweep(unit, [float(theta)], method=method)
+        if not np.all(np.isfinite(r.q)):
+            raise SimulationError(f"{mech.name!r} cannot be assembled at driver value {float(theta):.9g}")
+        return r.q[0], r.qd[0], r.qdd[0]
+    return coefficients
+
+
+def simulate_one_dof(mech: Mechanism, t_end: float, *, theta0: float | None = None, theta_d0: float = 0.0,
+                     effort=0.0, coefficients=None, method: str = "DOP853", rtol: float = 1e-10,
+                     atol: float = 1e-12, t_eval=None, kinematics: str = "auto") -> OneDofResult:
+    """Simulate a one-degree-of-freedom mechanism in its driver coordinate (Eksergian's equation).
+
+    ``I(theta) theta'' + 1/2 I'(theta) theta'^2 = Q_theta`` with ``I = q_theta^T M q_theta``
+    and ``Q_theta = q_theta^T (Q + Q_v + Q_e)`` where ``1/2 I' theta'^2`` appears as
+    ``q_theta^T M q_theta_theta theta'^2`` (the two are equal).
+
+    Parameters
+    ----------
+    mech : Mechanism
+        With one driver: its coordinate (an angle, rad, or a travel, m) is ``theta``.
+    t_end : float
+        s.
+    theta0 : float, optional
+        Initial driver value (default: its sketch value).
+    theta_d0 : float
+        Initial rate, rad/s or m/s.
+    effort : float or callable
+        Torque or force of the driver, N·m or N: a number, ``f(t)`` or ``f(t, q, qd)``.
+    coefficients : callable, optional
+        ``coefficients(theta) -> (q, q_theta, q_theta_theta)``; default
+        :func:`sweep_coefficients` (the kinematic solver).
+    kinematics : str
+        The ``method`` of :func:`kinematica.solve_sweep` used by the default coefficients.
+
+    Returns
+    -------
+    OneDofResult
+    """
+    from scipy.integrate import solve_ivp
+
+    if any(isinstance(ld, JointFriction) for ld in mech.loads):
+        raise UnsupportedError("Coulomb friction needs the joint reactions; use simulate() (the general path)")
+    if method not in METHODS:
+        raise SimulationError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
+    check_masses(mech)
+    coef = coefficients or sweep_coefficients(mech, kinematics)
+    d = mech.drivers[0] if len(mech.drivers) == 1 else None
+    if d is None:
+        raise SimulationError("the minimal-coordinate path needs exactly one driver (the coordinate)")
+    free = replace(mech, drivers=())
+    u = _effort_function(effort, d.name)
+    th0 = float(mech.sketch_driver_values()[0] if theta0 is None else theta0)
+
+    def parts(t, th, thd):
+        q, qt, qtt = coef(th)
+        qd = qt * thd
+        M = mass_matrix(free, q)
+        Qa, _, _ = applied_forces(free, q, qd, t)
+        F = Qa + quadratic_velocity_forces(free, q, qd)
+        inertia = qt @ M @ qt
+        rhs = qt @ F + u(t, q, qd) - (qt @ M @ qtt) * thd ** 2
+        return rhs / inertia, q, qd, inertia
+
+    def fun(t, y):
+        return [y[1], parts(t, y[0], y[1])[0]]
+
+    sol = solve_ivp(fun, (0.0, t_end), [th0, float(theta_d0)], method=method, rtol=rtol, atol=atol,
+                    t_eval=t_eval)
+    n = len(sol.t)
+    qs, qds, thdd, inert = np.zeros((n, mech.nq)), np.zeros((n, mech.nq)), np.zeros(n), np.zeros(n)
+    for k in range(n):
+        thdd[k], qs[k], qds[k], inert[k] = parts(sol.t[k], sol.y[0, k], sol.y[1, k])
+    return OneDofResult(mech, d.name, sol.t, sol.y[0], sol.y[1], thdd, qs, qds, inert,
+                        FINISHED if sol.status == 0 else FAILED, sol.message)
+
+
+# --------------------------------------------------------------------- energy and flywheels
+
+def equivalent_inertia(res) -> np.ndarray:
+    """Equivalent (reduced) inertia of a one-driver mechanism over a kinematic sweep.
+
+    ``I(theta) = q_theta^T M q_theta = 2 T / theta'^2``, kg·m² (angle driver) or kg (travel
+    driver), shape (n,); from a :class:`~kinematica.kinematics.results.KinematicResult`.
+    """
+    mech = res.mechanism
+    if len(mech.drivers) != 1:
+        raise SimulationError("the equivalent inertia is defined for one driver")
+    rate = res.input_rates[:, 0]
+    if np.any(rate == 0):
+        raise SimulationError("the driver must move (non-zero rate) at every sample")
+    qt = res.qd / rate[:, None]
+    M = mass_matrix(mech, res.q)
+    return np.einsum("ni,nij,nj->n", qt, M, qt)
+
+
+@dataclass(frozen=True)
+class FlywheelSizing:
+    """A flywheel sized from the torque fluctuation over a cycle.
+
+    Attributes
+    ----------
+    mean_torque : float
+        The constant motor torque that does the same work over the cycle, N·m.
+    energy_fluctuation : float
+        ``max - min`` of ``∫ (T_mean - T(theta)) dtheta`` over the cycle, J.
+    mean_speed : float
+        rad/s.
+    coefficient : float
+        Coefficient of speed fluctuation ``(w_max - w_min) / w_mean``.
+    inertia : float
+        Flywheel inertia ``dE / (Cs w_mean^2)``, kg·m² (less any inertia the mechanism already has).
+    theta_max_speed, theta_min_speed : float
+        Crank angles (rad) at which the speed is highest and lowest.
+    """
+
+    mean_torque: float
+    energy_fluctuation: float
+    mean_speed: float
+    coefficient: float
+    inertia: float
+    theta_max_speed: float
+    theta_min_speed: float
+
+
+def flywheel(forces, coefficient: float, *, driver: str | None = None, mean_speed: float | None = None) -> FlywheelSizing:
+    """Size a flywheel from an inverse-dynamics result over one cycle.
+
+    Parameters
+    ----------
+    forces : ForceResult
+        From :func:`kinematica.dynamics.inverse_dynamics` over (at least) one cycle of the
+        driver at constant speed; the driving torque ``driver_efforts`` is what the load needs.
+    coefficient : float
+        Coefficient of speed fluctuation ``Cs = (w_max - w_min) / w_mean`` (> 0).
+    driver : str, optional
+        The driver (default: the only one).
+    mean_speed : float, optional
+        rad/s (default: the mean driver rate of the sweep).
+    """
+    if not coefficient > 0:
+        raise SimulationError(f"the coefficient of speed fluctuation must be positive, got {coefficient!r}")
+    res = forces.kinematics
+    mech = res.mechanism
+    names = [d.name for d in mech.drivers]
+    if driver is None:
+        if len(names) != 1:
+            raise SimulationError(f"name the driver; the mechanism has {names}")
+        driver = names[0]
+    k = names.index(driver)
+    theta = res.inputs[:, k]
+    tau = forces.driver_efforts[driver]
+    span = theta[-1] - theta[0]
+    if not abs(span) > 0:
+        raise SimulationError("the sweep must cover the cycle (the driver does not move)")
+    work = np.concatenate([[0.0], np.cumsum(0.5 * (tau[1:] + tau[:-1]) * np.diff(theta))])
+    mean_tau = work[-1] / span
+    excess = mean_tau * (theta - theta[0]) - work
+    w = float(np.mean(np.abs(res.input_rates[:, k])) if mean_speed is None else mean_speed)
+    dE = float(np.max(excess) - np.min(excess))
+    return FlywheelSizing(float(mean_tau), dE, w, float(coefficient), dE / (coefficient * w * w),
+                          float(theta[np.argmax(excess)]), float(theta[np.argmin(excess)]))
