@@ -199,6 +199,8 @@ def test_andrews_against_the_test_set_equations():
     assert mine[0] > 2 * np.pi  # beta winds past 2 pi
     ref = MA.relative_coordinates_solution(0.03)
     np.testing.assert_allclose(mine, ref, rtol=1e-7, atol=1e-9)
+    # and the published reference solution of the test set at t = 0.03 s (good to ~1e-10)
+    np.testing.assert_allclose(mine, list(MA.REFERENCE.values()), rtol=1e-8)
 
 
 def test_events_stop_and_mark():
