@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-pa = pytest.importorskip("pyarrow")
+import pyarrow as pa  # noqa: E402 - a core dependency
 
 from kinematica import solve_sweep  # noqa: E402
 from kinematica.kinematics.grashof import classify_four_bar  # noqa: E402
@@ -304,7 +304,7 @@ def test_killed_process_resumes_to_identical_files(tmp_path):
 
 
 def test_local_processes_and_dask_give_identical_results(tmp_path):
-    distributed = pytest.importorskip("distributed")
+    import distributed  # a [dev] dependency: this cross-check always runs
     plan = plan_from_data(small(n=2000, chunk=500))
     run_sweep(plan, tmp_path / "serial", workers=1)
     run_sweep(plan, tmp_path / "proc", workers=2)
