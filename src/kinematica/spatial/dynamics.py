@@ -51,7 +51,11 @@ def _as_states(chain: SerialChain, **arrays):
     except ValueError:
         raise StateError("the batch shapes of " + ", ".join(f"{k} {v.shape}" for k, v in out.items())
                          + " do not broadcast") from None
-    flat = {k: np.ascontiguousarray(np.broadcast_to(v, shape).reshape(-1, n)) for k, v in out.items()}
+    # plain writeable contiguous arrays: numba compiles read-only (broadcast) views as another,
+    # much slower type
+    flat = {k: (np.ascontiguousarray(v.reshape(-1, n)) if v.shape == shape and v.flags.writeable
+                else np.array(np.broadcast_to(v, shape).reshape(-1, n), order="C"))
+            for k, v in out.items()}
     return shape[:-1], flat
 
 
@@ -68,7 +72,7 @@ def _rnea(chain, q, qd, qdd, grav):
     a = chain.arrays
     tau = np.empty_like(q)
     kernel = K.rnea_z_batch if len(q) >= K.PARALLEL_MIN else K.rnea_z_serial
-    kernel(a.Rp, a.pp, a.kind, a.mass, a.h, a.Io, np.asarray(grav, float), q, qd, qdd, tau)
+    kernel(a.Rp, a.pp, a.kind, a.mass, a.h, a.Io, np.array(grav, dtype=float), q, qd, qdd, tau)  # a writeable copy
     return tau
 
 
@@ -273,7 +277,7 @@ def forward_dynamics(chain: SerialChain, q, qd, tau, *, method: str = "aba", gra
 
 def _fd_aba(chain, q, qd, tau, g):
     qdd = np.empty_like(q)
-    (K.aba_batch if len(q) >= K.PARALLEL_MIN else K.aba_serial)(*chain.arrays.kernel_args(), g, q, qd, tau, qdd)
+    (K.aba_batch if len(q) >= K.PARALLEL_MIN else K.aba_serial)(*chain.arrays.kernel_args(), np.array(g, dtype=float), q, qd, tau, qdd)
     return qdd
 
 
