@@ -79,7 +79,7 @@ def describe(mech, efforts):
     pins = []
     for j in mech.joints:
         if not isinstance(j, Revolute):
-            raise NotImplementedError(f"peers: only revolute joints ({j.name} is {type(j).__name__})")
+            raise ValueError(f"peers: only revolute joints ({j.name} is {type(j).__name__})")
         pins.append({"name": j.name, "i": j.i, "j": j.j, "at": np.array(j.at, float)})
     torques = []  # (body, value) on moving bodies
     springs = []
@@ -92,11 +92,11 @@ def describe(mech, efforts):
             springs.append({"a": ld.body_a, "pa": glob(ld.body_a, ld.local_a), "b": ld.body_b,
                                 "pb": glob(ld.body_b, ld.local_b), "k": ld.stiffness, "c": ld.damping, "l0": ld.free_length})
         else:
-            raise NotImplementedError(f"peers: load {ld.name} ({type(ld).__name__})")
+            raise ValueError(f"peers: load {ld.name} ({type(ld).__name__})")
     for d in mech.drivers:
         u = efforts.get(d.name, 0.0)
         if not isinstance(d, AngleDriver):
-            raise NotImplementedError("peers: angle drivers only")
+            raise ValueError("peers: angle drivers only")
         if d.j != GROUND:
             torques.append((d.j, u))
         if d.i != GROUND:
@@ -187,7 +187,7 @@ def mujoco_xml(model, h, solref, solimp):
         frontier = nxt
     loop = [p for k, p in enumerate(pins) if k not in used]
     if len(seen) != nb + 1:
-        raise NotImplementedError("MuJoCo: the pins do not connect every body to the ground")
+        raise ValueError("MuJoCo: the pins do not connect every body to the ground")
     frame = {GROUND: np.zeros(2)}
 
     def body_xml(b, depth):

@@ -35,11 +35,10 @@ from pathlib import Path
 from typing import Callable, Literal, Optional, Union
 
 import numpy as np
-import pydantic
 from pydantic import BaseModel, ConfigDict, Field
 
-from ..errors import KinematicaError, MechanismFileError, Problem
-from ..model.files import _locate, _problems_from_validation, read_mechanism_data
+from ..errors import KinematicaError, Problem
+from ..model.files import read_file_data, validate_and_compile
 from ..units import SI_UNITS, UnitError, parse_quantity, ureg
 from . import sweep_metrics as SM
 
@@ -340,31 +339,14 @@ def load_sweep(path: str | os.PathLike) -> SweepPlan:
         Every problem at once, each with the file, line and field.
     """
     source = str(path)
-    try:
-        data, lines = read_mechanism_data(path)
-    except MechanismFileError as exc:
-        raise SweepError(exc.problems, source) from None
+    data, lines = read_file_data(path, SweepError)
     return plan_from_data(data, source, lines)
 
 
 def plan_from_data(data, source: str | None = None, lines=None) -> SweepPlan:
     """Validate plain data (a parsed sweep file) into a :class:`SweepPlan`; see :func:`load_sweep`."""
-    lines = lines or {}
-    if not isinstance(data, dict):
-        raise SweepError([Problem((), f"the sweep file must hold a mapping of fields, found {type(data).__name__}", 1)],
-                         source)
-    try:
-        spec = SweepFileSpec.model_validate(data)
-    except pydantic.ValidationError as exc:
-        raise SweepError(_problems_from_validation(exc, data, lines), source) from None
-    try:
-        return _compile(spec, source)
-    except SweepError as exc:
-        problems = []
-        for p in exc.problems:
-            _, line, _ = _locate(data, p.location, lines)
-            problems.append(Problem(p.location, p.message, line))
-        raise SweepError(problems, source) from None
+    return validate_and_compile(data, SweepFileSpec, lambda spec: _compile(spec, source), SweepError, source, lines,
+                                compile_errors=(SweepError,), what="the sweep file")
 
 
 def _compile(spec: SweepFileSpec, source) -> SweepPlan:
