@@ -200,6 +200,40 @@ def _print_summary(s: dict, out: Path):
     out_console.print(f"results written to [bold]{out}/[/]")
 
 
+def _simulation_plots(res, cols: dict, folder: Path) -> list:
+    """Draw the body angles and the energy against time into *folder* (PNG, matplotlib Agg)."""
+    from .report.diagram import _pyplot
+
+    plt = _pyplot()
+    t = np.asarray(res.t, dtype=float)
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for name, v in cols.items():
+        if name.endswith(".angle [rad]"):
+            ax.plot(t, np.degrees(np.asarray(v, dtype=float)), label=name[:-len(".angle [rad]")])
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("body angle [deg]")
+    ax.set_title("body angles")
+    ax.grid(alpha=0.3)
+    if ax.lines:
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(folder / "angles.png", dpi=100)
+    plt.close(fig)
+    fig, ax = plt.subplots(figsize=(7, 4))
+    ax.plot(t, res.kinetic_energy, label="kinetic T")
+    ax.plot(t, res.potential_energy, label="potential V")
+    ax.plot(t, res.energy, label="total T + V", lw=2)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("energy [J]")
+    ax.set_title("energy")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(folder / "energy.png", dpi=100)
+    plt.close(fig)
+    return [folder / "angles.png", folder / "energy.png"]
+
+
 @app.command()
 def simulate(
     file: Path = typer.Argument(..., help="mechanism file with masses (YAML or JSON)"),
@@ -265,8 +299,15 @@ def simulate(
                    "energy": {"initial": float(res.energy[0]), "final": float(res.energy[-1])},
                    "singular_passages": [float(x) for x in res.singular_passages]}
         (tmp / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
+        images = _simulation_plots(res, cols, tmp)
+        from .report.document import write_simple_report
+
+        rsum = {"mechanism": mech.name, **summary,
+                "efforts": ", ".join(f"{k} = {v:.6g}" for k, v in efforts.items()) or "none", "method": method}
+        write_simple_report(tmp / "report.html", f"Simulation: {mech.name}", rsum, images,
+                            [f"{len(res.t)} samples from t = 0 to {t_end:g} s, starting from the sketch at rest"])
         out.mkdir(parents=True, exist_ok=True)
-        for f in (tmp / "simulation.csv", tmp / "summary.json"):
+        for f in (tmp / "simulation.csv", tmp / "summary.json", *images, tmp / "report.html"):
             f.replace(out / f.name)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)

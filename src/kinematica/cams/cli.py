@@ -99,6 +99,12 @@ def register(app: typer.Typer) -> None:
                 files.append(P.plot_svaj(prog, tmp / "svaj_time.png", omega=design.speed))
                 files.append(P.plot_profile(prof, tmp / "profile.png", max(design.positions, 1)))
                 files.append(P.plot_profile_data(prof, tmp / "pressure_curvature.png"))
+            from ..report.document import write_simple_report
+
+            images = [f for f in files if Path(f).suffix.lower() in (".png", ".svg")]
+            files.append(write_simple_report(
+                tmp / "report.html", f"Cam: {design.name}", _report_summary(design, prof, summary), images,
+                list(prog.warnings)))
             return files
 
         _write_into(out, write)
@@ -165,6 +171,28 @@ def register(app: typer.Typer) -> None:
         out_console.print(f"  index {summary['index_angle_deg']:.4g}° of crank, dwell {summary['dwell_angle_deg']:.4g}°; "
                           f"peak ω_w/ω {pk['velocity_ratio']:.5g} at 0°, peak |α_w|/ω² {pk['acceleration']:.5g} at "
                           f"±{math.degrees(pk['acceleration_at']):.4g}°", highlight=False)
+
+
+def _report_summary(design, prof, summary: dict) -> dict:
+    """The short table of the cam report: what the command prints, plus the segments."""
+    s = prof.summary()
+    pk = summary["peaks_per_s"]
+    out = {"file": summary["file"], "follower": design.follower.type,
+           "base radius [m]": design.follower.base_radius, "speed [rad/s]": design.speed,
+           "max pressure angle [deg]": s["max_pressure_angle_deg"],
+           "max pressure angle at [deg]": s["max_pressure_angle_at_deg"],
+           "min convex radius [m]": s["min_convex_radius"],
+           "min convex radius at [deg]": s["min_convex_radius_at_deg"]}
+    for k in ("velocity", "acceleration", "jerk"):
+        try:
+            out[f"peak {k} (SI)"] = pk[k]["value"]
+        except (KeyError, TypeError):
+            pass
+    for seg in summary["segments"]:
+        out[f"segment {seg['name']}"] = (f"{seg['law']}, {seg['start_deg']:.6g}° + {seg['duration_deg']:.6g}°, "
+                                         f"rise {seg['rise']:.6g}")
+    out["export points"] = summary["export_points"]
+    return out
 
 
 def _dump(path, data):

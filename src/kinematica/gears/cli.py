@@ -114,6 +114,7 @@ def register(app: typer.Typer):
             con.print(t)
         if out is not None:
             written = write_outputs(gs, out)
+            written.append(write_gear_report(gs, out, written))
             for w in written:
                 con.print(f"wrote {w}")
 
@@ -137,3 +138,39 @@ def write_outputs(gs, out: Path) -> list:
         for n, pair in gs.pairs.items():
             p = out / f"{n}.png"; plot_mesh(pair, p); written.append(p)
     return written
+
+
+def gear_report_summary(gs) -> dict:
+    """The numbers the ``gears`` tables print, as plain data for the HTML report."""
+    out = {"name": gs.name}
+    for n, g in gs.gears.items():
+        out[f"gear {n}"] = (f"z {g.teeth}{' (internal)' if g.internal else ''}, m {g.module * 1e3:g} mm, "
+                            f"x {g.shift:g}, r {g.pitch_radius * 1e3:.4f} mm, r_b {g.base_radius * 1e3:.4f} mm, "
+                            f"r_a {g.tip_radius * 1e3:.4f} mm, r_f {g.root_radius * 1e3:.4f} mm")
+    for n, p in gs.pairs.items():
+        s = p.summary()
+        out[f"pair {n}"] = (f"ratio {p.ratio:+.5f}, a_w {s['working_centre_distance'] * 1e3:.4f} mm, "
+                            f"α_w {math.degrees(s['working_pressure_angle']):.4f}°, ε_α {s['contact_ratio']:.4f}, "
+                            f"ε_β {s['overlap_ratio']:.4f}, backlash {s['backlash'] * 1e3:.4f} mm, "
+                            f"{len(p.problems())} problem(s)")
+    for n, (tr, w) in gs.trains.items():
+        res = tr.solve(w)
+        out[f"train {n}"] = ((f"ratio {res.ratio:+.6g}; " if res.ratio is not None else "")
+                             + ", ".join(f"{s} {v * RPM:+.6g} rpm" for s, v in res.shaft_speeds.items()))
+    for n, (pt, known) in gs.planetary.items():
+        tot = pt.table(**known)["total"]
+        out[f"planetary {n}"] = (f"e {pt.train_value:+.6g}; "
+                                 + ", ".join(f"{m} {tot[m] * RPM:+.6g} rpm" for m in ("sun", "planet", "ring", "arm")))
+    for n, b in gs.bicycles.items():
+        out[f"bicycle {n}"] = (f"chainrings {' '.join(map(str, b.chainrings))}, sprockets "
+                               f"{' '.join(map(str, b.sprockets))}, hubs {' '.join(f'{h:g}' for h in b.hubs)}")
+    return out
+
+
+def write_gear_report(gs, out: Path, written: list) -> Path:
+    """Write ``report.html`` into *out*: the summary and every SVG/PNG picture in *written*."""
+    from ..report.document import write_simple_report
+
+    images = [p for p in written if Path(p).suffix.lower() in (".png", ".svg")]
+    notes = [] if images else ["no pictures were written (output: svg and picture are off)"]
+    return write_simple_report(Path(out) / "report.html", f"Gears: {gs.name}", gear_report_summary(gs), images, notes)

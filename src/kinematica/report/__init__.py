@@ -3,11 +3,11 @@ report (imports the layers below, never the reverse; matplotlib is imported on f
 
 from .animation import Animation, write_animation
 from .diagram import draw_diagram, mechanism_geometry, write_diagram
-from .document import report_html, write_report
+from .document import report_html, simple_report_html, write_report, write_simple_report
 from .html import player_fragment, write_player
 from .plots import force_figures, kinematic_figures, write_force_plots, write_plots
 from .tables import write_table
 
 __all__ = ["Animation", "draw_diagram", "force_figures", "kinematic_figures", "mechanism_geometry",
-           "player_fragment", "report_html", "write_animation", "write_diagram", "write_force_plots",
-           "write_player", "write_plots", "write_report", "write_table"]
+           "player_fragment", "report_html", "simple_report_html", "write_animation", "write_diagram", "write_force_plots",
+           "write_player", "write_plots", "write_report", "write_simple_report", "write_table"]

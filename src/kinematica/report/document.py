@@ -139,3 +139,72 @@ def write_report(res, path, summary: dict | None = None, forces=None, plot_pngs:
     path = Path(path)
     path.write_text(report_html(res, summary, forces, plot_pngs=plot_pngs), encoding="utf-8")
     return path
+
+
+_MIME = {".png": "image/png", ".svg": "image/svg+xml", ".jpg": "image/jpeg", ".jpeg": "image/jpeg",
+         ".gif": "image/gif"}
+
+
+def _cell(v, limit: int = 240) -> str:
+    if isinstance(v, float):
+        return f"{v:.6g}"
+    if isinstance(v, (list, tuple, dict)):
+        import json
+
+        text = json.dumps(v, default=float)
+        return text if len(text) <= limit else text[:limit - 1] + "…"
+    return str(v)
+
+
+def _flatten(summary: dict, prefix: str = "", depth: int = 0):
+    for k, v in summary.items():
+        key = f"{prefix}{k}"
+        if isinstance(v, dict) and v and depth < 2:
+            yield from _flatten(v, key + ".", depth + 1)
+        else:
+            yield key, _cell(v)
+
+
+def simple_report_html(title: str, summary: dict, images=(), notes=()) -> str:
+    """The HTML text of :func:`write_simple_report`."""
+    e = _html.escape
+    parts = [f"<style>{_CSS}</style><h1>{e(title)}</h1>"]
+    if summary:
+        parts.append("<h2>Summary</h2><table>" + _rows(_flatten(summary)) + "</table>")
+    if notes:
+        parts.append("<h2>Notes</h2><ul>" + "".join(f"<li>{e(str(n))}</li>" for n in notes) + "</ul>")
+    imgs = [Path(p) for p in images]
+    if imgs:
+        parts.append("<h2>Plots</h2>")
+    for p in imgs:
+        mime = _MIME.get(p.suffix.lower())
+        if mime is None:
+            raise ValueError(f"{p}: cannot embed a {p.suffix or 'suffix-less'} file in a report")
+        parts.append(f"<div class=fig><p class=note>{e(p.name)}</p><img alt=\"{e(p.stem)}\" "
+                     f"src=\"{_b64(p.read_bytes(), mime)}\"></div>")
+    return page(title, "\n".join(parts))
+
+
+def write_simple_report(path, title: str, summary: dict, images=(), notes=()) -> Path:
+    """Write a self-contained HTML report: a title, a summary table of *summary* (nested dicts
+    flattened to dotted keys), *notes* as a list and every image of *images* (PNG, SVG, …)
+    embedded as a base64 data URI.  The file is written atomically (temporary file + rename)."""
+    import os
+    import tempfile
+
+    path = Path(path)
+    text = simple_report_html(title, summary, images, notes)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+    return path

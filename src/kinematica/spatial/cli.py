@@ -151,6 +151,18 @@ def register(app: typer.Typer) -> None:
             plt.close(fig)
             files += [out / "torques.png", out / "torque_components.png"]
         peak = np.abs(comp.total).max(axis=0)
+        from ..report.document import write_simple_report
+
+        rsum = {"arm": chain.name, "file": str(file), "joints": chain.n, "samples": len(t),
+                "duration [s]": float(t[-1] - t[0]),
+                "trajectory": str(trajectory) if trajectory is not None else "built-in quintic, 0 → π/4 per joint"}
+        for part in ("total", "inertial", "coriolis", "gravity"):
+            pk = np.abs(getattr(comp, part)).max(axis=0)
+            for nm, p in zip(names, pk):
+                rsum[f"peak |τ {part}| {nm} [N m or N]"] = float(p)
+        notes = [] if plots else ["plots were not drawn (--no-plots)"]
+        files.append(write_simple_report(out / "report.html", f"Arm: {chain.name}", rsum,
+                                         [f for f in files if f.suffix == ".png"], notes))
         out_console.print(f"{chain.name}: {len(t)} samples; peak |torque| "
                           + ", ".join(f"{nm} {p:.4g}" for nm, p in zip(names, peak)), highlight=False)
         out_console.print("wrote " + ", ".join(str(f) for f in files), highlight=False)
