@@ -43,3 +43,15 @@ def test_simulate_bad_input(tmp_path, capsys):
     code, _, err = _run(["simulate", EX / "four_bar.yaml", "--t-end", "0.1", "-o", tmp_path / "c"], capsys)
     assert code == 2 and "mass" in err
     assert not any((tmp_path / d).exists() for d in "abc")
+
+
+def test_simulate_reports_progress():
+    from kinematica import load_mechanism
+    from kinematica.dynamics import simulate
+
+    seen = []
+    res = simulate(load_mechanism(EX / "dynamics" / "four_bar_term1.yaml"), 0.05, efforts={"crank": 0.01},
+                   progress=lambda t, T: seen.append((t, T)))
+    assert res.success and len(seen) == res.n_steps
+    ts = [t for t, _ in seen]
+    assert ts == sorted(ts) and ts[-1] == pytest.approx(0.05) and all(T == 0.05 for _, T in seen)

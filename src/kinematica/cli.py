@@ -111,8 +111,8 @@ def analyze(
 class _progress:
     """A rich progress bar on stderr for sweeps that report their progress (Newton sweeps)."""
 
-    def __init__(self, quiet: bool):
-        self.quiet, self.bar, self.task = quiet, None, None
+    def __init__(self, quiet: bool, label: str = "solving"):
+        self.quiet, self.label, self.bar, self.task = quiet, label, None, None
 
     def __enter__(self):
         return self.update
@@ -123,7 +123,7 @@ class _progress:
         if self.bar is None:
             from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
-            self.bar = Progress(TextColumn("solving"), BarColumn(), TextColumn("{task.completed}/{task.total}"),
+            self.bar = Progress(TextColumn(self.label), BarColumn(), TextColumn("{task.completed}/{task.total}"),
                                 TimeRemainingColumn(), console=err_console, transient=True)
             self.bar.start()
             self.task = self.bar.add_task("sweep", total=total)
@@ -274,8 +274,10 @@ def simulate(
         if unknown:
             raise _Exit(EXIT_INPUT, f"--effort names no driver: {', '.join(sorted(unknown))} (drivers: "
                                     f"{', '.join(d.name for d in mech.drivers) or 'none'})")
-        res = run(mech, t_end, efforts=efforts, method=method, rtol=rtol, atol=atol,
-                  t_eval=np.linspace(0.0, t_end, samples))
+        with _progress(quiet, "simulating") as report:
+            res = run(mech, t_end, efforts=efforts, method=method, rtol=rtol, atol=atol,
+                      t_eval=np.linspace(0.0, t_end, samples),
+                      progress=lambda t, T: report(round(1000 * t / T), 1000))
     except _Exit:
         raise
     except Exception as exc:  # noqa: BLE001

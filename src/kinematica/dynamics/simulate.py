@@ -436,7 +436,7 @@ def simulate(mech: Mechanism, t_end: float, *, q0=None, qd0=None, t0: float = 0.
              prescribed=(), method: str = "DOP853", rtol: float = 1e-10, atol: float = 1e-12,
              events=(), t_eval=None, max_step: float = math.inf, first_step=None,
              stabilisation: str = "projection", projection_tol: float = 1e-13, rcond: float = 1e-13,
-             singular_tol: float = 1e-3, max_steps: int = 1_000_000) -> SimulationResult:
+             singular_tol: float = 1e-3, max_steps: int = 1_000_000, progress=None) -> SimulationResult:
     """Simulate the motion of a mechanism under given efforts (direct dynamics).
 
     Parameters
@@ -475,6 +475,8 @@ def simulate(mech: Mechanism, t_end: float, *, q0=None, qd0=None, t0: float = 0.
         Relative eigenvalue below which a direction of ``Phi_q M^-1 Phi_q^T`` counts as lost.
     singular_tol : float
         ``sigma_min / sigma_max`` below which a pose is reported as a singular passage.
+    progress : callable, optional
+        ``progress(t, t_end)`` is called after every integrator step (for progress bars).
     max_steps : int
         Step budget; the run stops with status -1 when it is spent (a stalled integration).
 
@@ -531,6 +533,8 @@ def simulate(mech: Mechanism, t_end: float, *, q0=None, qd0=None, t0: float = 0.
             status, message = FAILED, f"the integrator failed at t = {solver.t:.6g} s: {msg}"
             break
         n_steps += 1
+        if progress is not None:
+            progress(float(solver.t), float(t_end))
         t_old, t_new = solver.t_old, solver.t
         dense = solver.dense_output()
         y = solver.y
