@@ -46,14 +46,21 @@ class Problem:
 
 
 class ModelError(KinematicaError, ValueError):
-    """A mechanism description is invalid; carries every problem found at once."""
+    """A description (mechanism, cam, sweep, ...) is invalid; carries every problem found at once.
 
-    def __init__(self, problems: list[Problem], source: str | None = None):
+    Subclasses name what they describe in ``what``; a single message may be given as a string.
+    """
+
+    what = "mechanism description"
+
+    def __init__(self, problems: list[Problem] | str, source: str | None = None):
+        if isinstance(problems, str):
+            problems = [Problem((), problems)]
         self.problems = list(problems)
         self.source = source
         n = len(self.problems)
         head = f"{source}: " if source else ""
-        lines = [f"{head}{n} problem{'s' if n != 1 else ''} in the mechanism description:"]
+        lines = [f"{head}{n} problem{'s' if n != 1 else ''} in the {self.what}:"]
         lines += ["  " + p.format(source) for p in self.problems]
         super().__init__("\n".join(lines))
 

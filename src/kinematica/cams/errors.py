@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-from ..errors import KinematicaError, Problem
+from ..errors import ModelError
 
 
-class CamError(KinematicaError, ValueError):
+class CamError(ModelError):
     """A cam description is invalid; carries every problem found (each with its location).
 
     Attributes
@@ -16,17 +16,6 @@ class CamError(KinematicaError, ValueError):
     """
 
     what = "cam description"
-
-    def __init__(self, problems, source: str | None = None):
-        if isinstance(problems, str):
-            problems = [Problem((), problems)]
-        self.problems = list(problems)
-        self.source = source
-        n = len(self.problems)
-        head = f"{source}: " if source else ""
-        lines = [f"{head}{n} problem{'s' if n != 1 else ''} in the {self.what}:"]
-        lines += ["  " + p.format(source) for p in self.problems]
-        super().__init__("\n".join(lines))
 
 
 class CamFileError(CamError):

@@ -37,7 +37,7 @@ from typing import Callable, Literal, Optional, Union
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
-from ..errors import KinematicaError, Problem
+from ..errors import ModelError, Problem
 from ..model.files import read_file_data, validate_and_compile
 from ..units import SI_UNITS, UnitError, parse_quantity, ureg
 from . import sweep_metrics as SM
@@ -53,7 +53,7 @@ BLOCK = 1024
 Quantity = Union[float, str]
 
 
-class SweepError(KinematicaError, ValueError):
+class SweepError(ModelError):
     """A sweep file or run is invalid, or its results folder cannot be used; carries every problem.
 
     Attributes
@@ -62,16 +62,7 @@ class SweepError(KinematicaError, ValueError):
     source : str or None
     """
 
-    def __init__(self, problems, source: str | None = None):
-        if isinstance(problems, str):
-            problems = [Problem((), problems)]
-        self.problems = list(problems)
-        self.source = source
-        n = len(self.problems)
-        head = f"{source}: " if source else ""
-        lines = [f"{head}{n} problem{'s' if n != 1 else ''} in the sweep:"]
-        lines += ["  " + p.format(source) for p in self.problems]
-        super().__init__("\n".join(lines))
+    what = "sweep"
 
 
 # ============================================================================ the file
