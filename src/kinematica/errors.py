@@ -95,3 +95,10 @@ class AssemblyError(KinematicaError, RuntimeError):
 
 class UnsupportedError(KinematicaError, NotImplementedError):
     """The model declares an element that this solver does not handle yet."""
+
+
+class ResourceLimitError(KinematicaError, ValueError):
+    """A request would need more memory or time than the budget allows (see :mod:`kinematica.budget`).
+
+    Raised before anything is allocated; the message states the estimate, the budget and the remedy.
+    """
