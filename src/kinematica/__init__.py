@@ -1,13 +1,20 @@
 """kinematica: kinematic and dynamic analysis of planar machines and mechanisms.
 
-Layers import downward only: ``model`` -> ``kinematics`` -> faces (``cli``, ``report``).
+Layers import downward only (docs/architecture.md, "Layers"; tests/test_layers.py enforces it):
+leaves (``errors``, ``units``, ``budget``, ``_version``) -> ``model`` -> ``kinematics`` -> ``dynamics`` ->
+domain packages (``cams``, ``gears``, ``spatial``, ``synthesis``, ``sweeps``) -> faces (``report``, ``cli``).
+This root is the top: it is the public API and plugs the cams package into the model's cam joint.
 """
 
+from ._version import __version__
+from .cams.joint import cam_contact as _cam_contact
 from .errors import AssemblyError, KinematicaError, MechanismFileError, MobilityError, ModelError
 from .kinematics import KinematicResult, mobility, solve_pose, solve_sweep
 from .model import Mechanism, MechanismSpec, compile_mechanism, load_mechanism, save_mechanism
+from .model.mechanism import provide_cam_contacts
 
-__version__ = "0.1.0"
+# The model declares the cam joint and what it needs; the cams package (a layer above) provides it.
+provide_cam_contacts(_cam_contact)
 
 
 def _attach_notebook_display():
@@ -33,5 +40,5 @@ _attach_notebook_display()
 __all__ = [
     "AssemblyError", "KinematicResult", "KinematicaError", "Mechanism", "MechanismFileError",
     "MechanismSpec", "MobilityError", "ModelError", "compile_mechanism", "load_mechanism", "mobility",
-    "save_mechanism", "solve_pose", "solve_sweep",
+    "__version__", "save_mechanism", "solve_pose", "solve_sweep",
 ]

@@ -7,6 +7,8 @@ For bodies with coordinates ``q = (x, y, phi)`` per body (DESIGN.md):
 * pin-in-slot ``i``–``j``:   ``n_i · d = 0``                               (1 row)
 * angle driver:            ``phi_j - phi_i + offset - f(t) = 0``          (1 row)
 * travel driver:           ``u_i · d - f(t) = 0``                         (1 row)
+* gear pair ``i``–``j``:     ``R_i phi_i ± R_j phi_j - K theta_c = 0``      (1 row, :func:`_gear_rows`)
+* cam ``i``–follower ``j``:  ``|d| - r(psi) = 0``                           (1 row, :func:`_cam_rows`)
 
 with ``d = r_j + A_j s_j - r_i - A_i s_i`` and ``n_i``, ``u_i`` the slide
 normal and axis turned with body ``i``.  For each element we give the
@@ -140,6 +142,56 @@ def _gear_rows(el, st: BodyStates, mech, need_gamma):
     return phi, ji, jj, np.zeros(batch + (1,)), gamma
 
 
+def _cam_rows(el, st: BodyStates, need_gamma):
+    """The follower point on the cam's pitch curve (the geometry ``el.pitch`` comes from the model).
+
+    With ``C`` the cam centre (a point of the cam body ``i``), ``P`` the roller
+    centre / knife tip (a point of the follower body ``j``), ``d = P - C``,
+    ``rho = |d|`` and ``psi = atan2(d) - phi_i - delta`` the polar angle of ``P``
+    in the cam's frame (``delta = el.psi_offset`` turns the cam file's frame onto the sketch)::
+
+        Phi = rho - r(psi) = 0
+
+    with ``r(psi)`` the pitch curve in polar form (``el.pitch.polar``, exact ``r'``, ``r''``).
+    With ``e = d/rho``, ``n = perp(e)`` and ``g = e - r' n / rho``:
+
+    * ``dPhi/dr_j = g``, ``dPhi/dphi_j = g · perp(A_j s_j)``;
+    * ``dPhi/dr_i = -g``, ``dPhi/dphi_i = -g · perp(A_i s_i) + r'``;
+    * ``gamma = -(g · (A_i s_i w_i² - A_j s_j w_j²) + rho thd² - r'' psid² + 2 r' thd rhod / rho)``
+
+    where ``thd = n · d'/rho`` (the turning rate of ``d``), ``psid = thd - w_i`` and ``rhod = e · d'``.
+    """
+    i, j = el.i, el.j
+    batch = st.batch
+    Asi = st.A(i, el.s_i)
+    Asj = st.A(j, el.s_j)
+    d = st.r[..., j, :] + Asj - st.r[..., i, :] - Asi
+    rho = np.sqrt(dot(d, d))
+    e = d / rho[..., None]
+    n = perp(e)
+    psi = np.arctan2(d[..., 1], d[..., 0]) - st.phi[..., i] - el.psi_offset
+    r, r1, r2 = el.pitch.polar(psi)
+    phi = (rho - r)[..., None]
+    g = e - (r1 / rho)[..., None] * n
+    ji = np.zeros(batch + (1, 3))
+    jj = np.zeros(batch + (1, 3))
+    ji[..., 0, :2] = -g
+    ji[..., 0, 2] = -dot(g, perp(Asi)) + r1
+    jj[..., 0, :2] = g
+    jj[..., 0, 2] = dot(g, perp(Asj))
+    gamma = None
+    if need_gamma:
+        wi, wj = st.w[..., i], st.w[..., j]
+        dd = st.rd[..., j, :] + wj[..., None] * perp(Asj) - st.rd[..., i, :] - wi[..., None] * perp(Asi)
+        thd = dot(n, dd) / rho
+        rhod = dot(e, dd)
+        psid = thd - wi
+        quad = dot(g, Asi * wi[..., None] ** 2 - Asj * wj[..., None] ** 2)
+        rest = quad + rho * thd ** 2 - r2 * psid ** 2 + 2 * r1 * thd * rhod / rho
+        gamma = (-rest)[..., None]
+    return phi, ji, jj, np.zeros(batch + (1,)), gamma
+
+
 def element_rows(el, st: BodyStates, t=None, need_gamma=False, mech=None):
     """Residual, Jacobian blocks and gamma of one joint or driver.
 
@@ -159,10 +211,8 @@ def element_rows(el, st: BodyStates, t=None, need_gamma=False, mech=None):
     batch = st.batch
     if isinstance(el, Gear):
         return _gear_rows(el, st, mech, need_gamma)
-    if isinstance(el, Cam):  # the follower point on the cam's pitch curve r(psi) (kinematica.cams.joint)
-        from ..cams.joint import cam_rows
-
-        return cam_rows(el, st, need_gamma)
+    if isinstance(el, Cam):
+        return _cam_rows(el, st, need_gamma)
     if isinstance(el, AngleDriver):
         f, fd, fdd = el.motion.evaluate(np.broadcast_to(t, batch))
         phi = (st.phi[..., j] - st.phi[..., i] + el.offset - f)[..., None]
@@ -217,7 +267,8 @@ def element_rows(el, st: BodyStates, t=None, need_gamma=False, mech=None):
         jj[..., 1, :] = pj_j
         gamma = np.stack((np.zeros(batch), pg), axis=-1) if need_gamma else None
         return phi, ji, jj, np.zeros(batch + (2,)), gamma
-    raise TypeError(f"unknown element {el!r}")  # unreachable: the model admits only the types above
+    raise UnsupportedError(f"{type(el).__name__} {getattr(el, 'name', el)!r}: no constraint rows for this "
+                           "element kind")  # unreachable from a compiled Mechanism
 
 
 def row_labels(mech: Mechanism, include_drivers=True) -> list[str]:

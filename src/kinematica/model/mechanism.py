@@ -17,7 +17,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Any
+from collections.abc import Callable
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -113,25 +114,79 @@ class Gear:
     n_equations = 1
 
 
+class PolarPitchCurve(Protocol):
+    """The geometry a cam joint needs: the cam's pitch curve in polar form, in the cam's frame.
+
+    The model declares it; the cams package provides it (:func:`kinematica.cams.joint.cam_contact`,
+    from a cam program and a point follower).  Any object with these two methods will do.
+    """
+
+    def polar(self, psi) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``r, dr/dpsi, d²r/dpsi²`` at polar angles *psi* (rad, any shape): m, m/rad, m/rad²."""
+        ...
+
+    def point(self, theta) -> np.ndarray:
+        """Pitch point at cam angles *theta* (rad, shape (n,)), shape (n, 2), m."""
+        ...
+
+
+@dataclass(frozen=True)
+class CamContact:
+    """What a cam gives the planar cam joint: its pitch curve and its follower.
+
+    Attributes
+    ----------
+    pitch : PolarPitchCurve
+    follower : {"knife_edge", "roller"}
+    roller_radius : float
+        m (0 for a knife edge).
+    design : object
+        The provider's own description of the cam (a :class:`kinematica.cams.CamDesign`).
+    """
+
+    pitch: PolarPitchCurve
+    follower: str
+    roller_radius: float
+    design: object = None
+
+
+#: ``provider(profile, source) -> (CamContact or None, problems)``: turns a cam joint's ``profile``
+#: (a cam file name or inline cam data; *source* the mechanism file) into its geometry; each problem
+#: is ``(location under the joint, message)``.
+CamContactProvider = Callable[[Any, "str | None"], "tuple[CamContact | None, list[tuple[tuple, str]]]"]
+
+_CAM_CONTACTS: list[CamContactProvider] = []
+
+
+def provide_cam_contacts(provider: CamContactProvider) -> None:
+    """Plug in the function that resolves cam joints' profiles (done once by ``kinematica/__init__.py``).
+
+    The model layer cannot import the cams package (it sits above the model), so the package
+    root hands the model the cams package's :func:`~kinematica.cams.joint.cam_contact`.
+    """
+    _CAM_CONTACTS[:] = [provider]
+
+
 @dataclass(frozen=True)
 class Cam:
     """Cam–follower contact: point ``s_j`` of the follower ``j`` on the pitch curve of cam ``i``.
 
     ``Phi = |d| - r(psi)`` with ``d = P_j - C_i`` and ``psi`` the polar angle of
-    ``d`` in the cam's frame minus ``psi_offset`` (see :mod:`kinematica.cams.joint`).
+    ``d`` in the cam's frame minus ``psi_offset``; the rows are
+    :func:`kinematica.kinematics.constraints.element_rows`.
 
     Attributes
     ----------
     s_i, s_j : tuple of float
         Cam centre in the cam's coordinates, follower point in the follower's, m.
-    pitch : PitchCurve
+    pitch : PolarPitchCurve
         ``pitch.polar(psi) -> (r, r', r'')``, m, m/rad, m/rad².
     psi_offset : float
         Angle from the cam file's frame to the sketch's, rad.
     cam_angle : float
         The program's cam angle at the sketch, rad.
-    design : CamDesign
-        The compiled cam (program and follower).
+    design : object
+        The compiled cam (a :class:`kinematica.cams.CamDesign`: program and follower).
     """
 
     name: str
@@ -144,7 +199,7 @@ class Cam:
     s_j: tuple[float, float] = (0.0, 0.0)
     centre: tuple[float, float] = (0.0, 0.0)
     at: tuple[float, float] = (0.0, 0.0)
-    pitch: object = field(default=None, repr=False, compare=False)
+    pitch: PolarPitchCurve | None = field(default=None, repr=False, compare=False)
     psi_offset: float = 0.0
     cam_angle: float = 0.0
     design: object = field(default=None, repr=False, compare=False)
@@ -566,26 +621,12 @@ class _Compiler:
                 cs = tuple(self.point(c, (*loc, "centres", n)) for n, c in enumerate(js.centres))
                 joints.append(Gear(jname, ids[0], ids[1], cs, radii, js.mesh))
             elif isinstance(js, S.CamSpec):
-                from ..cams.joint import compile_cam_joint, place_cam_joint
-
-                rr = self.q(js.roller_radius, "length", (*loc, "roller_radius"))
-                centre = self.point(js.centre, (*loc, "centre"))
-                fpoint = self.point(js.follower_point, (*loc, "follower_point"))
-                ang = self.q(js.cam_angle, "angle", (*loc, "cam_angle"), 0.0)
-                got, probs = compile_cam_joint(js, None, None, loc, source)
-                if got is not None:
-                    design = got["design"]
-                    if rr is not None and abs(rr - design.follower.roller_radius) > 1e-12 * max(rr, 1.0):
-                        probs.append(((*loc, "roller_radius"), f"is {rr:g} m but the cam's roller radius is "
-                                                               f"{design.follower.roller_radius:g} m"))
-                    pitch, delta, more = place_cam_joint(design, centre, fpoint, ang, loc)
-                    probs += more
-                for where, msg in probs:
-                    self.problem(where, msg)
-                if got is not None and not probs:
-                    joints.append(Cam(jname, ids[0], ids[1], js.profile, got["ftype"], design.follower.roller_radius,
-                                      local(ids[0], centre), local(ids[1], fpoint), centre, fpoint, pitch, delta,
-                                      ang, design))
+                cam = self.cam(js, loc, source)
+                if cam is not None:
+                    contact, centre, fpoint, ang, delta = cam
+                    joints.append(Cam(jname, ids[0], ids[1], js.profile, contact.follower, contact.roller_radius,
+                                      local(ids[0], centre), local(ids[1], fpoint), centre, fpoint, contact.pitch,
+                                      delta, ang, contact.design))
 
         # named points: user points, then every joint location on a moving body
         points = []
@@ -692,6 +733,43 @@ class _Compiler:
             raise ModelError(self.problems, source)
         return Mechanism(spec.name, tuple(bodies), tuple(joints), tuple(drivers), tuple(points), spec, source,
                          gravity, tuple(loads))
+
+    def cam(self, js, loc, source):
+        """A cam joint's geometry from its profile, placed on the sketch; None (and problems) when it fails.
+
+        Returns ``(contact, centre, follower_point, cam_angle, psi_offset)``: the pitch point at
+        ``cam_angle`` must be the follower point, and ``psi_offset`` turns the cam's frame onto the sketch.
+        """
+        rr = self.q(js.roller_radius, "length", (*loc, "roller_radius"))
+        centre = self.point(js.centre, (*loc, "centre"))
+        fpoint = self.point(js.follower_point, (*loc, "follower_point"))
+        ang = self.q(js.cam_angle, "angle", (*loc, "cam_angle"), 0.0)
+        if not _CAM_CONTACTS:  # only when kinematica/__init__.py did not run: a packaging bug
+            self.problem((*loc, "profile"), "cam joints need the kinematica.cams package, which is not plugged in")
+            return None
+        contact, probs = _CAM_CONTACTS[0](js.profile, source)
+        n_before = len(self.problems)
+        for where, msg in probs:
+            self.problem((*loc, *where), msg)
+        if contact is None:
+            return None
+        if js.follower is not None and js.follower != contact.follower:
+            self.problem((*loc, "follower"), f"is {js.follower!r} but the cam file's follower is a "
+                                             f"{contact.follower.replace('_', '-')} follower")
+        if rr is not None and abs(rr - contact.roller_radius) > 1e-12 * max(rr, 1.0):
+            self.problem((*loc, "roller_radius"), f"is {rr:g} m but the cam's roller radius is "
+                                                  f"{contact.roller_radius:g} m")
+        p0 = np.asarray(contact.pitch.point(np.array([ang])))[0]
+        dx, dy = fpoint[0] - centre[0], fpoint[1] - centre[1]
+        dist, want = math.hypot(dx, dy), math.hypot(p0[0], p0[1])
+        if abs(dist - want) > 1e-7 * max(want, 1e-12):
+            self.problem((*loc, "follower_point"), f"is {dist:.9g} m from the cam centre, but the pitch curve at "
+                                                   f"cam angle {math.degrees(ang):.6g}° is {want:.9g} m from it "
+                                                   f"(base + roller radius + displacement)")
+        if len(self.problems) > n_before:
+            return None
+        delta = math.atan2(dy, dx) - math.atan2(p0[1], p0[0])
+        return contact, centre, fpoint, ang, delta
 
     def load_point(self, body, where, index, located, origins, loc):
         """Body coordinates of a load's point: a sketch point, or a named point/joint of the body."""
