@@ -57,7 +57,7 @@ def fourbar_mech():
     """Crank-rocker: ground 3, crank 1, coupler 3, rocker 2.5 (m); coupler point C 1.5 m from A,
     28.65 deg (0.5 rad) off the line AB.  Sketched at crank angle 0."""
     return four_bar(ground=3.0, crank=1.0, coupler=3.0, rocker=2.5, theta=0.0,
-                    coupler_point=(1.5, math.degrees(0.5)))
+                    coupler_point=(1.5, 0.5))
 
 
 #: name, kinematica builder, (crank pivot, crank pin), joints compared, sweep size, --quick size

@@ -84,7 +84,7 @@ def test_recognize_the_classics_only():
 
 def test_any_names_and_placement():
     """A four-bar with other names, its crank pivot off the origin and the joints listed in another order."""
-    ref = four_bar(ground=3.0, crank=1.0, coupler=3.5, rocker=2.5, ground_angle=25.0, theta=70.0)
+    ref = four_bar(ground=3.0, crank=1.0, coupler=3.5, rocker=2.5, ground_angle="25 deg", theta="70 deg")
     sh = np.array([0.7, -0.4])
     at = {j.name: list(np.array(j.at) + sh) for j in ref.joints}
     m = _finish({
@@ -118,7 +118,7 @@ def test_catalogue_sweeps_match_the_general_solver(name, key):
 
 def test_slider_driven_slider_crank():
     """The engine: the slider's travel drives the crank (slider_crank_inverse inside the sweep)."""
-    base = slider_crank(crank=1.0, coupler=3.0, offset=0.4, theta=50.0)
+    base = slider_crank(crank=1.0, rod=3.0, offset=0.4, theta="50 deg")
     data = base.spec.model_dump(mode="json", exclude_none=True)
     data["drivers"] = {"piston": {"type": "travel", "joint": "slide",
                                   "motion": {"type": "constant_speed", "speed": "-0.5 m/s"}}}
@@ -146,7 +146,8 @@ def test_random_crank_rockers(s, rest, ga, th, crossed, cp):
     p, q, l = sorted(rest)
     if s + l > p + q - 0.15:  # a crank-rocker, kept away from the change point s + l = p + q
         return
-    m = four_bar(ground=p, crank=s, coupler=l, rocker=q, ground_angle=ga, theta=th, coupler_point=cp,
+    m = four_bar(ground=p, crank=s, coupler=l, rocker=q, ground_angle=math.radians(ga), theta=math.radians(th),
+                 coupler_point=(cp[0], math.radians(cp[1])),
                  branch="crossed" if crossed else "open")
     assert recognize(m).branch == ("crossed" if crossed else "open")
     t = _times(m)
@@ -161,7 +162,7 @@ def test_random_crank_rockers(s, rest, ga, th, crossed, cp):
 @given(a=st.floats(0.2, 1.0), b=st.floats(1.5, 4.0), e=st.floats(-0.4, 0.4), th=st.floats(-180, 180),
        left=st.booleans())
 def test_random_slider_cranks(a, b, e, th, left):
-    m = slider_crank(crank=a, coupler=b, offset=e, theta=th, branch="left" if left else "right")
+    m = slider_crank(crank=a, rod=b, offset=e, theta=math.radians(th), branch="left" if left else "right")
     t = _times(m)
     for asm in (None, {"B": "mirrored"}):
         _compare(closed_form_sweep(m, t, asm), solve_sweep(m, t, method="dyads", assembly=asm))

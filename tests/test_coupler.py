@@ -12,7 +12,7 @@ from kinematica.model.catalogue import four_bar, jansen_leg, slider_crank
 
 
 def test_slider_crank_pin_travel_is_the_exact_stroke():
-    mech = slider_crank(1.0, 3.0, 0.5, theta=30.0)
+    mech = slider_crank(1.0, 3.0, 0.5, theta="30 deg")
     curve = coupler_curve(mech, "B", steps=181)
     # dead centres: x = sqrt((r + l)^2 - e^2) and sqrt((l - r)^2 - e^2)
     assert curve.extremes["x_max"].x == pytest.approx(math.sqrt(16 - 0.25), abs=1e-12)
@@ -23,7 +23,7 @@ def test_slider_crank_pin_travel_is_the_exact_stroke():
 
 
 def test_crank_pin_traces_its_circle():
-    mech = four_bar(3.0, 1.0, 3.5, 2.5, theta=10.0)
+    mech = four_bar(3.0, 1.0, 3.5, 2.5, theta="10 deg")
     curve = coupler_curve(mech, "A", steps=97)
     for key, (x, y) in {"x_max": (1, 0), "x_min": (-1, 0), "y_max": (0, 1), "y_min": (0, -1)}.items():
         e = curve.extremes[key]

@@ -61,7 +61,7 @@ def test_planetary_with_three_planets_redundant_but_solved():
 
 
 def test_geared_five_bar():
-    mech = geared_five_bar(r2=24.0, ground=60.0)
+    mech = geared_five_bar(r2="24 mm", ground="60 mm")
     assert mobility(mech).gruebler == 1
     res = solve_sweep(mech, np.linspace(0.0, 1.0, 61), method="newton")
     ok = res.status < 2

@@ -99,7 +99,7 @@ def _sweep(lengths, branch, n=4001):
     c = classify_four_bar(*lengths)
     lo, hi = c.input_ranges[0]
     th0 = 1.0 if c.input_turns_fully else lo + 0.37 * (hi - lo)   # a sketch pose that assembles
-    mech = four_bar(*lengths, theta=math.degrees(th0), branch=branch)
+    mech = four_bar(*lengths, theta=th0, branch=branch)
     mo = mech.drivers[0].motion
     t = np.linspace(0.0, 2 * math.pi / mo.speed, n)
     res = solve_sweep(mech, t)

@@ -142,7 +142,7 @@ def test_centres_at_infinity(name):
 
 def test_slider_crank_textbook():
     """Crank 1, rod 3, no offset, crank at 45 deg: P13 is where O2A meets the normal to the slide through B."""
-    mech = slider_crank(crank=1.0, coupler=3.0, offset=0.0, theta=45.0)
+    mech = slider_crank(crank=1.0, rod=3.0, offset=0.0, theta="45 deg")
     ics = instant_centres(mech, mech.sketch_q())
     xb = math.sqrt(0.5) + math.sqrt(8.5)  # B = (cos45 + sqrt(3^2 - sin^2 45), 0)
     p13 = ics["rod", "ground"]
@@ -160,7 +160,7 @@ def test_slider_crank_textbook():
 
 def test_scotch_yoke_pin_in_slot():
     """The pin-in-slot gives the line P(crank, yoke) lies on: the normal to the slot through the pin."""
-    mech = scotch_yoke(crank=1.0, theta=30.0)
+    mech = scotch_yoke(crank=1.0, theta="30 deg")
     ics = instant_centres(mech, mech.sketch_q())
     c = ics["crank", "yoke"]
     assert c.method == KENNEDY and "pin" in c.via

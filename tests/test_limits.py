@@ -86,7 +86,7 @@ def test_slider_crank_refuses_a_crank_that_cannot_turn():
 
 @pytest.mark.parametrize("branch", ["right", "left"])
 def test_slider_limits_against_the_solver(branch):
-    mech = slider_crank(crank="4 in", coupler="8 in", offset="3 in", theta=30.0, branch=branch)
+    mech = slider_crank(crank="4 in", rod="8 in", offset="3 in", theta="30 deg", branch=branch)
     a, b, e = _dist(mech, "O2", "A"), _dist(mech, "A", "B"), _joint(mech, "B").at[1]
     lim = slider_crank_limit_positions(a, b, e, branch=branch)
     B0 = _joint(mech, "B").at
@@ -145,7 +145,7 @@ def _check_four_bar_limits(mech, branch, assembly=None):
 @pytest.mark.parametrize("branch", ["open", "crossed"])
 def test_seed_crank_rocker_limits_against_the_solver(branch):
     # seeds/001 Grashof Example 2: r1 = 10, r2 = 4, r3 = 8, r4 = 7, a crank-rocker
-    mech = four_bar(10, 4, 8, 7, theta=30.0, branch=branch)
+    mech = four_bar(10, 4, 8, 7, theta="30 deg", branch=branch)
     lim = _check_four_bar_limits(mech, branch)
     # extended: |O2 B| = 12; folded: |O2 B| = 4
     assert np.hypot(*lim.B.T) == pytest.approx([12.0, 4.0], abs=1e-9)
@@ -175,7 +175,8 @@ def test_limit_positions_have_zero_output_velocity(L, ground_deg, branch):
     assume(srt[3] < 0.95 * (srt[0] + srt[1] + srt[2]))          # the loop closes, not nearly flat
     assume(srt[0] + srt[3] < 0.95 * (srt[1] + srt[2]))          # clear of the change point
     assume(classify_four_bar(g, a, b, c).kind == "crank-rocker")
-    mech = four_bar(g, a, b, c, ground_angle=ground_deg, theta=ground_deg + 45.0, branch=branch)
+    mech = four_bar(g, a, b, c, ground_angle=math.radians(ground_deg), theta=math.radians(ground_deg + 45.0),
+                    branch=branch)
     g, a, b, c, ga = _four_bar_lengths(mech)
     lim = four_bar_limit_positions(g, a, b, c, ga, branch=branch)
     assembly = {}  # the sketch is on *branch*
@@ -197,7 +198,7 @@ def test_quick_return_time_ratio_closed_form():
 
 
 def test_crank_shaper_against_a_dense_sweep():
-    mech = crank_shaper(theta=60.0)          # crank 0.1 about O2 = (0, 0.25), lever pivot O4 = (0, 0)
+    mech = crank_shaper(theta="60 deg")          # crank 0.1 about O2 = (0, 0.25), lever pivot O4 = (0, 0)
     a, d = _dist(mech, "O2", "A"), _dist(mech, "O2", "O4")
     L, l, h = _dist(mech, "O4", "B"), _dist(mech, "B", "C"), _joint(mech, "C").at[1]
     lim = crank_shaper_limit_positions(a, d, L, l, h)
@@ -271,7 +272,7 @@ def test_four_bar_transmission_over_a_turn():
 
 
 def test_slider_crank_transmission_angle_is_90_minus_the_rod_angle():
-    mech = slider_crank(crank="4 in", coupler="8 in", offset="3 in", theta=30.0)
+    mech = slider_crank(crank="4 in", rod="8 in", offset="3 in", theta="30 deg")
     res = solve_sweep(mech, _cycle(mech, 1441))
     tb = transmission_angles(res)["B"]
     assert tb.kind == "RRP" and tb.bodies == ("rod", "slider")
@@ -307,7 +308,7 @@ def test_toggle_of_the_seed_double_rocker_to_1e_9():
 
 def test_toggle_of_a_change_point_is_a_singular_dip():
     # change-point crank-rocker 8, 4, 10, 6: coupler and rocker fold into line at crank angle 0
-    mech = four_bar(8, 4, 10, 6, theta=30.0)
+    mech = four_bar(8, 4, 10, 6, theta="30 deg")
     mo = mech.drivers[0].motion
     tp = toggle_positions(mech, _t_at(mech, -0.05), _t_at(mech, -0.05) + 0.1 / mo.speed)
     assert tp.kind == "singular"
@@ -318,7 +319,7 @@ def test_toggle_of_a_change_point_is_a_singular_dip():
 
 def test_toggles_of_a_grashof_double_rocker_match_the_grashof_limits():
     # 9, 6, 2, 7: the crank rocks in two mirror-image intervals, limited by extended and folded dyads
-    mech = four_bar(9, 6, 2, 7, theta=45.0)
+    mech = four_bar(9, 6, 2, 7, theta="45 deg")
     res = solve_sweep(mech, _cycle(mech, 721))
     found = find_toggle_positions(res)
     want = classify_four_bar(9, 6, 2, 7).input_limits

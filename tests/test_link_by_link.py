@@ -53,15 +53,15 @@ def test_equals_the_multipliers_over_a_full_sweep(name, source, loaded):
 
 
 def test_mirrored_four_bar_and_other_geometry():
-    mech = with_masses(CATALOGUE["four_bar"](ground=0.3, crank=0.08, coupler=0.32, rocker=0.22, ground_angle=15,
-                                             theta=100, speed=-7.0), seed=5)
+    mech = with_masses(CATALOGUE["four_bar"](ground=0.3, crank=0.08, coupler=0.32, rocker=0.22, ground_angle="15 deg",
+                                             theta="100 deg", speed=-7.0), seed=5)
     for assembly in (None, {"B": "mirrored"}):
         res = solve_sweep(mech, steps=181, assembly=assembly)
         _compare(four_bar_forces(res), inverse_dynamics(res))
 
 
 def test_inclined_offset_slider_crank_from_a_mechanism_and_times():
-    spec = CATALOGUE["slider_crank"](crank=0.1, coupler=0.35, offset=0.04).spec.model_dump(mode="json")
+    spec = CATALOGUE["slider_crank"](crank=0.1, rod=0.35, offset=0.04).spec.model_dump(mode="json")
     mech = with_masses(compile_mechanism(spec_from_data(spec)), gravity=(3.0, -9.0), seed=8)
     t = np.linspace(0, 1, 97)
     _compare(slider_crank_forces(mech, t), inverse_dynamics(solve_sweep(mech, t)))

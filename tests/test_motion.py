@@ -86,7 +86,7 @@ def test_published_schema_is_current(capsys):
 
 
 def test_point_at_any_sketch_location():
-    mech = four_bar(coupler_point=(1.2, 30.0))
+    mech = four_bar(coupler_point=(1.2, "30 deg"))
     res = solve_sweep(mech, np.linspace(0, 1, 9))
     c = mech.point("C")
     for got, want in zip(res.point_at("coupler", c.at), res.point_state("C")):

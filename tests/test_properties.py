@@ -3,6 +3,8 @@ holds over full sweeps and no sweep flips its assembly branch."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from hypothesis import assume, given
 from hypothesis import strategies as st
@@ -30,7 +32,7 @@ def test_random_crank_rockers_close_and_keep_their_branch(g, b, c, frac, theta, 
     room = min(min(g, b, c), (g + b + c - l) - l - 0.02 * l)
     assume(room > 0.05)
     a = frac * room
-    mech = four_bar(g, a, b, c, ground_angle=ga, theta=theta, branch=branch)
+    mech = four_bar(g, a, b, c, ground_angle=math.radians(ga), theta=math.radians(theta), branch=branch)
     res = solve_sweep(mech, np.linspace(0, 1, 241), method=method)
     assert res.success
     _check_closure(mech, res)
@@ -45,7 +47,7 @@ def test_random_crank_rockers_close_and_keep_their_branch(g, b, c, frac, theta, 
        branch=st.sampled_from(["right", "left"]), method=st.sampled_from(["dyads", "newton"]))
 def test_random_slider_cranks_close_and_keep_their_branch(a, b, e, theta, branch, method):
     assume(a + abs(e) < 0.95 * b)  # the crank turns fully
-    mech = slider_crank(a, b, e, theta=theta, branch=branch)
+    mech = slider_crank(a, b, e, theta=math.radians(theta), branch=branch)
     res = solve_sweep(mech, np.linspace(0, 1, 241), method=method)
     assert res.success
     _check_closure(mech, res)

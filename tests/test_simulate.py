@@ -36,7 +36,7 @@ def with_link_masses(mech, masses, inertias, gravity=(0.0, -9.81), loads=None):
 
 
 def seeds_four_bar(ground=0.18, gravity=(0.0, -9.81)):
-    mech = four_bar(ground=ground, crank=0.04, coupler=0.13, rocker=0.09, theta=90)
+    mech = four_bar(ground=ground, crank=0.04, coupler=0.13, rocker=0.09, theta="90 deg")
     return with_link_masses(mech, (2.0, 3.0, 4.0), (0.2, 0.3, 0.4), gravity)
 
 

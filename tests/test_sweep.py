@@ -157,8 +157,8 @@ def test_cycle_metrics_match_solve_sweep_and_inverse_dynamics():
     for i in np.nonzero(ex["crank_turns_fully"])[0][:6]:
         g, a, b, c, ga = (float(p[k][i]) for k in ("ground", "crank", "coupler", "rocker", "ground_angle"))
         w = float(p["speed"][i])
-        mech = four_bar(g, a, b, c, ground_angle=math.degrees(ga), theta=math.degrees(ga),
-                        coupler_point=(float(p["coupler_distance"][i]), math.degrees(float(p["coupler_angle"][i]))),
+        mech = four_bar(g, a, b, c, ground_angle=ga, theta=ga,
+                        coupler_point=(float(p["coupler_distance"][i]), float(p["coupler_angle"][i])),
                         speed=w)
         mech = _with_masses(mech, p, i)
         t = 2 * np.pi * np.arange(m) / m / w           # crank angles ground_angle + 2 pi k / m

@@ -13,7 +13,8 @@ import math
 
 from ..model.mechanism import Mechanism, compile_mechanism
 from ..model.spec import MechanismSpec
-from ..units import parse_quantity
+from ..units import from_si, parse_quantity
+from .errors import GearGeometryError, TrainError
 from .trains import PlanetaryTrain
 
 
@@ -25,6 +26,11 @@ def _len(x) -> float:
     return parse_quantity(x, "length")
 
 
+def _ang(x) -> float:
+    """A bare number is radians (as everywhere in the Python API); degrees as ``"60 deg"``."""
+    return parse_quantity(x, "angle")
+
+
 def planetary_data(sun=32, planet=20, ring=72, *, module="2 mm", arm_speed="18 rpm", fixed="ring",
                    n_planets=1, name="planetary train") -> dict:
     """The mechanism-file data (a dict, lengths in mm) of :func:`planetary_train`."""
@@ -33,7 +39,7 @@ def planetary_data(sun=32, planet=20, ring=72, *, module="2 mm", arm_speed="18 r
     rs, rp, rr = sun * m / 2, planet * m / 2, ring * m / 2
     a = rs + rp
     if fixed not in ("ring", "sun"):
-        raise ValueError(f"fixed must be 'ring' or 'sun', got {fixed!r}")
+        raise TrainError(name, f"fixed must be 'ring' or 'sun', got {fixed!r}")
     bodies = {"arm": None, "sun": None} if fixed == "ring" else {"arm": None, "ring": None}
     moving = "sun" if fixed == "ring" else "ring"
     joints = {
@@ -100,14 +106,23 @@ def planetary_train(sun=32, planet=20, ring=72, **kw) -> Mechanism:
     return compile_mechanism(MechanismSpec.model_validate(planetary_data(sun, planet, ring, **kw)))
 
 
-def geared_five_bar_data(*, ground=60.0, r2=24.0, link3=70.0, link4=60.0, crank2=20.0, crank5=20.0,
-                         theta2=60.0, theta5=120.0, speed="60 rpm", name="geared five-bar") -> dict:
-    """Mechanism-file data of :func:`geared_five_bar` (lengths mm, angles deg)."""
-    if not 0 < r2 < ground:
-        raise ValueError(f"the pitch radius r2 must be between 0 and the ground length, got {r2!r}")
+def geared_five_bar_data(*, ground="60 mm", r2="24 mm", link3="70 mm", link4="60 mm", crank2="20 mm",
+                         crank5="20 mm", theta2="60 deg", theta5="120 deg", speed="60 rpm",
+                         name="geared five-bar") -> dict:
+    """Mechanism-file data of :func:`geared_five_bar` (written in mm and deg).
+
+    Lengths are m (or strings such as ``"60 mm"``), angles rad (or ``"60 deg"``), the speed rad/s
+    (or ``"60 rpm"``).
+    """
+    g, r2_, l3, l4, c2, c5 = map(_len, (ground, r2, link3, link4, crank2, crank5))
+    if not 0 < r2_ < g:
+        raise GearGeometryError(name, f"the pitch radius r2 must be between 0 and the ground length "
+                                      f"({g:.6g} m), got {r2_:.6g} m")
+    mm = [from_si(v, "length", "mm") for v in (g, r2_, l3, l4, c2, c5)]
+    ground, r2, link3, link4, crank2, crank5 = (float(f"{v:.15g}") for v in mm)
     r5 = ground - r2
     O2, O5 = (0.0, 0.0), (ground, 0.0)
-    t2, t5 = math.radians(theta2), math.radians(theta5)
+    t2, t5 = _ang(theta2), _ang(theta5)
     A = (O2[0] + crank2 * math.cos(t2), O2[1] + crank2 * math.sin(t2))
     B = (O5[0] + crank5 * math.cos(t5), O5[1] + crank5 * math.sin(t5))
     dx, dy = B[0] - A[0], B[1] - A[1]
@@ -115,7 +130,8 @@ def geared_five_bar_data(*, ground=60.0, r2=24.0, link3=70.0, link4=60.0, crank2
     aa = 0.5 + (link3 ** 2 - link4 ** 2) / (2 * d2)
     h2 = link3 ** 2 / d2 - aa * aa
     if h2 < 0:
-        raise ValueError("the five-bar cannot be assembled in the sketch position: links 3 and 4 do not reach")
+        raise GearGeometryError(name, "the five-bar cannot be assembled in the sketch position: links 3 and 4 "
+                                      "do not reach")
     h = math.sqrt(h2)
     C = (A[0] + aa * dx - h * dy, A[1] + aa * dy + h * dx)
     return {
@@ -143,6 +159,6 @@ def geared_five_bar(**kw) -> Mechanism:
     """A geared five-bar: cranks O2A and O5B geared (pitch radii ``r2`` and ``ground − r2``), links AC, BC.
 
     Gruebler: 3·4 − 2·5 − 1 = 1 degree of freedom; ``ω5 = −(r2 / r5) ω2``.
-    Keyword arguments as :func:`geared_five_bar_data` (mm, deg, a speed).
+    Keyword arguments as :func:`geared_five_bar_data` (m, rad, rad/s, or strings with units).
     """
     return compile_mechanism(MechanismSpec.model_validate(geared_five_bar_data(**kw)))

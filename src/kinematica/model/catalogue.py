@@ -5,14 +5,18 @@ Each builder takes dimensions (SI floats, or strings with units such as
 returns a compiled :class:`~kinematica.model.Mechanism`.  The same
 mechanisms are in ``examples/*.yaml``; tests check the two agree.
 
+Angles are radians, as everywhere in the Python API (a bare ``theta=0.5`` is 0.5 rad); give
+degrees through a unit string, ``theta="30 deg"``.  Argument names are those of
+:mod:`kinematica.kinematics.closed_form` (``coupler`` of a four-bar, ``rod`` of a slider-crank).
 Lengths are written to the spec in ``unit`` (default metres), angles in degrees.
 """
 
 from __future__ import annotations
 
 import math
-from typing import Callable
+from collections.abc import Callable
 
+from ..errors import ModelError
 from ..units import from_si, parse_quantity
 from .mechanism import Mechanism, compile_mechanism
 from .spec import MechanismSpec
@@ -23,8 +27,8 @@ def _len(x) -> float:
 
 
 def _ang(x) -> float:
-    """Angles: a bare number is degrees here (builders are written the way drawings are)."""
-    return parse_quantity(x, "angle", "deg")
+    """Angles: a bare number is radians; degrees come as a unit string (``"30 deg"``)."""
+    return parse_quantity(x, "angle")
 
 
 def _speed(x) -> float:
@@ -51,7 +55,7 @@ def _circle_circle(p1, r1, p2, r2, left: bool):
     a = 0.5 + (r1 * r1 - r2 * r2) / (2 * d2)
     h2 = r1 * r1 / d2 - a * a
     if h2 < 0:
-        raise ValueError(f"the links cannot be assembled in this position (circles of radius {r1:.6g} m and "
+        raise ModelError(f"the links cannot be assembled in this position (circles of radius {r1:.6g} m and "
                          f"{r2:.6g} m, {math.sqrt(d2):.6g} m apart, do not meet)")
     h = math.sqrt(h2) * (1 if left else -1)
     return (p1[0] + a * dx - h * dy, p1[1] + a * dy + h * dx)
@@ -93,7 +97,7 @@ def _finish(data: dict, unit: str) -> Mechanism:
     return compile_mechanism(MechanismSpec.model_validate(data))
 
 
-def four_bar(ground=3.0, crank=1.0, coupler=3.5, rocker=2.5, *, ground_angle=0.0, theta=60.0,
+def four_bar(ground=3.0, crank=1.0, coupler=3.5, rocker=2.5, *, ground_angle=0.0, theta="60 deg",
              coupler_point=None, branch="open", speed=2 * math.pi, unit="m", name="four-bar") -> Mechanism:
     """Four-bar linkage O2–A–B–O4, crank O2A driven at constant speed.
 
@@ -102,11 +106,11 @@ def four_bar(ground=3.0, crank=1.0, coupler=3.5, rocker=2.5, *, ground_angle=0.0
     ground, crank, coupler, rocker : float or str
         Link lengths |O2O4|, |O2A|, |AB|, |O4B|, m.
     ground_angle : float or str
-        Angle of O2->O4, deg (bare numbers) or with units.
+        Angle of O2->O4, rad (or e.g. ``"10 deg"``).
     theta : float or str
-        Crank angle in the sketch (absolute), deg.
+        Crank angle in the sketch (absolute), rad (or e.g. ``"60 deg"``).
     coupler_point : (distance, angle), optional
-        Coupler point C at ``distance`` from A and ``angle`` from the line AB (deg).
+        Coupler point C at ``distance`` (m) from A and ``angle`` (rad) from the line AB.
     branch : {"open", "crossed"}
         "open": B to the left of the directed line A->O4 (the quadrilateral does not cross itself).
     speed : float or str
@@ -115,7 +119,7 @@ def four_bar(ground=3.0, crank=1.0, coupler=3.5, rocker=2.5, *, ground_angle=0.0
     g, a, b, c = map(_len, (ground, crank, coupler, rocker))
     ga, th = _ang(ground_angle), _ang(theta)
     if branch not in ("open", "crossed"):
-        raise ValueError(f"branch must be 'open' or 'crossed', got {branch!r}")
+        raise ModelError(f"branch must be 'open' or 'crossed', got {branch!r}")
     O2, O4 = (0.0, 0.0), _polar((0.0, 0.0), g, ga)
     A = _polar(O2, a, th)
     B = _circle_circle(A, b, O4, c, left=(branch == "open"))
@@ -139,18 +143,30 @@ def four_bar(ground=3.0, crank=1.0, coupler=3.5, rocker=2.5, *, ground_angle=0.0
     return _finish(data, unit)
 
 
-def slider_crank(crank=1.0, coupler=3.0, offset=0.0, *, theta=60.0, branch="right", speed=2 * math.pi,
+def slider_crank(crank=1.0, rod=3.0, offset=0.0, *, theta="60 deg", branch="right", speed=2 * math.pi,
                  unit="m", name="slider-crank") -> Mechanism:
     """Offset slider-crank: crank O2A, connecting rod AB, slider B on the line y = offset.
 
-    ``branch="right"`` puts the slider to the right of the crank pin (+x).
+    Parameters
+    ----------
+    crank, rod, offset : float or str
+        |O2A|, |AB| and the height of the slider line above O2, m.
+    theta : float or str
+        Crank angle in the sketch, rad (or e.g. ``"30 deg"``).
+    branch : {"right", "left"}
+        "right" puts the slider to the right of the crank pin (+x).
+    speed : float or str
+        Crank speed, rad/s (or e.g. ``"60 rpm"``).
     """
-    a, b, e = _len(crank), _len(coupler), _len(offset)
+    a, b, e = _len(crank), _len(rod), _len(offset)
+    if branch not in ("right", "left"):
+        raise ModelError(f"branch must be 'right' or 'left', got {branch!r}")
     th = _ang(theta)
     A = _polar((0.0, 0.0), a, th)
     dy = e - A[1]
     if abs(dy) > b:
-        raise ValueError("the connecting rod is too short to reach the slider line in this position")
+        raise ModelError(f"the connecting rod ({b:.6g} m) is too short to reach the slider line in this position "
+                         f"({abs(dy):.6g} m from the crank pin)")
     dx = math.sqrt(b * b - dy * dy) * (1 if branch == "right" else -1)
     B = (A[0] + dx, e)
     w = _Writer(unit)
@@ -169,7 +185,7 @@ def slider_crank(crank=1.0, coupler=3.0, offset=0.0, *, theta=60.0, branch="righ
     return _finish(data, unit)
 
 
-def inverted_slider_crank(ground=2.0, crank=1.0, *, theta=60.0, speed=2 * math.pi, unit="m",
+def inverted_slider_crank(ground=2.0, crank=1.0, *, theta="60 deg", speed=2 * math.pi, unit="m",
                           name="inverted slider-crank") -> Mechanism:
     """Inverted slider-crank: crank O2A carries a block that slides on a rocker pivoted at O4.
 
@@ -197,7 +213,7 @@ def inverted_slider_crank(ground=2.0, crank=1.0, *, theta=60.0, speed=2 * math.p
     return _finish(data, unit)
 
 
-def crank_shaper(crank=0.1, pivot_distance=0.25, lever=0.6, link=0.3, ram_height=0.55, *, theta=60.0,
+def crank_shaper(crank=0.1, pivot_distance=0.25, lever=0.6, link=0.3, ram_height=0.55, *, theta="60 deg",
                  speed=2 * math.pi, unit="m", name="crank-shaper quick-return") -> Mechanism:
     """Crank-shaper (slotted-lever, Whitworth type) quick-return mechanism.
 
@@ -213,7 +229,8 @@ def crank_shaper(crank=0.1, pivot_distance=0.25, lever=0.6, link=0.3, ram_height
     B = _polar(O4, L, lev)
     dy = h - B[1]
     if abs(dy) > l:
-        raise ValueError("the link cannot reach the ram line in this position")
+        raise ModelError(f"the link ({l:.6g} m) cannot reach the ram line in this position "
+                         f"({abs(dy):.6g} m from B)")
     C = (B[0] + math.sqrt(l * l - dy * dy), h)
     w = _Writer(unit)
     data = {
@@ -234,7 +251,7 @@ def crank_shaper(crank=0.1, pivot_distance=0.25, lever=0.6, link=0.3, ram_height
     return _finish(data, unit)
 
 
-def scotch_yoke(crank=1.0, *, theta=60.0, speed=2 * math.pi, unit="m", name="Scotch yoke") -> Mechanism:
+def scotch_yoke(crank=1.0, *, theta="60 deg", speed=2 * math.pi, unit="m", name="Scotch yoke") -> Mechanism:
     """Scotch yoke: the crank pin runs in a vertical slot of a yoke that slides horizontally.
 
     The yoke's travel is ``crank * (cos(theta) - cos(theta_sketch))``: simple harmonic motion.
@@ -257,7 +274,7 @@ def scotch_yoke(crank=1.0, *, theta=60.0, speed=2 * math.pi, unit="m", name="Sco
     return _finish(data, unit)
 
 
-def watt_ii(*, theta=60.0, speed=2 * math.pi, unit="m", name="Watt II six-bar") -> Mechanism:
+def watt_ii(*, theta="60 deg", speed=2 * math.pi, unit="m", name="Watt II six-bar") -> Mechanism:
     """Watt II six-bar: two four-bars in series sharing the ternary rocker 4 (pivoted at O4).
 
     Loop 1: O2 A B O4 (crank 2, coupler 3, rocker 4); loop 2: O4 D E O6 (4, coupler 5, output 6).
@@ -275,7 +292,7 @@ def watt_ii(*, theta=60.0, speed=2 * math.pi, unit="m", name="Watt II six-bar") 
     return _finish(data, unit)
 
 
-def stephenson_iii(*, theta=60.0, speed=2 * math.pi, unit="m", name="Stephenson III six-bar") -> Mechanism:
+def stephenson_iii(*, theta="60 deg", speed=2 * math.pi, unit="m", name="Stephenson III six-bar") -> Mechanism:
     """Stephenson III six-bar: a four-bar whose coupler point C drives a dyad C–D–O6 to the ground."""
     O2, O4, O6 = (0.0, 0.0), (0.3, 0.0), (0.1, 0.35)
     th = _ang(theta)
@@ -373,7 +390,7 @@ def windshield_wiper(*, theta=0.0, speed="45 rpm", unit="m", name="windshield wi
     return _finish(data, unit)
 
 
-def scissor_lift(*, arm=1.0, stages=2, angle=30.0, cylinder_speed=0.05, unit="m",
+def scissor_lift(*, arm=1.0, stages=2, angle="30 deg", cylinder_speed=0.05, unit="m",
                  name="scissor lift") -> Mechanism:
     """Scissor lift platform raised by a hydraulic cylinder (seeds/000 §1.3).
 
