@@ -12,6 +12,7 @@ violation at once (file, line, the import):
 from __future__ import annotations
 
 import ast
+import builtins
 from pathlib import Path
 
 SRC = Path(__file__).resolve().parents[1] / "src"
@@ -233,3 +234,44 @@ def test_no_import_cycles():
 def test_every_part_has_a_layer():
     parts = {part_of(m) for m in MODULES}
     assert parts <= set(LAYER_OF), f"give {sorted(parts - set(LAYER_OF))} a layer in tests/test_layers.py"
+
+
+# ----------------------------------------------------------------------------- one error root
+
+def _exception_classes() -> dict[str, tuple[str, list[str]]]:
+    """Class name -> (module, base names) for every class of the package (names are unique enough here)."""
+    out = {}
+    for mod, path in MODULES.items():
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.ClassDef):
+                bases = [b.id if isinstance(b, ast.Name) else getattr(b, "attr", "") for b in node.bases]
+                out.setdefault(node.name, (mod, bases))
+    return out
+
+
+#: exceptions that are not errors of the user's input: control flow of the command line
+NOT_USER_ERRORS = {"CommandExit"}
+BUILTIN_EXCEPTIONS = {n for n in dir(builtins) if n.endswith(("Error", "Exception"))}
+
+
+def test_every_error_class_is_under_the_root():
+    """Every exception class kinematica defines derives from KinematicaError (errors.py)."""
+    classes = _exception_classes()
+
+    def under_root(name, seen=()):
+        if name == "KinematicaError":
+            return True
+        if name not in classes or name in seen:
+            return False
+        return any(under_root(b, (*seen, name)) for b in classes[name][1])
+
+    def is_exception(name, seen=()):
+        if name in BUILTIN_EXCEPTIONS:
+            return True
+        if name not in classes or name in seen:
+            return False
+        return any(is_exception(b, (*seen, name)) for b in classes[name][1])
+
+    bad = [f"{mod}.{name}({', '.join(bases)})" for name, (mod, bases) in sorted(classes.items())
+           if name not in NOT_USER_ERRORS and is_exception(name) and not under_root(name)]
+    assert not bad, "exception classes outside kinematica.errors.KinematicaError:\n" + "\n".join(bad)

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from typing import Any
 
 from ..errors import ModelError
 from ..units import from_si, parse_quantity
@@ -403,7 +404,8 @@ def scissor_lift(*, arm=1.0, stages=2, angle="30 deg", cylinder_speed=0.05, unit
     L = _len(arm)
     a = _ang(angle)
     dx, dy = L * math.cos(a), L * math.sin(a)
-    bodies, joints = {}, {}
+    bodies: dict[str, dict | None] = {}
+    joints: dict[str, dict[str, Any]] = {}
     w = _Writer(unit)
     x0, x1 = 0.0, dx
     prev_left, prev_right = "ground", "ground"  # links holding the previous level's left pin / right roller
