@@ -7,11 +7,18 @@ This root is the top: it is the public API and plugs the cams package into the m
 """
 
 from ._version import __version__
-from .cams.joint import cam_contact as _cam_contact
 from .errors import AssemblyError, KinematicaError, MechanismFileError, MobilityError, ModelError
 from .kinematics import KinematicResult, mobility, solve_pose, solve_sweep
 from .model import Mechanism, MechanismSpec, compile_mechanism, load_mechanism, save_mechanism
 from .model.mechanism import provide_cam_contacts
+
+
+def _cam_contact(profile, source=None):
+    """The cams package's geometry for a cam joint (docs/architecture.md, "Cam and gear joints")."""
+    from .cams.joint import cam_contact  # the cams package loads with the first cam joint compiled
+
+    return cam_contact(profile, source)
+
 
 # The model declares the cam joint and what it needs; the cams package (a layer above) provides it.
 provide_cam_contacts(_cam_contact)
