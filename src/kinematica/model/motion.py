@@ -8,8 +8,8 @@ Values are in SI: rad for angle drivers, m for travel drivers.
 from __future__ import annotations
 
 import abc
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Callable
 
 import numpy as np
 
@@ -121,35 +121,29 @@ class TableMotion(Motion):
 class ExpressionMotion(Motion):
     """A closed-form input written as text in the time ``t`` (SI units).
 
-    The derivatives are taken symbolically (sympy), so they are exact.
+    The text is read by the safe expression language (:mod:`kinematica.model.expressions`):
+    numbers, ``t``, ``pi``, ``e``, ``+ - * / **`` and the documented functions; nothing
+    else is accepted and nothing is evaluated as code.  The derivatives are exact
+    (forward-mode differentiation of the checked tree, cross-checked against sympy in the tests).
     Example: ``"0.5 + 2*pi*t + 0.1*sin(4*pi*t)"``.
+
+    Raises
+    ------
+    ExpressionError
+        (a :class:`~kinematica.errors.ModelError`, also a ``ValueError``) naming the refused construct.
     """
 
     expression: str
     _funcs: object = field(default=None, compare=False, repr=False)
 
     def __post_init__(self):
-        import sympy
+        from .expressions import parse_expression
 
-        t = sympy.Symbol("t", real=True)
-        try:
-            expr = sympy.sympify(self.expression, locals={"t": t})
-        except (sympy.SympifyError, SyntaxError, TypeError) as exc:
-            raise ValueError(f"cannot read the expression {self.expression!r}: {exc}") from exc
-        extra = expr.free_symbols - {t}
-        if extra:
-            raise ValueError(
-                f"the expression {self.expression!r} may use only the time t, found "
-                + ", ".join(sorted(map(str, extra)))
-            )
-        d1 = sympy.diff(expr, t)
-        d2 = sympy.diff(d1, t)
-        fs = tuple(sympy.lambdify(t, e, "numpy") for e in (expr, d1, d2))
-        object.__setattr__(self, "_funcs", fs)
+        e = parse_expression(self.expression, ("t",), description="the time t")
+        object.__setattr__(self, "_funcs", e)
 
     def evaluate(self, t):
-        t = np.asarray(t, dtype=float)
-        return tuple(np.broadcast_to(np.asarray(f(t), dtype=float), t.shape).copy() for f in self._funcs)
+        return self._funcs.derivatives(np.asarray(t, dtype=float))
 
 
 @dataclass(frozen=True)

@@ -71,19 +71,24 @@ def chebyshev_spacing(start: float, end: float, n: int) -> np.ndarray:
 
 
 def parse_function(expr: str) -> Callable:
-    """A NumPy function of ``x`` from an expression such as ``"log10(x)"`` or ``"x**2 + sin(x)"`` (sympy syntax)."""
-    import sympy as sp
+    """A NumPy function of ``x`` from an expression such as ``"log10(x)"`` or ``"x**2 + sin(x)"``.
 
-    x = sp.Symbol("x")
+    The text is read by the safe expression language (:mod:`kinematica.model.expressions`):
+    numbers, ``x``, ``pi``, ``e``, ``+ - * / **`` and the documented functions; nothing is
+    evaluated as code.
+
+    Raises
+    ------
+    SynthesisError
+        Naming the refused construct.
+    """
+    from ..model.expressions import ExpressionError, parse_expression
+
     try:
-        e = sp.sympify(expr, locals={"x": x, "log10": lambda v: sp.log(v, 10), "ln": sp.log})
-    except (sp.SympifyError, SyntaxError, TypeError, AttributeError) as exc:
-        raise SynthesisError(f"cannot read the function {expr!r}: {exc}") from None
-    free = {s.name for s in getattr(e, "free_symbols", set())} - {"x"}
-    if free:
-        raise SynthesisError(f"the function {expr!r} may use only x; it also uses {', '.join(sorted(free))}")
-    f = sp.lambdify(x, e, "numpy")
-    return lambda v: np.asarray(f(np.asarray(v, dtype=float)), dtype=float) + 0 * np.asarray(v, dtype=float)
+        e = parse_expression(expr, ("x",), description="x")
+    except ExpressionError as exc:
+        raise SynthesisError(f"the function y = f(x): {exc.reason}") from None
+    return e.function()
 
 
 @dataclass(frozen=True)
