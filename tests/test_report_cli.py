@@ -7,7 +7,8 @@ from pathlib import Path
 
 from PIL import Image
 
-from kinematica.cli import _examples_folder, main
+from kinematica.cli import main
+from kinematica.cli.linkage import examples_folder as _examples_folder
 
 EX = Path(__file__).resolve().parents[1] / "examples"
 

@@ -80,7 +80,7 @@ def test_bad_input(kw, msg):
 
 
 def test_structural_error_plot(tmp_path):
-    from kinematica.synthesis.plots import plot_structural_error
+    from kinematica.report.synthesis import plot_structural_error
 
     fs = four_bar_function("log10(x)", (1, 2), R((45, 105)), R((135, 225)))
     plot_structural_error(fs, tmp_path / "e.png")

@@ -4,20 +4,17 @@ from __future__ import annotations
 
 import numpy as np
 
-from .design import TWO_PI
+from ..synthesis.design import TWO_PI
+from .diagram import _pyplot
 
 
 def _fig(w=7.0, h=5.0):
-    import matplotlib
-
-    matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
-
+    plt = _pyplot()
     return plt, plt.subplots(figsize=(w, h))
 
 
 def plot_structural_error(fs, path, n: int = 401):
-    """The structural error of a :class:`~.function.FunctionSynthesis` over its range, precision points marked."""
+    """The structural error of a :class:`~kinematica.synthesis.function.FunctionSynthesis` over its range, precision points marked."""
     plt, (fig, ax) = _fig()
     se = fs.structural_error(n=n)
     ax.plot(se.x, se.error, lw=1.5, label="structural error (generated − desired)")
@@ -46,7 +43,7 @@ def _linkage(ax, design, theta, **kw):
 
 
 def plot_coupler_curve(design, path, *, targets=None, poses=None, theta=None, title="", extra=None):
-    """The coupler curve of a :class:`~.design.FourBarDesign` against target points or poses.
+    """The coupler curve of a :class:`~kinematica.synthesis.FourBarDesign` against target points or poses.
 
     Parameters
     ----------

@@ -1,4 +1,5 @@
-"""SVAJ diagrams, the cam profile with the follower drawn at a few positions, Geneva plots (matplotlib, PNG)."""
+"""Cam pictures and tables: SVAJ diagrams, the cam profile with the follower drawn at a few positions,
+pressure angle and curvature, Geneva plots (matplotlib, PNG)."""
 
 from __future__ import annotations
 
@@ -7,17 +8,18 @@ from pathlib import Path
 
 import numpy as np
 
-from .profile import CamProfile, _rot
-from .program import MotionProgram
+from ..cams.profile import CamProfile
+from ..cams.program import MotionProgram
+from ..kinematics.constraints import rotate
+from .diagram import _pyplot
 
 
 def _plt():
-    import matplotlib
+    return _pyplot()
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
 
-    return plt
+def _rot(angle, v):
+    return rotate(np.cos(angle), np.sin(angle), v)
 
 
 def svaj_table(program: MotionProgram, theta, omega: float | None = None) -> dict:
@@ -149,3 +151,6 @@ def plot_geneva(motion, path) -> Path:
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
+
+
+__all__ = ["plot_geneva", "plot_profile", "plot_profile_data", "plot_svaj", "svaj_table"]

@@ -1,0 +1,5 @@
+"""``python -m kinematica.cli`` runs the command line."""
+
+from . import entry
+
+entry()

@@ -1,0 +1,116 @@
+"""``simulate``: direct dynamics of a planar mechanism under given efforts."""
+
+from __future__ import annotations
+
+import csv
+import math
+from pathlib import Path
+from typing import List
+
+import numpy as np
+import typer
+
+from ..dynamics import simulate as run_simulation
+from ..model import load_mechanism
+from ..report.document import write_simple_report
+from ..report.timeplots import write_simulation_plots
+from ..units import parse_quantity
+from .common import MAX_SAMPLES, Progress, count, emit_json, json_text, memory, out_console, positive
+from .errors import EXIT_NOTHING, EXIT_PARTIAL, CommandExit, bad_input
+from .output import OutputFolder
+
+INTEGRATORS = ("DOP853", "RK45", "RK23", "Radau", "BDF", "LSODA")
+SIMULATE_FILES = ("simulation.csv", "summary.json", "angles.png", "energy.png", "report.html")
+
+
+def parse_efforts(items: list[str]) -> dict:
+    efforts = {}
+    for item in items:
+        if "=" not in item:
+            raise bad_input(f"--effort expects DRIVER=VALUE, got {item!r}")
+        k, v = item.split("=", 1)
+        try:
+            value = float(v)
+        except ValueError:
+            value = None
+            for kind in ("torque", "force"):
+                try:
+                    value = parse_quantity(v, kind)
+                    break
+                except Exception:  # noqa: BLE001 - UnitError, or pint's own for text that is no quantity
+                    continue
+            if value is None:
+                raise bad_input(f"--effort {k}: {v!r} is neither a torque (N*m) nor a force (N)") from None
+        efforts[k] = value
+        if not math.isfinite(efforts[k]):
+            raise bad_input(f"--effort {k}: must be finite, got {v!r}")
+    return efforts
+
+
+def simulate(
+    file: Path = typer.Argument(..., help="mechanism file with masses (YAML or JSON)"),
+    t_end: float = typer.Option(..., "--t-end", help="final time, s (finite, > 0)"),
+    out: Path = typer.Option(Path("out"), "-o", "--out", help="results folder (created or replaced)"),
+    effort: List[str] = typer.Option([], "--effort", help="DRIVER=VALUE: a constant torque (N·m) or force (N)"),
+    method: str = typer.Option("DOP853", "--method", help="DOP853, RK45, RK23, Radau, BDF or LSODA"),
+    rtol: float = typer.Option(1e-10, "--rtol", help="relative tolerance (> 0)"),
+    atol: float = typer.Option(1e-12, "--atol", help="absolute tolerance (> 0)"),
+    samples: int = typer.Option(401, "--samples", help=f"output samples (2 … {MAX_SAMPLES:,})"),
+    quiet: bool = typer.Option(False, "--quiet", "-q"),
+    as_json: bool = typer.Option(False, "--json", help="print the summary as JSON on stdout"),
+):
+    """Simulate the motion under given efforts (drivers become actuators) from the sketch at rest."""
+    t_end = positive("--t-end", t_end)
+    positive("--rtol", rtol)
+    positive("--atol", atol)
+    count("--samples", samples, 2)
+    if method not in INTEGRATORS:
+        raise bad_input(f"--method: choose one of {', '.join(INTEGRATORS)}, got {method!r}")
+    efforts = parse_efforts(effort)
+    writer = OutputFolder(out, owns=SIMULATE_FILES)
+    mech = load_mechanism(file)
+    unknown = set(efforts) - {d.name for d in mech.drivers}
+    if unknown:
+        raise bad_input(f"--effort names no driver: {', '.join(sorted(unknown))} (drivers: "
+                        f"{', '.join(d.name for d in mech.drivers) or 'none'})")
+    memory(6.0 * 8 * samples * (4 * mech.nq + 8), f"a simulation with {samples:,} output samples",
+           "use fewer --samples")
+    with Progress(quiet or as_json, "simulating") as report:
+        res = run_simulation(mech, t_end, efforts=efforts, method=method, rtol=rtol, atol=atol,
+                             t_eval=np.linspace(0.0, t_end, samples),
+                             progress=lambda t, T: report(round(1000 * t / T), 1000))
+    cv = np.asarray(res.constraint_violation, dtype=float)
+    summary = {"file": str(file), "t_end": t_end, "success": bool(res.success), "message": res.message,
+               "steps": int(res.n_steps),
+               "max_constraint_violation": float(np.nanmax(cv)) if np.isfinite(cv).any() else float("nan"),
+               "energy": {"initial": float(res.energy[0]), "final": float(res.energy[-1])},
+               "singular_passages": [float(x) for x in res.singular_passages]}
+    status = "ok" if res.success else ("failed" if res.status < 0 else "stopped")
+    with writer as w:
+        cols = res.columns()
+        names = list(cols)
+        with open(w.file("simulation.csv"), "w", newline="", encoding="utf-8") as fh:
+            wr = csv.writer(fh)
+            wr.writerow(names)
+            for row in np.column_stack([np.asarray(cols[n], dtype=float) for n in names]):
+                wr.writerow(["" if not np.isfinite(v) else repr(float(v)) for v in row])
+        w.file("summary.json").write_text(json_text(summary, status) + "\n", encoding="utf-8")
+        images = write_simulation_plots(res, cols, w.tmp)
+        rsum = {"mechanism": mech.name, **summary,
+                "efforts": ", ".join(f"{k} = {v:.6g}" for k, v in efforts.items()) or "none", "method": method}
+        write_simple_report(w.file("report.html"), f"Simulation: {mech.name}", rsum, images,
+                            [f"{len(res.t)} samples from t = 0 to {t_end:g} s, starting from the sketch at rest"])
+    if as_json:
+        emit_json(summary, status)
+    elif not quiet:
+        out_console.print(f"{mech.name}: {res.message}; {res.n_steps} steps, constraint violation ≤ "
+                          f"{summary['max_constraint_violation']:.2g}; results written to {out}/",
+                          highlight=False, markup=False)
+    if not res.success and res.status < 0:
+        reached = float(np.max(np.asarray(res.t, dtype=float), initial=0.0))
+        if reached > 0:   # the part up to the failure is written
+            raise CommandExit(EXIT_PARTIAL, f"{res.message} (results up to t = {reached:.6g} s)", "warning")
+        raise CommandExit(EXIT_NOTHING, res.message)
+
+
+__all__ = ["parse_efforts", "simulate"]
