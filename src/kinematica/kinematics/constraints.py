@@ -127,7 +127,8 @@ def _gear_rows(el, st: BodyStates, mech, need_gamma):
         rel = rel + 2 * np.pi * np.round((roll / K - rel) / (2 * np.pi))
     phi = (roll - K * rel)[..., None]
     g = perp(d) / L2[..., None]                      # d theta_c / d d
-    ji = np.zeros(batch + (1, 3)); jj = np.zeros(batch + (1, 3))
+    ji = np.zeros(batch + (1, 3))
+    jj = np.zeros(batch + (1, 3))
     ji[..., 0, :2] = K * g
     ji[..., 0, 2] = Ri + K * dot(g, perp(Asi))
     jj[..., 0, :2] = -K * g
@@ -216,15 +217,18 @@ def element_rows(el, st: BodyStates, t=None, need_gamma=False, mech=None):
     if isinstance(el, AngleDriver):
         f, fd, fdd = el.motion.evaluate(np.broadcast_to(t, batch))
         phi = (st.phi[..., j] - st.phi[..., i] + el.offset - f)[..., None]
-        ji = np.zeros(batch + (1, 3)); ji[..., 0, 2] = -1.0
-        jj = np.zeros(batch + (1, 3)); jj[..., 0, 2] = 1.0
+        ji = np.zeros(batch + (1, 3))
+        ji[..., 0, 2] = -1.0
+        jj = np.zeros(batch + (1, 3))
+        jj[..., 0, 2] = 1.0
         return phi, ji, jj, fd[..., None], (fdd[..., None] if need_gamma else None)
 
     Asi = st.A(i, el.s_i)
     Asj = st.A(j, el.s_j)
     if isinstance(el, Revolute):
         phi = st.r[..., i, :] + Asi - st.r[..., j, :] - Asj
-        ji = np.zeros(batch + (2, 3)); jj = np.zeros(batch + (2, 3))
+        ji = np.zeros(batch + (2, 3))
+        jj = np.zeros(batch + (2, 3))
         ji[..., 0, 0] = ji[..., 1, 1] = 1.0
         jj[..., 0, 0] = jj[..., 1, 1] = -1.0
         ji[..., :, 2] = perp(Asi)
@@ -240,7 +244,8 @@ def element_rows(el, st: BodyStates, t=None, need_gamma=False, mech=None):
     n = st.A(i, v)
     d = st.r[..., j, :] + Asj - st.r[..., i, :] - Asi
     proj = dot(n, d)
-    pj_i = np.zeros(batch + (3,)); pj_j = np.zeros(batch + (3,))
+    pj_i = np.zeros(batch + (3,))
+    pj_j = np.zeros(batch + (3,))
     pj_i[..., :2] = -n
     pj_i[..., 2] = dot(perp(n), d) - dot(n, perp(Asi))
     pj_j[..., :2] = n
@@ -253,19 +258,20 @@ def element_rows(el, st: BodyStates, t=None, need_gamma=False, mech=None):
 
     if isinstance(el, PinInSlot):
         return proj[..., None], pj_i[..., None, :], pj_j[..., None, :], np.zeros(batch + (1,)), (
-            pg[..., None] if need_gamma else None)
+            pg[..., None] if pg is not None else None)
     if isinstance(el, TravelDriver):
         f, fd, fdd = el.motion.evaluate(np.broadcast_to(t, batch))
         return ((proj - f)[..., None], pj_i[..., None, :], pj_j[..., None, :], fd[..., None],
-                ((pg + fdd)[..., None] if need_gamma else None))
+                ((pg + fdd)[..., None] if pg is not None else None))
     if isinstance(el, Prismatic):
         phi = np.stack((st.phi[..., j] - st.phi[..., i], proj), axis=-1)
-        ji = np.zeros(batch + (2, 3)); jj = np.zeros(batch + (2, 3))
+        ji = np.zeros(batch + (2, 3))
+        jj = np.zeros(batch + (2, 3))
         ji[..., 0, 2] = -1.0
         jj[..., 0, 2] = 1.0
         ji[..., 1, :] = pj_i
         jj[..., 1, :] = pj_j
-        gamma = np.stack((np.zeros(batch), pg), axis=-1) if need_gamma else None
+        gamma = np.stack((np.zeros(batch), pg), axis=-1) if pg is not None else None
         return phi, ji, jj, np.zeros(batch + (2,)), gamma
     raise UnsupportedError(f"{type(el).__name__} {getattr(el, 'name', el)!r}: no constraint rows for this "
                            "element kind")  # unreachable from a compiled Mechanism
@@ -328,13 +334,13 @@ def evaluate(mech: Mechanism, q, t=None, qd=None, *, drivers=True, need_jac=True
         k = p.shape[-1]
         phi[..., row:row + k] = p
         nu[..., row:row + k] = n_
-        if need_gamma:
+        if gamma is not None:
             gamma[..., row:row + k] = g
-        if need_jac:
+        if jac is not None:
             jac[..., row:row + k, el.i, :] += ji
             jac[..., row:row + k, el.j, :] += jj
         row += k
-    if need_jac:
+    if jac is not None:
         if ground_columns:  # the ground's (x, y, phi) columns: they give the forces on the frame
             return phi, (jac[..., :-1, :].reshape(batch + (m, 3 * mech.n_bodies)), jac[..., -1, :]), nu, gamma
         jac = jac[..., :-1, :].reshape(batch + (m, 3 * mech.n_bodies))

@@ -15,9 +15,9 @@ from its first joint to its second (its "link angle", theta in the textbooks).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cached_property
-from collections.abc import Callable
 from typing import Any, Protocol
 
 import numpy as np
@@ -303,6 +303,8 @@ class JointDamper:
 
 
 HALF_JOINTS = (PinInSlot, Gear, Cam)
+Joint = Revolute | Prismatic | PinInSlot | Gear | Cam
+Driver = AngleDriver | TravelDriver
 
 
 @dataclass(frozen=True)
@@ -548,7 +550,7 @@ class _Compiler:
             else:
                 origin = (0.0, 0.0)
             ref = 0.0
-            distinct = []
+            distinct: list[tuple[float, float]] = []
             for _, p in pts:
                 if all(math.hypot(p[0] - d[0], p[1] - d[1]) > 1e-12 for d in distinct):
                     distinct.append(p)
@@ -598,7 +600,7 @@ class _Compiler:
             o = origins[body]
             return (p[0] - o[0], p[1] - o[1])
 
-        joints = []
+        joints: list[Joint] = []
         for jname, js in spec.joints.items():
             if any(l not in index for l in js.links):
                 continue
@@ -646,24 +648,24 @@ class _Compiler:
                 points.append(NamedPoint(jname, movers[-1], local(movers[-1], at), at))
         point_at = {p.name: p for p in points}
 
-        drivers = []
+        drivers: list[Driver] = []
         for dname, ds in spec.drivers.items():
             loc = ("drivers", dname)
-            js = spec.joints.get(ds.joint)
-            if js is None:
+            djs = spec.joints.get(ds.joint)
+            if djs is None:
                 self.problem((*loc, "joint"), f"names the joint {ds.joint!r}, which does not exist")
                 continue
-            if any(l not in index for l in js.links):
+            if any(l not in index for l in djs.links):
                 continue
             if isinstance(ds, S.AngleDriverSpec):
-                if not isinstance(js, S.RevoluteSpec) or len(js.links) != 2:
+                if not isinstance(djs, S.RevoluteSpec) or len(djs.links) != 2:
                     self.problem((*loc, "joint"), f"an angle driver needs a revolute joint of two links; "
-                                                  f"{ds.joint!r} is a {js.type} joint of {len(js.links)} links")
+                                                  f"{ds.joint!r} is a {djs.type} joint of {len(djs.links)} links")
                     continue
-                i, j = index[js.links[0]], index[js.links[1]]
+                i, j = index[djs.links[0]], index[djs.links[1]]
                 at = located[ds.joint]
 
-                def line_angle(body, toward, loc_toward):
+                def line_angle(body, toward, loc_toward, at):
                     if body == GROUND and toward is None:
                         return 0.0
                     if toward is not None:
@@ -685,18 +687,18 @@ class _Compiler:
                         return 0.0
                     return math.atan2(p[1] - at[1], p[0] - at[0])
 
-                ang_j = line_angle(j, ds.toward, (*loc, "toward"))
-                ang_i = line_angle(i, None, (*loc, "joint"))
+                ang_j = line_angle(j, ds.toward, (*loc, "toward"), at)
+                ang_i = line_angle(i, None, (*loc, "joint"), at)
                 offset = ang_j - ang_i
                 mot = self.motion(ds.motion, "angle", offset, (*loc, "motion"))
                 if mot is not None:
                     drivers.append(AngleDriver(dname, ds.joint, i, j, offset, mot))
             else:
-                if not isinstance(js, S.PrismaticSpec):
+                if not isinstance(djs, S.PrismaticSpec):
                     self.problem((*loc, "joint"), f"a travel driver needs a prismatic joint; {ds.joint!r} is "
-                                                  f"a {js.type} joint")
+                                                  f"a {djs.type} joint")
                     continue
-                jel = next(e for e in joints if e.name == ds.joint)
+                jel = next(e for e in joints if e.name == ds.joint and isinstance(e, Prismatic))
                 mot = self.motion(ds.motion, "travel", 0.0, (*loc, "motion"))
                 if mot is not None:
                     drivers.append(TravelDriver(dname, ds.joint, jel.i, jel.j, jel.s_i, jel.s_j, jel.axis, mot))
