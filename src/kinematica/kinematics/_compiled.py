@@ -31,6 +31,8 @@ ROTOR, SLIDER, RRR, RRP, RPR = 0, 1, 2, 3, 4
 KIND_CODES = {"Rotor": ROTOR, "Slider": SLIDER, "RRR": RRR, "RRP": RRP, "RPR": RPR}
 #: columns of the integer / float encoding of one group
 NI, NF = 8, 24
+#: a negative discriminant above -TANGENT_TOL (relative) is round-off at tangent circles: taken as 0
+TANGENT_TOL = 1e-12
 
 AVAILABLE = _nb is not None
 
@@ -59,6 +61,7 @@ class _Encoder:
         self.gi = np.zeros((n, NI), dtype=np.int64)
         self.gf = np.zeros((n, NF), dtype=np.float64)
         self.motions = []
+        self.driver_names = []
         self.solved = np.zeros(mech.n_bodies, dtype=np.int64)
 
     def put(self, k, ints, cplx=(), reals=()):
@@ -71,6 +74,7 @@ class _Encoder:
 
     def driver(self, d):
         self.motions.append(d.motion)
+        self.driver_names.append(d.name)
         return len(self.motions) - 1
 
     def origin_local(self, b, at):
@@ -207,7 +211,7 @@ if AVAILABLE:
         return math.sqrt(_fma(ratio, ratio, 1.0)) * larger
 
     @_jit
-    def _kernel(gi, gf, signs, drv, solved, nb, fm, fa, q, qim, qd, qdd, sing):
+    def _kernel(gi, gf, signs, drv, solved, nb, fm, fa, q, qim, qd, qdd, sing, gs):
         n = q.shape[0]
         ns = nb + 1
         R = np.zeros(ns, dtype=np.complex128)
@@ -222,6 +226,7 @@ if AVAILABLE:
             for g in range(ng):
                 kind = gi[g, 0]
                 f = gf[g]
+                gs[i, g] = 1.0
                 if kind == 0:  # Rotor
                     dr, kn, b = gi[g, 1], gi[g, 2], gi[g, 3]
                     sgn, offset = f[4], f[5]
@@ -260,7 +265,7 @@ if AVAILABLE:
                 elif kind == 2:  # RRR
                     b1, b2, k1, k2 = gi[g, 1], gi[g, 2], gi[g, 3], gi[g, 4]
                     L1s, L2s, sq = f[12], f[13], f[14]
-                    sign = signs[g]
+                    sign = signs[g, i]
                     w0, a0 = W[k1], AL[k1]
                     As = _mul(EE[k1], complex(f[2], f[3]), fm)
                     p1 = R[k1] + As
@@ -274,7 +279,10 @@ if AVAILABLE:
                     d = p2 - p1
                     D2 = d.real * d.real + d.imag * d.imag
                     af = 0.5 + (L1s - L2s) / (2.0 * D2)
-                    h = np.sqrt(L1s / D2 - af * af)
+                    h2 = L1s / D2 - af * af
+                    if h2 < 0.0 and h2 > -TANGENT_TOL * (L1s / D2):
+                        h2 = 0.0  # tangent circles (a change point): round-off, not a gap
+                    h = np.sqrt(h2)
                     m = p1 + _mul(d, complex(af, sign * h), fm)
                     e1 = m - p1
                     e2 = m - p2
@@ -298,12 +306,13 @@ if AVAILABLE:
                     RD[b2] = v2 - complex(0.0, w2) * As
                     RDD[b2] = a2 - _mul(complex(-w2 * w2, al2), As, fm)
                     mm = abs(c) / sq
+                    gs[i, g] = mm
                     if mm < smin:
                         smin = mm
                 elif kind == 3:  # RRP
                     rod, sl, k1, k2 = gi[g, 1], gi[g, 2], gi[g, 3], gi[g, 4]
                     L1s, sq = f[14], f[15]
-                    sign = signs[g]
+                    sign = signs[g, i]
                     w0, a0 = W[k1], AL[k1]
                     As = _mul(EE[k1], complex(f[2], f[3]), fm)
                     p1 = R[k1] + As
@@ -323,7 +332,10 @@ if AVAILABLE:
                     ww = L0 - p1
                     bb = ww.real * u.real + ww.imag * u.imag
                     cc = ww.real * ww.real + ww.imag * ww.imag - L1s
-                    s = -bb + sign * np.sqrt(bb * bb - cc)
+                    disc = bb * bb - cc
+                    if disc < 0.0 and disc > -TANGENT_TOL * L1s:
+                        disc = 0.0
+                    s = -bb + sign * np.sqrt(disc)
                     m = L0 + s * u
                     e1 = m - p1
                     den = e1.real * u.real + e1.imag * u.imag
@@ -351,13 +363,14 @@ if AVAILABLE:
                     RD[sl] = vm - complex(0.0, wK) * As
                     RDD[sl] = am - _mul(cK, As, fm)
                     mm = abs(den) / sq
+                    gs[i, g] = mm
                     if mm < smin:
                         smin = mm
                 else:  # RPR
                     bg, bs, kg, ks = gi[g, 1], gi[g, 2], gi[g, 3], gi[g, 4]
                     set_g, set_s = gi[g, 5], gi[g, 6]
                     angh, c = f[10], f[11]
-                    sign = signs[g]
+                    sign = signs[g, i]
                     w0, a0 = W[kg], AL[kg]
                     As = _mul(EE[kg], complex(f[2], f[3]), fm)
                     gp = R[kg] + As
@@ -372,7 +385,10 @@ if AVAILABLE:
                     Dd = sv - gv
                     Ddd = sa - ga
                     absD = _abs(D, fa)
-                    phi = math.atan2(D.imag, D.real) - angh + sign * np.arccos(-c / absD)
+                    cosx = -c / absD
+                    if abs(cosx) > 1.0 and abs(cosx) < 1.0 + TANGENT_TOL:
+                        cosx = 1.0 if cosx > 0 else -1.0
+                    phi = math.atan2(D.imag, D.real) - angh + sign * np.arccos(cosx)
                     E = complex(math.cos(phi), math.sin(phi))
                     Eh = _mul(E, complex(f[8], f[9]), fm)
                     den = Eh.real * D.imag - Eh.imag * D.real
@@ -394,6 +410,7 @@ if AVAILABLE:
                         RD[bs] = sv - complex(0.0, w) * As
                         RDD[bs] = sa - _mul(cw, As, fm)
                     mm = abs(den) / absD
+                    gs[i, g] = mm
                     if mm < smin:
                         smin = mm
             ok = True
@@ -470,34 +487,59 @@ class CompiledPlan:
         self.nb = plan.mechanism.n_bodies
         self.gi, self.gf = enc.gi, enc.gf
         self.motions = tuple(enc.motions)
+        index = {d.name: k for k, d in enumerate(plan.mechanism.drivers)}
+        self.driver_rows = np.array([index[n] for n in enc.driver_names], dtype=np.int64)
         self.solved = enc.solved
         self.n_groups = len(plan.groups)
 
-    def drivers(self, t):
-        n = len(t)
-        drv = np.empty((len(self.motions), 3, n))
-        for k, m in enumerate(self.motions):
-            f, fd, fdd = m.evaluate(t)
-            drv[k, 0], drv[k, 1], drv[k, 2] = f, fd, fdd
-        return drv
+    def solve_values(self, drv, signs):
+        """The plan at driver values.
 
-    def solve(self, t, signs):
-        """``q, qd, qdd`` (n, nq), rotations wrapped to (-pi, pi], and the singularity measure (n,)."""
-        t = np.ascontiguousarray(np.atleast_1d(np.asarray(t, dtype=float)))
-        n = len(t)
-        signs = np.ascontiguousarray(np.asarray(signs, dtype=float))
-        if signs.shape != (self.n_groups,):
-            raise ValueError(f"expected {self.n_groups} signs, got {signs.shape}")
+        Parameters
+        ----------
+        drv : ndarray, shape (n_drivers, 3, n)
+            Value, rate and second rate of each driver of the mechanism (in its order).
+        signs : ndarray, shape (n_groups,) or (n_groups, n)
+            Assembly sign of each group (per sample).
+
+        Returns
+        -------
+        q, qd, qdd : ndarray, shape (n, nq)
+            Rotations wrapped to (-pi, pi].
+        measures : ndarray, shape (n, n_groups)
+            Each group's singularity measure (1 for driven groups); NaN rows where a sample failed.
+        """
+        drv = np.ascontiguousarray(drv[self.driver_rows], dtype=float)
+        n = drv.shape[-1]
+        signs = np.asarray(signs, dtype=float)
+        if signs.ndim == 1:
+            signs = np.broadcast_to(signs[:, None], (len(signs), n))
+        if signs.shape != (self.n_groups, n):
+            raise ValueError(f"expected signs of shape ({self.n_groups}, {n}), got {signs.shape}")
+        signs = np.ascontiguousarray(signs)
         full = bool(self.solved.all())
         make = np.empty if full else (lambda s: np.full(s, np.nan))
         q, qd, qdd = make((n, 3 * self.nb)), make((n, 3 * self.nb)), make((n, 3 * self.nb))
         sing = np.empty(n)
+        gs = np.empty((n, self.n_groups))
         qim = np.empty((n, self.nb))
-        _kernel(self.gi, self.gf, signs, self.drivers(t), self.solved, self.nb, _FUSED_MUL, _FUSED_ABS,
-                q, qim, qd, qdd, sing)
+        _kernel(self.gi, self.gf, signs, drv, self.solved, self.nb, _FUSED_MUL, _FUSED_ABS,
+                q, qim, qd, qdd, sing, gs)
         # rotations = np.angle(E) as the NumPy path takes it (NumPy's arctan2 loop, not libm's atan2)
         phi = q[:, 2::3]
         np.arctan2(qim, phi, out=phi)
+        gs[~np.isfinite(sing)] = np.nan
+        return q, qd, qdd, gs
+
+    def solve(self, t, signs):
+        """``q, qd, qdd`` (n, nq), rotations wrapped to (-pi, pi], and the singularity measure (n,)."""
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        mech_drv = np.empty((int(self.driver_rows.max(initial=-1)) + 1, 3, len(t)))
+        for k, m in zip(self.driver_rows, self.motions):
+            f, fd, fdd = m.evaluate(t)
+            mech_drv[k, 0], mech_drv[k, 1], mech_drv[k, 2] = f, fd, fdd
+        q, qd, qdd, gs = self.solve_values(mech_drv, signs)
+        sing = np.min(gs, axis=1) if gs.shape[1] else np.ones(len(t))
         return q, qd, qdd, sing
 
 

@@ -397,8 +397,9 @@ def _pt(p, n):
 
 
 def _crank_input(desc, t):
+    """t: the driver's (value, rate, second rate), arrays (n,)."""
     (d, sgn) = desc.geometry["driver"]
-    f, fd, fdd = d.motion.evaluate(t)
+    f, fd, fdd = t
     phi2 = sgn * (f - d.offset)
     return phi2, desc.geometry["theta2_sketch"] + phi2, sgn * fd, sgn * fdd
 
@@ -408,7 +409,7 @@ def _rotate_pts(P, c, s):
 
 
 def _sweep_four_bar(desc, t, mirrored, fill):
-    n = len(t)
+    n = len(t[0])
     L, g = desc.lengths, desc.geometry
     O2 = np.asarray(g["O2"])
     crank, coupler, rocker = g["idx"]
@@ -502,12 +503,12 @@ def _four_bar_fast(desc, t, mirrored, mech):
     """q, qd, qdd, sing, status and the driver's (f, fd, fdd) of a four-bar sweep by _four_bar_fill."""
     from .sweep import SINGULAR_TOL
 
-    n = len(t)
+    n = len(t[0])
     L, g = desc.lengths, desc.geometry
     crank, coupler, rocker = g["idx"]
     p2, jA, jB, p4 = g["pins"]
     (d, sgn) = g["driver"]
-    f, fd, fdd = (np.array(np.broadcast_to(np.asarray(x, float), (n,))) for x in d.motion.evaluate(t))
+    f, fd, fdd = (np.array(np.broadcast_to(np.asarray(x, float), (n,))) for x in t)
     phi2 = sgn * (f - d.offset)
     th2 = g["theta2_sketch"] + phi2
     w2, a2 = sgn * fd, sgn * fdd
@@ -541,7 +542,7 @@ def _slider_motion(sol_x, sol_xd, sol_xdd, e, origin, u):
 
 
 def _sweep_slider_crank(desc, t, mirrored, fill):
-    n = len(t)
+    n = len(t[0])
     L, g = desc.lengths, desc.geometry
     O2 = np.asarray(g["O2"])
     crank, rod, slider = g["idx"]
@@ -557,7 +558,7 @@ def _sweep_slider_crank(desc, t, mirrored, fill):
         sing = np.abs(np.cos(s.theta3))
     else:
         (d, sgn) = g["driver"]
-        f, fd, fdd = d.motion.evaluate(t)
+        f, fd, fdd = t
         x, xd, xdd = g["x_sketch"] + sgn * f, sgn * fd, sgn * fdd
         br = desc.branches["crank"]
         if mirrored:
@@ -584,7 +585,7 @@ def _sweep_slider_crank(desc, t, mirrored, fill):
 
 def _sweep_isc_part(desc, t, mirrored, fill, crank, block, rocker, p2, jA, p4):
     """Crank, block and rocker; returns the rocker's angle of O4->A and its rates."""
-    n = len(t)
+    n = len(t[0])
     L, g = desc.lengths, desc.geometry
     O2 = np.asarray(g["O2"])
     phi2, th2, w2, a2 = _crank_input(desc, t)
@@ -637,79 +638,69 @@ def _sweep_shaper(desc, t, modes, fill):
     return np.fmin(np.where(np.isfinite(s.theta4), 1.0, np.nan), np.abs(np.cos(r.theta3)))
 
 
-def closed_form_sweep(mech: Mechanism, t=None, assembly: dict | None = None, *,
-                      steps: int | None = None) -> KinematicResult:
-    """Positions, velocities and accelerations of a classic mechanism from its closed form.
-
-    The same :class:`~.results.KinematicResult` as :func:`~.sweep.solve_sweep` (body
-    coordinates from the sketch, rotations continuous along the sweep with the first in
-    (-pi, pi], per-sample status and singularity measure, the assembly modes), with
-    ``method="closed_form"``.
+def closed_form_values(mech: Mechanism, drive, mirrored) -> tuple:
+    """The closed form of a classic mechanism at driver values (the engine of ``method="closed_form"``).
 
     Parameters
     ----------
     mech : Mechanism
         One that :func:`recognize` accepts.
-    t : array_like, shape (n,), optional
-        Times, s (default :func:`~.sweep.sweep_times`).
-    assembly : dict, optional
-        ``{dyad middle joint: "as_sketched" | "mirrored"}`` as for ``solve_sweep`` (keys:
-        ``recognize(mech).assembly_keys``); defaults to the file's ``analysis.assembly``.
+    drive : ndarray, shape (1, 3, n)
+        The driver's value (rad or m), rate and second rate.
+    mirrored : sequence of bool
+        Per assembly key of ``recognize(mech).assembly_keys`` (in order): the other branch.
 
     Returns
     -------
-    KinematicResult
+    q, qd, qdd : ndarray, shape (n, nq)
+        Rotations from the sketch (not unwrapped); NaN rows where a sample cannot be assembled.
+    singularity : ndarray, shape (n,)
+    """
+    from .sweep import classic_description
+
+    desc = classic_description(mech)
+    if desc is None:
+        raise KinematicaError(f"{mech.name!r} is not a four-bar, slider-crank, inverted slider-crank or crank-shaper "
+                              "that the closed forms solve; use solve_sweep")
+    drv = tuple(np.ascontiguousarray(drive[0, k], dtype=float) for k in range(3))
+    keys = list(desc.assembly_keys)
+    if desc.kind == "four_bar" and CF.COMPILED:
+        q, qd, qdd, sing, _, _ = _four_bar_fast(desc, drv, bool(mirrored[0]), mech)
+        return q, qd, qdd, sing
+    fill = _Fill(mech, len(drv[0]))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        if desc.kind == "four_bar":
+            sing = _sweep_four_bar(desc, drv, bool(mirrored[0]), fill)
+        elif desc.kind == "slider_crank":
+            sing = _sweep_slider_crank(desc, drv, bool(mirrored[0]), fill)
+        elif desc.kind == "inverted_slider_crank":
+            sing = _sweep_isc(desc, drv, bool(mirrored[0]), fill)
+        else:
+            modes = {k: ("mirrored" if m else "as_sketched") for k, m in zip(keys, mirrored)}
+            sing = _sweep_shaper(desc, drv, modes, fill)
+    q, qd, qdd = fill.q, fill.qd, fill.qdd
+    bad = ~np.all(np.isfinite(q), axis=1)  # (velocities at an exactly singular pose: see branches.py)
+    sing = np.where(bad, np.nan, sing)
+    q[bad] = qd[bad] = qdd[bad] = np.nan
+    return q, qd, qdd, sing
+
+
+def closed_form_sweep(mech: Mechanism, t=None, assembly: dict | None = None, *,
+                      steps: int | None = None) -> KinematicResult:
+    """Positions, velocities and accelerations of a classic mechanism from its closed form.
+
+    ``solve_sweep(mech, t, method="closed_form", assembly=assembly)``: the same
+    :class:`~.results.KinematicResult` as every method, with the branch policy of
+    :func:`~.sweep.solve_positions`.
 
     Raises
     ------
     KinematicaError
         When *mech* is not one of the classic mechanisms, or an assembly key is not a dyad's.
     """
-    from .sweep import SINGULAR_TOL, _message, sweep_times
+    from .sweep import solve_sweep
 
-    desc = recognize(mech)
-    if desc is None:
+    if recognize(mech) is None:
         raise KinematicaError(f"{mech.name!r} is not a four-bar, slider-crank, inverted slider-crank or crank-shaper "
                               "that the closed forms solve; use solve_sweep")
-    t = sweep_times(mech, steps) if t is None else np.atleast_1d(np.asarray(t, dtype=float))
-    if t.ndim != 1:
-        raise KinematicaError(f"t must be 1-dimensional, got shape {t.shape}")
-    assembly = {**mech.spec.analysis.assembly, **(assembly or {})}
-    unknown = set(assembly) - set(desc.assembly_keys)
-    if unknown:
-        raise KinematicaError(f"assembly modes can be chosen only for dyad middle joints "
-                              f"({', '.join(desc.assembly_keys)}); got {', '.join(sorted(unknown))}")
-    for k, v in assembly.items():
-        if v not in ("as_sketched", "mirrored"):
-            raise KinematicaError(f"assembly mode of {k!r} must be 'as_sketched' or 'mirrored', got {v!r}")
-    modes = {k: assembly.get(k, "as_sketched") for k in desc.assembly_keys}
-    key = next(iter(desc.assembly_keys))
-    if desc.kind == "four_bar" and CF.COMPILED:
-        # one compiled pass fills q, qd, qdd, the singularity measure and the status
-        q, qd, qdd, sing, status, f = _four_bar_fast(desc, t, modes[key] == "mirrored", mech)
-        from ._compiled import unwrap_rotations
-        unwrap_rotations(q)
-        args = (mech, t, q, qd, qdd, f[0][:, None], f[1][:, None], f[2][:, None], status, sing, modes,
-                "closed_form")
-        return KinematicResult(*args, _message(KinematicResult(*args)))
-    fill = _Fill(mech, len(t))
-    with np.errstate(invalid="ignore", divide="ignore"):
-        if desc.kind == "four_bar":
-            sing = _sweep_four_bar(desc, t, modes[key] == "mirrored", fill)
-        elif desc.kind == "slider_crank":
-            sing = _sweep_slider_crank(desc, t, modes[key] == "mirrored", fill)
-        elif desc.kind == "inverted_slider_crank":
-            sing = _sweep_isc(desc, t, modes[key] == "mirrored", fill)
-        else:
-            sing = _sweep_shaper(desc, t, modes, fill)
-    q, qd, qdd = fill.q, fill.qd, fill.qdd
-    bad = ~(np.all(np.isfinite(q), axis=1) & np.all(np.isfinite(qd), axis=1) & np.all(np.isfinite(qdd), axis=1))
-    sing = np.where(bad, np.nan, sing)
-    q[bad] = qd[bad] = qdd[bad] = np.nan
-    _unwrap_rotations(q)
-    status = np.where(bad, NOT_ASSEMBLED, OK).astype(np.int8)
-    status[(status == OK) & (sing < SINGULAR_TOL)] = NEAR_SINGULAR
-    f = np.array([d.motion.evaluate(t) for d in mech.drivers]).reshape(len(mech.drivers), 3, len(t))
-    args = (mech, t, q, qd, qdd, f[:, 0].T.copy(), f[:, 1].T.copy(), f[:, 2].T.copy(), status, sing, modes,
-            "closed_form")
-    return KinematicResult(*args, _message(KinematicResult(*args)))
+    return solve_sweep(mech, t, method="closed_form", assembly=assembly, steps=steps)

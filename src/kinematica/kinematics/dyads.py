@@ -33,6 +33,9 @@ from . import constraints as C
 
 #: samples per chunk in DyadPlan.solve
 CHUNK = 4096
+#: a negative discriminant above -TANGENT_TOL (relative) is round-off at tangent circles (a change
+#: point such as a parallelogram's): taken as 0, the linkage is assembled
+TANGENT_TOL = 1e-12
 
 
 def _c(v):
@@ -87,9 +90,9 @@ class Group:
 
 # ----------------------------------------------------------------------- groups
 
-def _solve_rotor(g, st, t):
+def _solve_rotor(g, st, drive):
     d, jt = g.elements
-    f, fd, fdd = d.motion.evaluate(t)
+    f, fd, fdd = drive[d.name]
     if g.bodies[0] == d.j:  # phi_j = phi_i - offset + f
         known, b, sgn = d.i, d.j, 1.0
     else:
@@ -103,9 +106,9 @@ def _solve_rotor(g, st, t):
     return np.ones(st.n)
 
 
-def _solve_slider(g, st, t):
+def _solve_slider(g, st, drive):
     d, = g.elements
-    f, fd, fdd = d.motion.evaluate(t)
+    f, fd, fdd = drive[d.name]
     i, j = d.i, d.j
     p, v, a = st.point(i, _c(d.s_i))
     E, w, al = st.E[i], st.w[i], st.al[i]
@@ -138,7 +141,8 @@ def _solve_rrr(g, st, t, sign):
     D2 = d.real ** 2 + d.imag ** 2
     with np.errstate(invalid="ignore", divide="ignore"):
         af = 0.5 + (L1s - L2s) / (2 * D2)
-        h = np.sqrt(L1s / D2 - af * af)
+        h2 = L1s / D2 - af * af
+        h = np.sqrt(np.where((h2 < 0) & (h2 > -TANGENT_TOL * (L1s / D2)), 0.0, h2))
         m = p1 + d * (af + 1j * sign * h)
         e1, e2 = m - p1, m - p2
         c = e1.real * e2.imag - e1.imag * e2.real
@@ -188,7 +192,8 @@ def _solve_rrp(g, st, t, sign):
     b = w.real * u.real + w.imag * u.imag
     cc = w.real ** 2 + w.imag ** 2 - L1s
     with np.errstate(invalid="ignore", divide="ignore"):
-        s = -b + sign * np.sqrt(b * b - cc)
+        disc = b * b - cc
+        s = -b + sign * np.sqrt(np.where((disc < 0) & (disc > -TANGENT_TOL * L1s), 0.0, disc))
         m = L0 + s * u
         e1 = m - p1
         den = e1.real * u.real + e1.imag * u.imag
@@ -232,7 +237,9 @@ def _solve_rpr(g, st, t, sign):
     D, Dd, Ddd = sp - gp, sv - gv, sa - ga
     absD = np.abs(D)
     with np.errstate(invalid="ignore", divide="ignore"):
-        phi = np.angle(D) - np.angle(h) + sign * np.arccos(-c / absD)
+        cosx = -c / absD
+        cosx = np.where((np.abs(cosx) > 1) & (np.abs(cosx) < 1 + TANGENT_TOL), np.sign(cosx), cosx)
+        phi = np.angle(D) - np.angle(h) + sign * np.arccos(cosx)
         E = np.exp(1j * phi)
         Eh = E * h
         def re(x): return Eh.real * x.real + Eh.imag * x.imag
@@ -315,13 +322,14 @@ class DyadPlan:
         return [(-g.sign if assembly.get(g.key) == "mirrored" else g.sign) if g.key else 1.0 for g in self.groups]
 
     def solve(self, t, assembly=None, *, engine="auto"):
-        """Solve positions, velocities and accelerations at times *t*.
+        """Solve positions, velocities and accelerations at times *t* (the drivers' motions).
 
         Parameters
         ----------
         t : array_like, shape (n,)
         assembly : dict, optional
-            ``{middle joint: "as_sketched" | "mirrored"}``.
+            ``{middle joint: "as_sketched" | "mirrored"}``, one mode for the whole sweep (no
+            branch tracking: :func:`~kinematica.kinematics.solve_positions` does that).
         engine : {"auto", "numpy", "compiled"}
             "compiled": the numba kernel of :mod:`._compiled` (an error where the plan has a group it
             does not compile, or numba is missing); "numpy": the vectorised NumPy path; "auto": the
@@ -330,28 +338,59 @@ class DyadPlan:
         Returns
         -------
         q, qd, qdd : ndarray, shape (n, nq)
+            Rotations continuous along the sweep, the first in (-pi, pi].
         singularity : ndarray, shape (n,)
             Smallest over the groups of |sin| of the group's transmission angle.
         """
         t = np.atleast_1d(np.asarray(t, dtype=float))
+        drv = np.empty((len(self.mechanism.drivers), 3, len(t)))
+        for k, d in enumerate(self.mechanism.drivers):
+            f, fd, fdd = d.motion.evaluate(t)
+            drv[k, 0], drv[k, 1], drv[k, 2] = f, fd, fdd
+        q, qd, qdd, gm = self.solve_values(drv, self.signs(assembly), engine=engine)
+        sing = np.min(gm, axis=1) if gm.shape[1] else np.where(np.all(np.isfinite(q), axis=1), 1.0, np.nan)
+        if engine != "numpy" and self._compiled() is not None:
+            _unwrap_compiled(q)
+        else:
+            _unwrap_rotations(q)
+        return q, qd, qdd, sing
+
+    def solve_values(self, drv, signs, *, engine="auto"):
+        """The plan at driver values: the engine of every dyad solve.
+
+        Parameters
+        ----------
+        drv : ndarray, shape (n_drivers, 3, n)
+            Value (rad or m), rate and second rate of each of the mechanism's drivers, in order.
+        signs : array_like, shape (n_groups,) or (n_groups, n)
+            Assembly sign of each group (see :meth:`signs`), for all samples or per sample.
+        engine : {"auto", "numpy", "compiled"}
+
+        Returns
+        -------
+        q, qd, qdd : ndarray, shape (n, nq)
+            Rotations wrapped to (-pi, pi] (not unwrapped).
+        measures : ndarray, shape (n, n_groups)
+            Each group's singularity measure, |sin| of its transmission angle (1 for driven
+            groups); NaN in a row where the sample failed.
+        """
         if engine not in ("auto", "numpy", "compiled"):
             raise KinematicaError(f"engine must be 'auto', 'numpy' or 'compiled', got {engine!r}")
+        drv = np.asarray(drv, dtype=float)
+        n = drv.shape[-1]
+        signs = np.asarray(signs, dtype=float)
         cp = self._compiled() if engine != "numpy" else None
         if engine == "compiled" and cp is None:
             raise KinematicaError("no compiled engine for this plan (numba missing, or a RotorPin/SliderSlot group)")
         if cp is not None:
-            q, qd, qdd, sing = cp.solve(t, self.signs(assembly))
-            _unwrap_compiled(q)
-            return q, qd, qdd, sing
-        if len(t) > 2 * CHUNK:
+            return cp.solve_values(drv, signs)
+        if signs.ndim == 1:
+            signs = np.broadcast_to(signs[:, None], (len(signs), n))
+        if n > 2 * CHUNK:
             # work through cache-sized chunks: many short temporaries beat a few huge ones
-            parts = [self._solve(t[k:k + CHUNK], assembly) for k in range(0, len(t), CHUNK)]
-            q, qd, qdd, sing = (np.concatenate(x) for x in zip(*parts))
-            _unwrap_rotations(q)
-            return q, qd, qdd, sing
-        q, qd, qdd, sing = self._solve(t, assembly)
-        _unwrap_rotations(q)
-        return q, qd, qdd, sing
+            parts = [self._solve(drv[..., k:k + CHUNK], signs[:, k:k + CHUNK]) for k in range(0, n, CHUNK)]
+            return tuple(np.concatenate(x) for x in zip(*parts))
+        return self._solve(drv, signs)
 
     def _compiled(self):
         """The plan encoded for the compiled kernel (cached on the plan), or None."""
@@ -363,26 +402,78 @@ class DyadPlan:
             object.__setattr__(self, "_compiled_plan", cp)
             return cp
 
-    def _solve(self, t, assembly):
+    def _solve(self, drv, signs):
         mech = self.mechanism
-        st = _Store(len(t), mech)
-        sing = np.ones(len(t))
-        for g, sgn in zip(self.groups, self.signs(assembly)):
+        n = drv.shape[-1]
+        drive = {d.name: (drv[k, 0], drv[k, 1], drv[k, 2]) for k, d in enumerate(mech.drivers)}
+        st = _Store(n, mech)
+        gm = np.ones((n, len(self.groups)))
+        for k, (g, sgn) in enumerate(zip(self.groups, signs)):
             if g.kind == "Rotor":
-                _solve_rotor(g, st, t)
+                _solve_rotor(g, st, drive)
                 continue
             if g.kind == "Slider":
-                _solve_slider(g, st, t)
+                _solve_slider(g, st, drive)
                 continue
-            m = _SOLVERS[g.kind](g, st, t, sgn)
+            m = _SOLVERS[g.kind](g, st, None, sgn)
             if g.kind in _NEEDS_LOCAL_RATES:
-                _local_rates(mech, g, st, t)
+                _local_rates(mech, g, st, n)
             if m is not None:
-                sing = np.fmin(sing, m)
-        q, qd, qdd = _to_arrays(mech, st, len(t))
+                gm[:, k] = m
+        q, qd, qdd = _to_arrays(mech, st, n)
         bad = ~np.all(np.isfinite(q), axis=1)
-        sing[bad] = np.nan
-        return q, qd, qdd, sing
+        gm[bad] = np.nan
+        return q, qd, qdd, gm
+
+    def orientations(self, q):
+        """Assembly sign of each group read from coordinates *q* (any solver's), shape (..., n_groups).
+
+        +1 or -1 in the convention of :meth:`signs` for the ``RRR`` and ``RRP`` groups (the sign of
+        the dyad's orientation), 0 for driven groups and where it cannot be read (other kinds, NaN).
+        """
+        q = np.asarray(q, dtype=float)
+        out = np.zeros(q.shape[:-1] + (len(self.groups),))
+        mech = self.mechanism
+        for k, g in enumerate(self.groups):
+            if g.kind not in ("RRR", "RRP"):
+                continue
+            j1, jm, j2 = g.elements
+            b1, b2 = g.bodies
+
+            def at(body, jt, _q=q):
+                s_loc = _ends(jt, body)[0]
+                return _point_from_q(mech, _q, body, s_loc)
+
+            def other_at(body, jt, _q=q):
+                _, kb, sk = _ends(jt, body)
+                return _point_from_q(mech, _q, kb, sk)
+
+            pm = at(b1, jm)
+            p1 = other_at(b1, j1)
+            if g.kind == "RRR":
+                p2 = other_at(b2, j2)
+                e1, e2 = pm - p1, pm - p2
+                val = e1.real * e2.imag - e1.imag * e2.real
+            else:
+                kk = j2.i if j2.j == b2 else j2.j
+                u = _rotation_from_q(q, kk) * _c(j2.axis) if kk != GROUND else _c(j2.axis)
+                e1 = pm - p1
+                val = e1.real * u.real + e1.imag * u.imag
+            with np.errstate(invalid="ignore"):
+                out[..., k] = np.where(np.isfinite(val), np.sign(val), 0.0)
+        return out
+
+
+def _rotation_from_q(q, b):
+    return np.exp(1j * q[..., 3 * b + 2])
+
+
+def _point_from_q(mech, q, b, s_loc):
+    """Position (complex) of body b's point at body coordinates s_loc (complex) from q."""
+    if b == GROUND:
+        return np.full(q.shape[:-1], s_loc, dtype=complex)
+    r = q[..., 3 * b] + 1j * q[..., 3 * b + 1]
+    return r + _rotation_from_q(q, b) * s_loc
 
 
 def _to_arrays(mech, st, n):
@@ -416,9 +507,10 @@ def _unwrap_compiled(q):
     unwrap_rotations(q)
 
 
-def _local_rates(mech, g, st, t):
+def _local_rates(mech, g, st, n):
     """Velocities and accelerations of one group by a small linear solve (given the known bodies)."""
-    q, qd, qdd = _to_arrays_partial(mech, st, len(t))
+    t = np.zeros(n)
+    q, qd, qdd = _to_arrays_partial(mech, st, n)
     cols = [3 * b + k for b in g.bodies for k in range(3)]
     els = [e for e in g.elements]
     for stage in ("v", "a"):
@@ -559,26 +651,21 @@ def build_plan(mech: Mechanism) -> DyadPlan | None:
 
 def _set_sketch_signs(plan: DyadPlan):
     """Choose each group's sign so that it reproduces the sketch."""
-    import dataclasses
-
-    from ..model.motion import ConstantSpeed
-
     mech = plan.mechanism
     q0 = mech.sketch_q()
-    # the same groups with every driver held at its sketch value
-    held = {}
-    for d, v in zip(mech.drivers, mech.sketch_driver_values()):
-        held[id(d)] = dataclasses.replace(d, motion=ConstantSpeed(float(v), 0.0))
-    groups = [Group(g.kind, g.bodies, tuple(held.get(id(e), e) for e in g.elements), g.key, g.sign)
-              for g in plan.groups]
+    # every driver at its sketch value, at rest
+    drv = np.zeros((len(mech.drivers), 3, 1))
+    drv[:, 0, 0] = mech.sketch_driver_values()
+    groups = [Group(g.kind, g.bodies, g.elements, g.key, g.sign) for g in plan.groups]
     for k, g in enumerate(groups):
         if g.key is None:
             continue
         best, err = 1.0, np.inf
         for sgn in (1.0, -1.0):
             g.sign = sgn
+            sub = DyadPlan(mech, tuple(groups[:k + 1]))
             with np.errstate(all="ignore"):
-                q, _, _, _ = DyadPlan(mech, tuple(groups[:k + 1])).solve(np.zeros(1), engine="numpy")
+                q, _, _, _ = sub.solve_values(drv, [gg.sign for gg in groups[:k + 1]], engine="numpy")
             cols = [3 * b + c for b in g.bodies for c in range(3)]
             diff = q[0, cols] - q0[cols]
             if g.kind not in ("RRR", "RRP", "RPR", "RotorPin"):

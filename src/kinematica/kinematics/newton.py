@@ -6,6 +6,8 @@ Works for every joint and driver type of the Cartesian formulation
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from ..errors import AssemblyError
@@ -24,7 +26,55 @@ def _solve(jac, rhs):
     return (np.linalg.pinv(jac, rcond=1e-10) @ rhs[..., None])[..., 0]
 
 
-def newton_positions(mech: Mechanism, q0, t, *, tol=1e-12, max_iter=30):
+class _Values:
+    """A driver motion that returns given values, rates and second rates (whatever the time)."""
+
+    def __init__(self, f, fd, fdd):
+        self.f, self.fd, self.fdd = f, fd, fdd
+
+    def evaluate(self, t):
+        return self.f, self.fd, self.fdd
+
+
+def evaluate_at(mech: Mechanism, q, drive=None, t=None, qd=None, *, need_jac=True, need_gamma=False):
+    """:func:`constraints.evaluate` with the drivers at given values instead of their motions.
+
+    Parameters
+    ----------
+    drive : tuple of three ndarrays, shape (..., n_drivers), optional
+        Value (rad or m), rate and second rate of each driver; None: the motions at *t*.
+    """
+    if drive is None:
+        return C.evaluate(mech, q, t, qd, need_jac=need_jac, need_gamma=need_gamma)
+    phi, jac, nu, gamma = C.evaluate(mech, q, None, qd, drivers=False, need_jac=need_jac, need_gamma=need_gamma)
+    if not mech.drivers:
+        return phi, jac, nu, gamma
+    st = C.BodyStates(q, qd)
+    batch = st.batch
+    f, fd, fdd = (np.broadcast_to(np.asarray(x, dtype=float), batch + (len(mech.drivers),)) for x in drive)
+    nb = mech.n_bodies
+    rows_p, rows_n, rows_g, rows_j = [], [], [], []
+    for k, d in enumerate(mech.drivers):
+        el = dataclasses.replace(d, motion=_Values(f[..., k], fd[..., k], fdd[..., k]))
+        p, ji, jj, n_, g = C.element_rows(el, st, None, need_gamma, mech=mech)
+        rows_p.append(p); rows_n.append(n_)
+        if need_gamma:
+            rows_g.append(g)
+        if need_jac:
+            full = np.zeros(batch + (1, nb + 1, 3))
+            full[..., el.i, :] += ji
+            full[..., el.j, :] += jj
+            rows_j.append(full[..., :-1, :].reshape(batch + (1, 3 * nb)))
+    phi = np.concatenate([phi] + rows_p, axis=-1)
+    nu = np.concatenate([nu] + rows_n, axis=-1)
+    if need_gamma:
+        gamma = np.concatenate([gamma] + rows_g, axis=-1)
+    if need_jac:
+        jac = np.concatenate([jac] + rows_j, axis=-2)
+    return phi, jac, nu, gamma
+
+
+def newton_positions(mech: Mechanism, q0, t=None, *, drive=None, tol=1e-12, max_iter=30):
     """Newton–Raphson on ``Phi(q, t) = 0``, batched.
 
     Parameters
@@ -33,7 +83,9 @@ def newton_positions(mech: Mechanism, q0, t, *, tol=1e-12, max_iter=30):
     q0 : array_like, shape (..., nq)
         Initial guesses.
     t : array_like, shape (...)
-        Times, s.
+        Times, s (the drivers' motions); or give *drive*.
+    drive : tuple of three array_like, shape (..., n_drivers), optional
+        The drivers' values (rad or m), rates and second rates instead of their motions.
     tol : float
         Convergence when the largest residual is below ``tol`` times the
         mechanism's characteristic length (m; rad rows likewise).
@@ -50,13 +102,19 @@ def newton_positions(mech: Mechanism, q0, t, *, tol=1e-12, max_iter=30):
     q0 = np.asarray(q0, dtype=float)
     shape = q0.shape[:-1]
     q = q0.reshape(-1, q0.shape[-1]).copy()
-    t = np.broadcast_to(np.asarray(t, dtype=float), shape).reshape(-1)
+    nd = len(mech.drivers)
+    if drive is not None:
+        drive = tuple(np.broadcast_to(np.asarray(x, dtype=float), shape + (nd,)).reshape(-1, nd) for x in drive)
+    else:
+        t = np.broadcast_to(np.asarray(0.0 if t is None else t, dtype=float), shape).reshape(-1)
     scale = tol * mech.characteristic_length
     res = np.full(len(q), np.inf)
     worst = np.zeros(len(q), dtype=int)
     active = np.arange(len(q))
     for it in range(max_iter + 1):
-        phi, jac, _, _ = C.evaluate(mech, q[active], t[active], need_jac=it < max_iter)
+        dr = None if drive is None else tuple(x[active] for x in drive)
+        phi, jac, _, _ = evaluate_at(mech, q[active], dr, None if drive is not None else t[active],
+                                     need_jac=it < max_iter)
         r = np.max(np.abs(phi), axis=-1)
         res[active] = r
         worst[active] = np.argmax(np.abs(phi), axis=-1)
@@ -75,26 +133,28 @@ def newton_positions(mech: Mechanism, q0, t, *, tol=1e-12, max_iter=30):
     return q, converged, res, worst
 
 
-def velocities(mech: Mechanism, q, t):
+def velocities(mech: Mechanism, q, t=None, *, drive=None):
     """Solve ``Phi_q q' = nu``.
 
     Parameters
     ----------
     q : ndarray, shape (..., nq)
     t : ndarray, shape (...)
+    drive : tuple of three ndarrays, shape (..., n_drivers), optional
+        Driver values, rates and second rates instead of the motions at *t*.
 
     Returns
     -------
     qd : ndarray, shape (..., nq)
     jac : ndarray, shape (..., m, nq)
     """
-    _, jac, nu, _ = C.evaluate(mech, q, t)
+    _, jac, nu, _ = evaluate_at(mech, q, drive, t)
     return _solve(jac, nu), jac
 
 
-def accelerations(mech: Mechanism, q, qd, t):
+def accelerations(mech: Mechanism, q, qd, t=None, *, drive=None):
     """Solve ``Phi_q q'' = gamma``; returns qdd, shape (..., nq)."""
-    _, jac, _, gamma = C.evaluate(mech, q, t, qd, need_gamma=True)
+    _, jac, _, gamma = evaluate_at(mech, q, drive, t, qd, need_gamma=True)
     return _solve(jac, gamma)
 
 
@@ -106,11 +166,12 @@ def singularity_measure(jac):
     return sv[..., -1] / sv[..., 0]
 
 
-def assemble(mech: Mechanism, t=0.0, q0=None, *, steps=24):
-    """Assemble the mechanism at one time, continuing from the sketch.
+def assemble(mech: Mechanism, t=0.0, q0=None, *, steps=24, values=None):
+    """Assemble the mechanism at one time (or at driver *values*), continuing from the sketch.
 
-    The drivers are moved from their sketch values to their values at *t* in
-    ``steps`` increments, so the pose found is the one the sketch leads to.
+    The drivers are moved from their sketch values to their values at *t* in ``steps``
+    increments, so the pose found is the one the sketch leads to; an angle driver turns the
+    short way (its target brought within pi of the sketch: the pose is 2 pi periodic in it).
 
     Returns
     -------
@@ -123,46 +184,34 @@ def assemble(mech: Mechanism, t=0.0, q0=None, *, steps=24):
     """
     q = mech.sketch_q() if q0 is None else np.array(q0, dtype=float)
     t = float(t)
-    if q0 is None and mech.drivers:
+    if values is None:
         target = np.array([d.motion.evaluate(t)[0] for d in mech.drivers], dtype=float)
+    else:
+        target = np.asarray(values, dtype=float).reshape(len(mech.drivers))
+    zero = np.zeros(len(mech.drivers))
+    if q0 is None and mech.drivers:
         start = mech.sketch_driver_values()
-        if np.max(np.abs(target - start)) > 0:
+        delta = target - start
+        angle = np.array([d.kind == "angle" for d in mech.drivers])
+        delta[angle] = np.angle(np.exp(1j * delta[angle]))  # the short way round
+        if np.max(np.abs(delta)) > 0:
             for lam in np.linspace(0.0, 1.0, steps + 1)[1:]:
-                q, ok, res, worst = _newton_shifted(mech, q, t, (1 - lam) * (start - target))
+                q, ok, res, worst = newton_positions(mech, q, drive=(start + lam * delta, zero, zero))
                 if not ok:
-                    raise _assembly_error(mech, t, res, worst, lam)
+                    raise _assembly_error(mech, t, res, worst, lam, target)
             return q
-    q, ok, res, worst = newton_positions(mech, q, t)
+    q, ok, res, worst = newton_positions(mech, q, drive=(target, zero, zero))
     if not ok:
-        raise _assembly_error(mech, t, res, worst, 1.0)
+        raise _assembly_error(mech, t, res, worst, 1.0, target)
     return q
 
 
-class _Shifted:
-    """A driver whose motion is shifted by a constant (for continuation)."""
-
-    def __init__(self, motion, shift):
-        self.motion, self.shift = motion, shift
-
-    def evaluate(self, t):
-        f, fd, fdd = self.motion.evaluate(t)
-        return f + self.shift, fd, fdd
-
-
-def _newton_shifted(mech, q, t, shifts):
-    import dataclasses
-
-    drivers = tuple(dataclasses.replace(d, motion=_Shifted(d.motion, s)) for d, s in zip(mech.drivers, shifts))
-    m2 = dataclasses.replace(mech, drivers=drivers)
-    return newton_positions(m2, q, t)
-
-
-def _assembly_error(mech, t, res, worst, lam):
+def _assembly_error(mech, t, res, worst, lam, target):
     labels = C.row_labels(mech)
     what = labels[int(worst)] if np.ndim(worst) == 0 else "?"
     inputs = ", ".join(
-        f"{d.name} = {np.degrees(d.motion.evaluate(t)[0]):.6g} deg" if d.kind == "angle"
-        else f"{d.name} = {d.motion.evaluate(t)[0]:.6g} m" for d in mech.drivers)
+        f"{d.name} = {np.degrees(v):.6g} deg" if d.kind == "angle"
+        else f"{d.name} = {v:.6g} m" for d, v in zip(mech.drivers, target))
     frac = "" if lam >= 1 else f" ({lam:.0%} of the way from the sketch)"
     return AssemblyError(
         f"cannot assemble {mech.name!r} at t = {t:.6g} s ({inputs}){frac}: Newton's method did not converge; "

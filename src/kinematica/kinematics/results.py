@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
@@ -16,6 +17,22 @@ NOT_ASSEMBLED = 2
 NOT_CONVERGED = 3
 STATUS_NAMES = {OK: "ok", NEAR_SINGULAR: "near singular", NOT_ASSEMBLED: "cannot assemble",
                 NOT_CONVERGED: "Newton did not converge"}
+
+
+class Passage(NamedTuple):
+    """A branch event of a sweep: a change point passed, or the modes resumed on after a gap.
+
+    index : sample (along the sweep) where the new mode starts; batch : which sweep (0 for one);
+    kind : "change point" or "resumed"; joint : the dyad middle joint whose mode changed (change
+    points); change : e.g. "as_sketched -> mirrored"; modes : after a gap, the mode of every key.
+    """
+
+    index: int
+    batch: int
+    kind: str
+    joint: str
+    change: str
+    modes: dict
 
 
 @dataclass(frozen=True)
@@ -41,8 +58,17 @@ class KinematicResult:
         Assembly mode of each dyad, keyed by its middle joint:
         ``"as_sketched"`` or ``"mirrored"``.
     method : str
-        ``"dyads"`` (closed-form Assur groups) or ``"newton"``.
+        ``"closed_form"``, ``"dyads"`` (closed-form Assur groups) or ``"newton"``.
     message : str
+    mode_keys : tuple of str
+        The assembly keys (dyad middle joints), the columns of ``modes``.
+    modes : ndarray of int8, shape (n, n_keys)
+        Mode of each key per sample, read from the pose: +1 as sketched, -1 mirrored, 0 unknown
+        (a sample that failed, or a group whose orientation is not read).  ``assembly`` holds the
+        modes requested at the start; at a change point the sweep continues on the branch that is
+        smooth in velocity, so the modes can change along it.
+    passages : tuple of Passage
+        Change points passed and the modes resumed on after each gap, in sweep order.
     """
 
     mechanism: Mechanism
@@ -58,6 +84,9 @@ class KinematicResult:
     assembly: dict = field(default_factory=dict)
     method: str = ""
     message: str = ""
+    mode_keys: tuple = ()
+    modes: np.ndarray | None = None
+    passages: tuple = ()
 
     @property
     def success(self) -> bool:
@@ -66,7 +95,14 @@ class KinematicResult:
 
     @property
     def n_samples(self) -> int:
-        return len(self.t)
+        return int(self.status.shape[-1])
+
+    def mode_names(self, k: int) -> dict[str, str]:
+        """The mode of every assembly key at sample k: "as_sketched", "mirrored" or "unknown"."""
+        word = {1: "as_sketched", -1: "mirrored", 0: "unknown"}
+        if self.modes is None:
+            return {}
+        return {key: word[int(v)] for key, v in zip(self.mode_keys, self.modes[k])}
 
     def body_state(self, name: str) -> dict[str, np.ndarray]:
         """Arrays of shape (n,) for one body.
@@ -78,13 +114,13 @@ class KinematicResult:
         """
         b = self.mechanism.body_index(name)
         if b == GROUND:
-            z = np.zeros(self.n_samples)
+            z = np.zeros(self.status.shape)
             return {k: z for k in ("x", "y", "angle", "vx", "vy", "omega", "ax", "ay", "alpha")}
         ref = self.mechanism.bodies[b].reference_angle
         sl = slice(3 * b, 3 * b + 3)
-        x, y, phi = self.q[:, sl].T
-        vx, vy, w = self.qd[:, sl].T
-        ax, ay, al = self.qdd[:, sl].T
+        x, y, phi = np.moveaxis(self.q[..., sl], -1, 0)
+        vx, vy, w = np.moveaxis(self.qd[..., sl], -1, 0)
+        ax, ay, al = np.moveaxis(self.qdd[..., sl], -1, 0)
         return {"x": x, "y": y, "angle": phi + ref, "vx": vx, "vy": vy, "omega": w,
                 "ax": ax, "ay": ay, "alpha": al}
 

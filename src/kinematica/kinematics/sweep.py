@@ -1,46 +1,59 @@
-"""Sweeps: solve a mechanism over many times, on one assembly branch."""
+"""The one kinematic entry: positions, velocities and accelerations at driver values (or times).
+
+:func:`solve_positions` takes driver *values* with any leading batch shape and picks a solver from
+:data:`METHODS` (SciPy-style: name -> solver object); :func:`solve_sweep` evaluates the drivers'
+motions at times and calls it.  Every method follows the one branch policy of :mod:`.branches`.
+"""
 
 from __future__ import annotations
-
-from functools import lru_cache
 
 import numpy as np
 
 from ..errors import AssemblyError, KinematicaError, MobilityError
 from ..model.mechanism import Mechanism, analysis_duration
-from . import newton as N
-from .dyads import DyadPlan, build_plan
+from . import newton as N_
+from .dyads import DyadPlan, _unwrap_rotations, build_plan
 from .mobility import mobility
-from .results import NEAR_SINGULAR, NOT_ASSEMBLED, NOT_CONVERGED, OK, KinematicResult
+from . import branches as B
+from .results import NEAR_SINGULAR, NOT_ASSEMBLED, NOT_CONVERGED, OK, KinematicResult, Passage
 
 #: a pose whose singularity measure is below this is flagged NEAR_SINGULAR
-SINGULAR_TOL = 1e-6
-
-METHODS = ("auto", "closed_form", "dyads", "newton")
+SINGULAR_TOL = B.SINGULAR_TOL
 
 
-@lru_cache(maxsize=64)
+def _cached(mech: Mechanism, key: str, make):
+    """A value derived from *mech*, cached on the (immutable) instance: no hashing of the model per call."""
+    cache = mech.__dict__.setdefault("_kinematics_cache", {})
+    try:
+        return cache[key]
+    except KeyError:
+        cache[key] = v = make()
+        return v
+
+
 def dyad_plan(mech: Mechanism) -> DyadPlan | None:
     """The closed-form group decomposition of *mech*, or None (cached per mechanism)."""
-    return build_plan(mech)
+    return _cached(mech, "plan", lambda: build_plan(mech))
 
 
-@lru_cache(maxsize=64)
 def classic_description(mech: Mechanism):
     """What :func:`~.classic.recognize` makes of *mech* (cached per mechanism), or None."""
-    from .classic import recognize
+    def make():
+        from .classic import recognize
 
-    return recognize(mech)
+        return recognize(mech)
+    return _cached(mech, "classic", make)
 
 
-@lru_cache(maxsize=64)
 def _sketch_mobility(mech: Mechanism):
-    return mobility(mech)
+    return _cached(mech, "mobility", lambda: mobility(mech))
 
 
 def check_drivers(mech: Mechanism):
     """Raise :class:`MobilityError` unless the drivers match the degrees of freedom."""
     mob = _sketch_mobility(mech)
+    if _cached(mech, "drivers_ok", lambda: len(mech.drivers) == mob.numerical):
+        return mob
     nd = len(mech.drivers)
     if nd != mob.numerical:
         names = ", ".join(d.name for d in mech.drivers) or "none"
@@ -58,9 +71,301 @@ def sweep_times(mech: Mechanism, steps: int | None = None) -> np.ndarray:
     return np.linspace(0.0, analysis_duration(mech), n)
 
 
+
+# ----------------------------------------------------------------------------------- solvers
+
+class _Solver:
+    """A kinematic solver of the :data:`METHODS` registry.
+
+    ``unavailable(mech)`` says why it cannot solve *mech* (None when it can); ``keys(mech)`` names the
+    assembly key of each of its groups (None for a group with one mode); ``solve_fixed(mech, drv,
+    signs)`` solves samples drv (n_drivers, 3, N) on fixed signs (G,) and returns ``q, qd, qdd``
+    (N, nq) and the groups' singularity measures (N, G).
+    """
+
+    name = ""
+    tracks = True  # closed-form: the branch policy of branches.track applies
+
+    def unavailable(self, mech):  # pragma: no cover - interface
+        raise NotImplementedError
+
+
+class ClosedFormSolver(_Solver):
+    """The textbook closed form of a recognised classic mechanism (four-bar, slider-crank,
+    inverted slider-crank, crank-shaper): :func:`~.classic.closed_form_values`."""
+
+    name = "closed_form"
+
+    def unavailable(self, mech):
+        if classic_description(mech) is None:
+            return (f"{mech.name!r} is not a four-bar, slider-crank, inverted slider-crank or crank-shaper "
+                    "that the closed forms solve; use method='dyads' or 'newton'")
+        return None
+
+    def keys(self, mech):
+        return list(classic_description(mech).assembly_keys)
+
+    def signs(self, mech, modes):
+        return np.array([-1.0 if modes.get(k) == "mirrored" else 1.0 for k in self.keys(mech)])
+
+    def solve_fixed(self, mech, drv, signs):
+        from .classic import closed_form_values
+
+        q, qd, qdd, sing = closed_form_values(mech, drv, [s < 0 for s in signs])
+        return q, qd, qdd, np.repeat(np.asarray(sing, float)[:, None], len(signs), axis=1)
+
+
+class DyadSolver(_Solver):
+    """Closed-form Assur groups (:class:`~.dyads.DyadPlan`, compiled where numba is there)."""
+
+    name = "dyads"
+
+    def unavailable(self, mech):
+        if dyad_plan(mech) is None:
+            return f"{mech.name!r} does not decompose into closed-form groups; use method='newton'"
+        return None
+
+    def keys(self, mech):
+        return [g.key for g in dyad_plan(mech).groups]
+
+    def signs(self, mech, modes):
+        return np.asarray(dyad_plan(mech).signs(modes), dtype=float)
+
+    def solve_fixed(self, mech, drv, signs):
+        return dyad_plan(mech).solve_values(drv, signs)
+
+
+class NewtonSolver(_Solver):
+    """Newton–Raphson on the constraint equations, from sample to sample with a predictor."""
+
+    name = "newton"
+    tracks = False
+
+    def unavailable(self, mech):
+        return None
+
+    def keys(self, mech):
+        plan = dyad_plan(mech)
+        return [g.key for g in plan.groups] if plan is not None else []
+
+    def signs(self, mech, modes):
+        plan = dyad_plan(mech)
+        return np.asarray(plan.signs(modes), dtype=float) if plan is not None else np.zeros(0)
+
+    def solve_fixed(self, mech, drv, signs):
+        return dyad_plan(mech).solve_values(drv, signs)
+
+
+#: solvers by name (``method=``); "auto" takes the first that applies of closed_form, dyads, newton
+METHODS: dict[str, _Solver] = {"closed_form": ClosedFormSolver(), "dyads": DyadSolver(), "newton": NewtonSolver()}
+
+
+def _pick(mech, method):
+    if method == "auto":
+        for name in ("closed_form", "dyads", "newton"):
+            if METHODS[name].unavailable(mech) is None:
+                return METHODS[name]
+    if method not in METHODS:
+        raise KinematicaError(f"unknown method {method!r}; choose one of auto, {', '.join(METHODS)}")
+    why = METHODS[method].unavailable(mech)
+    if why:
+        raise KinematicaError(why)
+    return METHODS[method]
+
+
+def _modes(mech, solver, assembly):
+    """The requested mode of each assembly key, validated."""
+    assembly = {**mech.spec.analysis.assembly, **(assembly or {})} if mech.spec is not None else dict(assembly or {})
+    for k, v in assembly.items():
+        if v not in ("as_sketched", "mirrored"):
+            raise KinematicaError(f"assembly mode of {k!r} must be 'as_sketched' or 'mirrored', got {v!r}")
+    keys = [k for k in solver.keys(mech) if k is not None]
+    if solver.name == "newton" and dyad_plan(mech) is None and any(v == "mirrored" for v in assembly.values()):
+        raise KinematicaError("assembly modes can be chosen only for mechanisms made of dyads; "
+                              "this one is solved by Newton's method from the sketch")
+    unknown = set(assembly) - set(keys)
+    if unknown and (keys or solver.name != "newton"):
+        raise KinematicaError(f"assembly modes can be chosen only for dyad middle joints "
+                              f"({', '.join(keys) or 'none'}); got {', '.join(sorted(unknown))}")
+    return {k: assembly.get(k, "as_sketched") for k in keys}
+
+
+# ------------------------------------------------------------------------------- the entry
+
+def solve_positions(mech: Mechanism, inputs, *, method: str = "auto", assembly: dict | None = None,
+                    rates=None, rates2=None, progress=None) -> KinematicResult:
+    """Positions, velocities and accelerations at driver values: the one kinematic entry.
+
+    Parameters
+    ----------
+    mech : Mechanism
+    inputs : array_like, shape (..., n_drivers), or (...) for one driver
+        Driver values: rad for angle drivers (relative rotation plus the sketch offset, as the
+        driver's motion gives it), m for travel drivers (0 at the sketch).  The last batch axis is
+        the sweep: samples along it are followed on one branch (through change points); other
+        leading axes are independent sweeps.
+    method : {"auto", "closed_form", "dyads", "newton"}
+        A name of :data:`METHODS`; "auto": the first of closed_form, dyads, newton that applies.
+    assembly : dict, optional
+        ``{dyad middle joint: "as_sketched" | "mirrored"}``: the modes each sweep starts on (and
+        resumes on after a gap); defaults to the file's ``analysis.assembly``.
+    rates, rates2 : array_like, same shape as *inputs*, optional
+        First and second time derivatives of the inputs (rad/s or m/s, and per s); default 1 and 0,
+        so that ``qd`` is dq/d(input) and ``qdd`` d²q/d(input)² for one driver.
+    progress : callable, optional
+        ``progress(done, total)`` as a Newton sweep advances.
+
+    Returns
+    -------
+    KinematicResult
+        Arrays of shape (..., n, ...): ``t`` is the sample index along the sweep (no times);
+        ``status`` per sample; ``modes`` (..., n, n_keys) the mode of each assembly key per sample
+        (+1 as sketched, -1 mirrored, 0 unknown); ``passages`` the change points passed and the modes
+        resumed on after gaps; rotations continuous along the sweep, the first in (-pi, pi].
+    """
+    check_drivers(mech)
+    solver = _pick(mech, method)
+    modes = _modes(mech, solver, assembly)
+    nd = len(mech.drivers)
+    x = np.asarray(inputs, dtype=float)
+    if nd == 1:
+        x = x[..., None]
+    if x.ndim == 1:
+        x = x[None]
+    if x.shape[-1] != nd:
+        raise KinematicaError(f"inputs must have shape (..., {nd}) for the {nd} drivers of {mech.name!r} "
+                              f"({', '.join(d.name for d in mech.drivers)}); got shape {np.shape(inputs)}")
+    shape = x.shape[:-1]
+    xd = np.ones_like(x) if rates is None else _rates(rates, x, nd, "rates")
+    xdd = np.zeros_like(x) if rates2 is None else _rates(rates2, x, nd, "rates2")
+    n = shape[-1]
+    nb = int(np.prod(shape[:-1], dtype=np.int64))
+    res = _solve(mech, solver, modes, x.reshape(nb, n, nd), xd.reshape(nb, n, nd), xdd.reshape(nb, n, nd),
+                 np.arange(n, dtype=float), progress)
+    if len(shape) == 1:
+        return res
+    return _reshape(res, shape)
+
+
+def _rates(v, x, nd, what):
+    v = np.asarray(v, dtype=float)
+    if nd == 1:
+        v = v[..., None]
+    try:
+        return np.broadcast_to(v, x.shape)
+    except ValueError:
+        raise KinematicaError(f"{what} must broadcast to the inputs' shape {x.shape[:-1] if nd == 1 else x.shape}; "
+                              f"got shape {np.shape(v)}") from None
+
+
+def _reshape(res, shape):
+    import dataclasses
+
+    def r(a, tail=()):
+        return a.reshape(shape + a.shape[len(a.shape) - len(tail):] if tail else shape)
+    return dataclasses.replace(
+        res, q=r(res.q, (1,)), qd=r(res.qd, (1,)), qdd=r(res.qdd, (1,)), inputs=r(res.inputs, (1,)),
+        input_rates=r(res.input_rates, (1,)), input_rates2=r(res.input_rates2, (1,)), status=r(res.status),
+        singularity=r(res.singularity), modes=r(res.modes, (1,)), t=res.t[:shape[-1]])
+
+
+def _solve(mech, solver, modes, x, xd, xdd, t, progress=None):
+    """Sweeps x, xd, xdd (B, n, nd) -> one KinematicResult (flat when B == 1)."""
+    nb, n, nd = x.shape
+    N = nb * n
+    drv = np.empty((nd, 3, N))
+    drv[:, 0] = x.reshape(N, nd).T
+    drv[:, 1] = xd.reshape(N, nd).T
+    drv[:, 2] = xdd.reshape(N, nd).T
+    keys = solver.keys(mech)
+    keyed = np.array([k is not None for k in keys], dtype=bool)
+    signs0 = solver.signs(mech, modes)
+    L = mech.characteristic_length
+    status = np.full(N, OK, dtype=np.int8)
+    with np.errstate(all="ignore"):
+        if solver.tracks:
+            q, qd, qdd, gm, _ = B.track(lambda d, s: solver.solve_fixed(mech, d, s), drv, signs0, nb, n, x, L, keyed)
+            sing = np.min(gm, axis=1) if gm.shape[1] else np.where(np.all(np.isfinite(q), axis=1), 1.0, np.nan)
+            failed_code = NOT_ASSEMBLED
+        else:
+            q, qd, qdd, sing, ok = _newton_sweep(mech, drv, nb, n, signs0, L, progress)
+            failed_code = NOT_CONVERGED
+        ok = np.all(np.isfinite(q), axis=1)
+        gm_like = np.where(np.isfinite(sing), sing, np.nan)[:, None]
+        iso = B.isolated_singular(ok.reshape(nb, n), gm_like.reshape(nb, n, 1))
+        xs = B.arc(x)
+
+        def polish(q0, i):
+            qn, conv, _, _ = N_.newton_positions(mech, q0, drive=(_near_targets(mech, q0, drv[:, 0, i]), drv[:, 1, i],
+                                                                  drv[:, 2, i]))
+            return qn, bool(conv)
+        repaired = B.repair_singular(q, qd, qdd, sing, iso, xs, nb, n, polish)
+    ok = np.all(np.isfinite(q), axis=1)
+    status[~ok] = failed_code
+    status[ok & (np.where(np.isfinite(sing), sing, 0.0) < SINGULAR_TOL)] = NEAR_SINGULAR
+    status[repaired] = NEAR_SINGULAR
+    sing = np.where(repaired, 0.0, sing)
+    sing[~ok] = np.nan
+    q[~ok] = qd[~ok] = qdd[~ok] = np.nan  # a sample is assembled whole, or not at all
+    q3 = q.reshape(nb, n, -1)
+    for b in range(nb):
+        _unwrap_rotations(q3[b])
+    mode_keys = tuple(k for k in keys if k is not None)
+    mode_arr, passages = _mode_record(mech, q, keyed, keys, nb, n, ok)
+    flat = nb == 1
+    shp = (n,) if flat else (nb, n)
+    res = KinematicResult(
+        mech, t, q.reshape(shp + (-1,)) if flat else q.reshape(nb, n, -1), qd.reshape(shp + (-1,)),
+        qdd.reshape(shp + (-1,)), x.reshape(shp + (nd,)), xd.reshape(shp + (nd,)).copy(),
+        xdd.reshape(shp + (nd,)).copy(), status.reshape(shp), sing.reshape(shp), modes, solver.name, "",
+        mode_keys, mode_arr.reshape(shp + (len(mode_keys),)), tuple(passages))
+    import dataclasses
+
+    return dataclasses.replace(res, message=_message(res) if flat else _batch_message(res))
+
+
+def _mode_record(mech, q, keyed, keys, nb, n, ok):
+    """Per-sample mode of each key (+1 as sketched, -1 mirrored, 0 unknown) and the passages."""
+    plan = dyad_plan(mech)
+    G = int(keyed.sum())
+    modes = np.zeros((nb * n, G), dtype=np.int8)
+    if plan is None or G == 0:
+        return modes, []
+    pkeys = [g.key for g in plan.groups]
+    o = plan.orientations(q) * np.array([g.sign for g in plan.groups])
+    names = [k for k in keys if k is not None]
+    for c, k in enumerate(names):
+        if k in pkeys:
+            modes[:, c] = o[:, pkeys.index(k)].astype(np.int8)
+    modes[~ok] = 0
+    word = {1: "as_sketched", -1: "mirrored", 0: "unknown"}
+    passages = []
+    m3, ok3 = modes.reshape(nb, n, G), ok.reshape(nb, n)
+    for b in range(nb):
+        prev = None
+        gap = False
+        for k in range(n):
+            if not ok3[b, k]:
+                gap = prev is not None
+                continue
+            cur = m3[b, k]
+            if prev is not None and gap:
+                passages.append(Passage(k, b, "resumed", "", "", {nm: word[int(v)] for nm, v in zip(names, cur)}))
+            elif prev is not None:
+                for c, nm in enumerate(names):
+                    if cur[c] != prev[c] and cur[c] != 0 and prev[c] != 0:
+                        passages.append(Passage(k, b, "change point", nm, f"{word[int(prev[c])]} -> "
+                                                f"{word[int(cur[c])]}", {}))
+            prev, gap = cur, False
+    return modes, passages
+
+
 def solve_sweep(mech: Mechanism, t=None, *, method: str = "auto", assembly: dict | None = None,
                 steps: int | None = None, progress=None) -> KinematicResult:
     """Positions, velocities and accelerations over a sweep of times.
+
+    The drivers' motions are evaluated at *t* and :func:`solve_positions` solves at those values
+    and rates (one branch policy for every method: see :mod:`.branches`).
 
     Parameters
     ----------
@@ -84,54 +389,44 @@ def solve_sweep(mech: Mechanism, t=None, *, method: str = "auto", assembly: dict
     KinematicResult
         With per-sample status; samples that cannot be assembled are NaN.
     """
-    if method not in METHODS:
-        raise KinematicaError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
+    if method != "auto" and method not in METHODS:
+        raise KinematicaError(f"unknown method {method!r}; choose one of auto, {', '.join(METHODS)}")
     check_drivers(mech)
     t = sweep_times(mech, steps) if t is None else np.atleast_1d(np.asarray(t, dtype=float))
     if t.ndim != 1:
         raise KinematicaError(f"t must be 1-dimensional, got shape {t.shape}")
-    if method == "closed_form" or (method == "auto" and classic_description(mech) is not None):
-        from .classic import closed_form_sweep
+    solver = _pick(mech, method)
+    modes = _modes(mech, solver, assembly)
+    n, nd = len(t), len(mech.drivers)
+    x, xd, xdd = (np.empty((1, n, nd)) for _ in range(3))
+    for k, d in enumerate(mech.drivers):
+        x[0, :, k], xd[0, :, k], xdd[0, :, k] = d.motion.evaluate(t)
+    return _solve(mech, solver, modes, x, xd, xdd, t, progress)
 
-        return closed_form_sweep(mech, t, assembly)
-    assembly = {**mech.spec.analysis.assembly, **(assembly or {})}
-    plan = dyad_plan(mech)
-    if method == "dyads" and plan is None:
-        raise KinematicaError(f"{mech.name!r} does not decompose into closed-form groups; use method='newton'")
-    if plan is None and any(v == "mirrored" for v in assembly.values()):
-        raise KinematicaError("assembly modes can be chosen only for mechanisms made of dyads; "
-                              "this one is solved by Newton's method from the sketch")
-    use = ("dyads" if plan is not None else "newton") if method == "auto" else method
-    modes = {}
-    if plan is not None:
-        plan.signs(assembly)  # validates the keys
-        modes = {k: assembly.get(k, "as_sketched") for k in plan.assembly_keys}
-    if use == "dyads":
-        q, qd, qdd, sing = plan.solve(t, assembly)
-        status = np.where(np.isfinite(sing), OK, NOT_ASSEMBLED).astype(np.int8)
-    else:
-        q, qd, qdd, sing, status = _newton_sweep(mech, t, plan, assembly, progress)
-    status[(status == OK) & (sing < SINGULAR_TOL)] = NEAR_SINGULAR
-    failed = status >= NOT_ASSEMBLED
-    q[failed] = qd[failed] = qdd[failed] = np.nan  # a sample is assembled whole, or not at all
-    f = np.array([d.motion.evaluate(t) for d in mech.drivers]).reshape(len(mech.drivers), 3, len(t))
-    res = KinematicResult(mech, t, q, qd, qdd, f[:, 0].T.copy(), f[:, 1].T.copy(), f[:, 2].T.copy(),
-                          status, sing, modes, use)
-    msg = _message(res)
-    return KinematicResult(mech, t, q, qd, qdd, res.inputs, res.input_rates, res.input_rates2,
-                           status, sing, modes, use, msg)
+
+def _batch_message(res) -> str:
+    bad = int(np.sum(res.status >= NOT_ASSEMBLED))
+    return "all samples assembled" if not bad else f"{bad} of {res.status.size} samples cannot be assembled"
 
 
 def _message(res: KinematicResult) -> str:
     ranges = res.failed_ranges()
     if not ranges:
         n_sing = int(np.sum(res.status == NEAR_SINGULAR))
-        return "all samples assembled" + (f"; {n_sing} near a singular pose" if n_sing else "")
-    parts = []
-    for a, b, s in ranges:
-        parts.append(f"{describe_inputs(res, a)} to {describe_inputs(res, b)}")
-    n_bad = int(np.sum(res.status >= NOT_ASSEMBLED))
-    return f"{n_bad} of {res.n_samples} samples cannot be assembled: " + "; ".join(parts)
+        msg = "all samples assembled" + (f"; {n_sing} near a singular pose" if n_sing else "")
+    else:
+        parts = []
+        for a, b, s in ranges:
+            parts.append(f"{describe_inputs(res, a)} to {describe_inputs(res, b)}")
+        n_bad = int(np.sum(res.status >= NOT_ASSEMBLED))
+        msg = f"{n_bad} of {res.n_samples} samples cannot be assembled: " + "; ".join(parts)
+    for p in res.passages:
+        if p.kind == "change point":
+            msg += f"; change point at {describe_inputs(res, p.index)}: {p.joint} {p.change}"
+        else:
+            msg += f"; resumed at {describe_inputs(res, p.index)} on " + ", ".join(
+                f"{k} {v}" for k, v in p.modes.items())
+    return msg
 
 
 def describe_inputs(res: KinematicResult, k: int) -> str:
@@ -143,68 +438,121 @@ def describe_inputs(res: KinematicResult, k: int) -> str:
     return f"t = {res.t[k]:.4g} s (" + ", ".join(out) + ")"
 
 
-def _newton_sweep(mech, t, plan, assembly, progress=None):
-    n = len(t)
-    nq = mech.nq
-    q = np.full((n, nq), np.nan)
-    status = np.full(n, NOT_CONVERGED, dtype=np.int8)
-    # start: the dyad solution when there is one (it honours the assembly modes), else continuation
-    q_start = None
-    if plan is not None:
-        with np.errstate(all="ignore"):
-            qs, _, _, _ = plan.solve(t[:1], assembly)
-        if np.all(np.isfinite(qs)):
-            q_start = qs[0]
-    if q_start is None:
-        try:
-            q_start = N.assemble(mech, t[0])
-        except AssemblyError:
-            q_start = None
-    stride = max(1, int(np.ceil(n / 720)))
-    coarse = np.arange(0, n, stride)
-    prev = None  # (index, q, qd, qdd) of the last good coarse sample
-    for n_done, k in enumerate(coarse):
-        if progress is not None and n_done % 16 == 0:
-            progress(int(k), n)
-        if prev is None:
-            guess = q_start if q_start is not None else mech.sketch_q()
-        else:
-            k0, q0, qd0, qdd0 = prev
-            dt = t[k] - t[k0]
-            guess = q0 + qd0 * dt + 0.5 * qdd0 * dt * dt
-        qk, ok, _, _ = N.newton_positions(mech, guess, t[k])
-        if not ok and prev is not None:
-            qk, ok, _, _ = N.newton_positions(mech, prev[1], t[k])  # without the predictor
-        if not ok:
+def _near_targets(mech, q, f):
+    """Angle-driver targets f (..., nd) shifted by whole turns to within pi of the guesses q (..., nq).
+
+    The pose is 2 pi periodic in an angle driver, so Newton's driver equation must not ask a guess to
+    turn by more than half a turn (from a far guess it would land on the other branch)."""
+    f = np.array(f, dtype=float, copy=True)
+    for k, d in enumerate(mech.drivers):
+        if d.kind != "angle":
             continue
-        qdk, _ = N.velocities(mech, qk, t[k])
-        qddk = N.accelerations(mech, qk, qdk, t[k])
-        q[k], status[k] = qk, OK
-        prev = (k, qk, qdk, qddk)
-    fill = np.setdiff1d(np.arange(n), coarse)
-    if len(fill):
-        good = coarse[status[coarse] == OK]
-        if len(good):
-            base = good[np.clip(np.searchsorted(good, fill, side="right") - 1, 0, len(good) - 1)]
-            qb = q[base]
-            qdb, _ = N.velocities(mech, qb, t[base])
-            qddb = N.accelerations(mech, qb, qdb, t[base])
-            dt = (t[fill] - t[base])[:, None]
-            guess = qb + qdb * dt + 0.5 * qddb * dt * dt
-            qf, okf, _, _ = N.newton_positions(mech, guess, t[fill])
-            q[fill[okf]] = qf[okf]
-            status[fill[okf]] = OK
-    if progress is not None:
-        progress(n, n)
+        pj = q[..., 3 * d.j + 2] if d.j >= 0 else 0.0
+        pi_ = q[..., 3 * d.i + 2] if d.i >= 0 else 0.0
+        g = pj - pi_ + d.offset
+        f[..., k] = g + B.wrap(f[..., k] - g)
+    return f
+
+
+def _newton_sweep(mech, drv, nb, n, signs0, L, progress=None):
+    """Newton from sample to sample along each sweep (vectorised over the nb sweeps).
+
+    Starts (and resumes after a gap) on the requested modes where there is a dyad plan, else by
+    continuation from the sketch; each sample is predicted from the last well-conditioned one
+    (q + qd dt + qdd dt²/2, dt from the inputs' rates) and its rotations are kept within pi of the
+    prediction (no winding).
+    """
+    nd = drv.shape[0]
+    nq = mech.nq
+    D = drv.reshape(nd, 3, nb, n)
+    plan = dyad_plan(mech)
+
+    def at(k, rows=slice(None)):
+        return tuple(D[:, c, rows, k].T for c in range(3))
+
+    def start_guess(k, rows):
+        """Guesses (len(rows), nq) at sample k on the requested modes; NaN where none."""
+        g = np.full((len(rows), nq), np.nan)
+        if plan is not None:
+            with np.errstate(all="ignore"):
+                qs, _, _, _ = plan.solve_values(D[:, :, rows, k], signs0)
+            g[:] = qs
+        for r in np.nonzero(~np.all(np.isfinite(g), axis=1))[0]:
+            try:
+                g[r] = N_.assemble(mech, values=D[:, 0, rows[r], k])
+            except AssemblyError:
+                pass
+        return g
+
+    q = np.full((nb, n, nq), np.nan)
     qd = np.full_like(q, np.nan)
     qdd = np.full_like(q, np.nan)
-    sing = np.full(n, np.nan)
-    good = status == OK
-    if good.any():
-        qd[good], jac = N.velocities(mech, q[good], t[good])
-        qdd[good] = N.accelerations(mech, q[good], qd[good], t[good])
-        sing[good] = N.singularity_measure(jac)
-    return q, qd, qdd, sing, status
+    prev_q = np.full((nb, nq), np.nan)
+    prev_qd = np.zeros((nb, nq))
+    prev_qdd = np.zeros((nb, nq))
+    prev_x = np.full((nb, nd), np.nan)
+    prev_rate = np.ones((nb, nd))
+    last_ok = np.zeros(nb, dtype=bool)  # the previous sample assembled
+    run_long = np.zeros(nb)  # 1 where the base of the predictor was reached by continuation
+    rows_all = np.arange(nb)
+    for k in range(n):
+        if progress is not None and k % 64 == 0:
+            progress(k, n)
+        f, fd, fdd = at(k)
+        guess = np.full((nb, nq), np.nan)
+        cont = last_ok & np.all(np.isfinite(prev_q), axis=1)
+        if cont.any():
+            # time step from the inputs: the largest relative change, over the rate
+            rate = np.where(np.abs(prev_rate) > 0, prev_rate, 1.0)
+            dt = np.max(np.abs((f - prev_x) / rate), axis=1, initial=0.0)[:, None]
+            # second order once a run has two samples; first order from a fresh start (often near a limit)
+            pred = prev_q + prev_qd * dt + 0.5 * prev_qdd * dt * dt * run_long[:, None]
+            guess[cont] = pred[cont]
+        fresh = ~cont
+        if fresh.any():
+            guess[fresh] = start_guess(k, rows_all[fresh])
+        has = np.all(np.isfinite(guess), axis=1)
+        if not has.any():
+            last_ok[:] = False
+            continue
+        r = rows_all[has]
+        qk, conv, _, _ = N_.newton_positions(mech, guess[r], drive=(_near_targets(mech, guess[r], f[r]), fd[r], fdd[r]))
+        redo = ~conv & cont[r]
+        if redo.any():  # without the predictor
+            r2 = r[redo]
+            q2, c2, _, _ = N_.newton_positions(mech, prev_q[r2], drive=(_near_targets(mech, prev_q[r2], f[r2]),
+                                                                        fd[r2], fdd[r2]))
+            qk[redo], conv[redo] = q2, c2
+        qk[:, 2::3] = guess[r][:, 2::3] + B.wrap(qk[:, 2::3] - guess[r][:, 2::3])
+        good = r[conv]
+        last_ok[:] = False
+        last_ok[good] = True
+        if not len(good):
+            continue
+        qg = qk[conv]
+        dr = (f[good], fd[good], fdd[good])
+        v, jac = N_.velocities(mech, qg, drive=dr)
+        a = N_.accelerations(mech, qg, v, drive=dr)
+        q[good, k], qd[good, k], qdd[good, k] = qg, v, a
+        sm = N_.singularity_measure(jac)
+        well = (sm > 1e-4) | ~cont[good]  # a fresh start is the base of what follows, whatever its measure
+        upd = good[well]
+        prev_q[upd], prev_qd[upd], prev_qdd[upd] = qg[well], v[well], a[well]
+        prev_x[upd], prev_rate[upd] = f[upd], fd[upd]
+        run_long[:] = 0.0
+        run_long[good[cont[good]]] = 1.0
+        # a singular sample: predict from the last well-conditioned one, positions from here
+        last_ok[good[~well]] = np.all(np.isfinite(prev_q[good[~well]]), axis=1)
+    if progress is not None:
+        progress(n, n)
+    q, qd, qdd = (a.reshape(nb * n, nq) for a in (q, qd, qdd))
+    ok = np.all(np.isfinite(q), axis=1)
+    sing = np.full(nb * n, np.nan)
+    if ok.any():
+        flat = drv.reshape(nd, 3, nb * n)
+        _, jac = N_.velocities(mech, q[ok], drive=tuple(flat[:, c, ok].T for c in range(3)))
+        sing[ok] = N_.singularity_measure(jac)
+    return q, qd, qdd, sing, ok
 
 
 def solve_pose(mech: Mechanism, t: float = 0.0, *, method: str = "auto", assembly: dict | None = None):

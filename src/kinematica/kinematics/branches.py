@@ -1,0 +1,242 @@
+"""One branch policy for every solver: assembly modes through change points, gaps and singular samples.
+
+An assembly mode is the sign of a dyad's orientation (:meth:`~.dyads.DyadPlan.orientations`).
+Closed-form solvers (the dyads, the classic closed forms) give each sample on a fixed set of
+signs; a sweep with fixed signs passes a *change point* (the two modes meet: a parallelogram's
+folded pose, a kite's, any s + l = p + q linkage) onto the other smooth branch with a kink in
+velocity (or, for a kite, a jump in position).  :func:`track` follows the branch that is smooth
+in velocity instead: at each local minimum of a group's singularity measure it extrapolates the
+positions of the last samples (quadratic in the distance travelled by the inputs, i.e. continuity
+of velocity) and keeps, after the singular sample, the mode whose positions are the closer.  After
+a gap (samples that cannot be assembled) every solver resumes on the requested modes.
+
+:func:`repair_singular` gives every method the same answer at an exactly singular sample: its
+velocities and accelerations are the limit from the smooth branch (interpolated from the
+neighbours on both sides), its position is the solver's where that agrees, else the interpolated
+pose polished by Newton's method; such samples are ``NEAR_SINGULAR``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+#: a sample whose measure is below this is singular (velocities from the neighbours)
+SINGULAR_TOL = 1e-6
+#: a local minimum of a group's measure below this is a candidate change point
+CANDIDATE_TOL = 0.3
+
+
+def wrap(a):
+    return np.angle(np.exp(1j * a))
+
+
+def pose_distance(q1, q2, length):
+    """A distance between poses (..., nq): positions over *length* plus rotations (wrapped), summed."""
+    d = q1 - q2
+    d[..., 2::3] = wrap(d[..., 2::3])
+    return np.sqrt(np.sum(d[..., 0::3] ** 2 + d[..., 1::3] ** 2, axis=-1)) / length + \
+        np.sqrt(np.sum(d[..., 2::3] ** 2, axis=-1))
+
+
+def arc(inputs):
+    """Distance travelled by the inputs along each sweep, shape (B, n), from inputs (B, n, nd)."""
+    step = np.sqrt(np.sum(np.diff(inputs, axis=1) ** 2, axis=-1))
+    return np.concatenate((np.zeros(inputs.shape[:1] + (1,)), np.cumsum(step, axis=1)), axis=1)
+
+
+def lagrange(xs, ys, x):
+    """Value at x of the polynomial through (xs[k], ys[k]); ys (m, ...)."""
+    out = 0.0
+    for k in range(len(xs)):
+        w = 1.0
+        for j in range(len(xs)):
+            if j != k:
+                w *= (x - xs[j]) / (xs[k] - xs[j])
+        out = out + w * ys[k]
+    return out
+
+
+def _extrapolate(qrow, s, base):
+    """Poses at abscissa s from the samples *base*: rotations unwrapped first."""
+    qs = qrow[base].copy()
+    qs[:, 2::3] = np.unwrap(qs[:, 2::3], axis=0)
+    return qs
+
+
+def solve_patterns(solve_fixed, drv, signs):
+    """Solve every sample with its own signs (N, G) by grouping the samples by sign pattern."""
+    N = drv.shape[-1]
+    if signs.shape[1] == 0 or np.all(signs == signs[:1]):
+        return solve_fixed(drv, signs[0] if N else signs.reshape(-1))
+    pats, inv = np.unique(signs, axis=0, return_inverse=True)
+    inv = inv.reshape(-1)
+    out = None
+    for p, pat in enumerate(pats):
+        idx = np.nonzero(inv == p)[0]
+        part = solve_fixed(drv[..., idx], pat)
+        if out is None:
+            out = [np.empty((N,) + x.shape[1:]) for x in part]
+        for o, x in zip(out, part):
+            o[idx] = x
+    return tuple(out)
+
+
+def isolated_singular(ok, gm):
+    """Failed samples (B, n) between two assembled ones whose measure is small: a singular pose, not a gap."""
+    iso = np.zeros_like(ok)
+    if ok.shape[1] >= 3:
+        small = np.nanmin(np.where(np.isfinite(gm), gm, np.inf), axis=-1) < CANDIDATE_TOL
+        iso[:, 1:-1] = ~ok[:, 1:-1] & ok[:, :-2] & ok[:, 2:] & small[:, :-2] & small[:, 2:]
+    return iso
+
+
+def track(solve_fixed, drv, signs0, B, n, inputs, length, keyed):
+    """Solve a batch of sweeps on the branches that are smooth in velocity.
+
+    Parameters
+    ----------
+    solve_fixed : callable
+        ``solve_fixed(drv, signs) -> (q, qd, qdd, measures)`` for samples drv (nd, 3, N) on
+        signs (G,): coordinates (N, nq) and each group's singularity measure (N, G).
+    drv : ndarray, shape (nd, 3, B * n)
+    signs0 : ndarray, shape (G,)
+        The requested modes; the sweep starts on them and resumes on them after a gap.
+    inputs : ndarray, shape (B, n, nd)
+    length : float
+        Characteristic length, m.
+    keyed : ndarray of bool, shape (G,)
+        Groups with two assembly modes.
+
+    Returns
+    -------
+    q, qd, qdd : ndarray, shape (B * n, nq)
+    measures : ndarray, shape (B * n, G)
+    signs : ndarray, shape (B * n, G)
+    """
+    G = len(signs0)
+    S = np.broadcast_to(np.asarray(signs0, float), (B * n, G)).copy()
+    q, qd, qdd, gm = solve_patterns(solve_fixed, drv, S)
+    if G == 0 or not keyed.any() or n < 3:
+        return q, qd, qdd, gm, S
+    q3, gm3 = q.reshape(B, n, -1), gm.reshape(B, n, G)
+    ok = np.all(np.isfinite(q3), axis=-1)
+    iso = isolated_singular(ok, gm3)
+    g_eff = np.where(np.isfinite(gm3), gm3, np.where(iso[..., None], 0.0, np.inf))
+    g_eff[..., ~keyed] = np.inf
+    lo = g_eff[:, 1:-1] <= g_eff[:, :-2]
+    lo &= g_eff[:, 1:-1] <= g_eff[:, 2:]
+    lo &= g_eff[:, 1:-1] < CANDIDATE_TOL
+    rows = np.nonzero(lo.any(axis=(1, 2)))[0]
+    xs_all = arc(inputs)
+    for b in rows:
+        _track_row(solve_fixed, drv, S, q, qd, qdd, gm, b, n, G, xs_all[b], length, keyed)
+    return q, qd, qdd, gm, S
+
+
+def _track_row(solve_fixed, drv, S, q, qd, qdd, gm, b, n, G, xs, length, keyed):
+    off = b * n
+    k = 1
+    while k < n - 1:
+        qr, gr = q[off:off + n], gm[off:off + n]
+        ok = np.all(np.isfinite(qr), axis=-1)
+        iso = isolated_singular(ok[None], gr[None])[0]
+        ge = np.where(np.isfinite(gr), gr, np.where(iso[:, None], 0.0, np.inf))
+        ge[:, ~keyed] = np.inf
+        found = None
+        for kk in range(k, n - 1):
+            for g in np.nonzero(keyed)[0]:
+                if ge[kk, g] < CANDIDATE_TOL and ge[kk, g] <= ge[kk - 1, g] and ge[kk, g] <= ge[kk + 1, g]:
+                    found = (kk, g)
+                    break
+            if found:
+                break
+        if found is None:
+            return
+        kk, g = found
+        flipped_at = _decide(solve_fixed, drv, S, q, gm, off, kk, g, n, xs, length, ok, iso)
+        if flipped_at is None:
+            k = kk + 1
+            continue
+        s = flipped_at
+        # to the end of this run of assembled (or singular) samples
+        e = s
+        while e < n and (ok[e] or iso[e]):
+            e += 1
+        S[off + s:off + e, g] *= -1.0
+        idx = np.arange(off + s, off + e)
+        part = solve_patterns(solve_fixed, drv[..., idx], S[idx])
+        for arr, x in zip((q, qd, qdd, gm), part):
+            arr[idx] = x
+        k = s + 1
+
+
+def _decide(solve_fixed, drv, S, q, gm, off, k, g, n, xs, length, ok, iso):
+    """The sample from which group g flips at the candidate k, or None."""
+    base = []
+    j = k - 1
+    while j >= 0 and len(base) < 3 and (ok[j] or iso[j]):
+        if ok[j] and gm[off + j, g] > SINGULAR_TOL:
+            base.append(j)
+        j -= 1
+    if len(base) < 2:
+        return None
+    base = base[::-1]
+    for s in range(k, min(k + 3, n)):
+        if not ok[s]:
+            if iso[s]:
+                continue
+            return None
+        if gm[off + s, g] < SINGULAR_TOL:
+            continue  # the modes meet here: the next sample decides
+        qs = _extrapolate(q[off:off + n], s, base)
+        pred = lagrange(xs[base], qs, xs[s])
+        sig = S[off + s].copy()
+        sig[g] *= -1.0
+        alt = solve_fixed(drv[..., off + s:off + s + 1], sig)[0][0]
+        d_fix = pose_distance(pred, q[off + s], length)
+        d_alt = pose_distance(pred, alt, length) if np.all(np.isfinite(alt)) else np.inf
+        if d_alt < 0.5 * d_fix:
+            return s
+        if d_fix < 0.5 * d_alt:
+            return None
+        base = base[1:] + [s]
+    return None
+
+
+def repair_singular(q, qd, qdd, sing, iso, xs, B, n, polish):
+    """Exactly singular samples from their neighbours (in place); returns the mask of samples repaired.
+
+    q, qd, qdd : (B * n, nq); sing : (B * n,) smallest group measure (NaN where failed);
+    iso : (B, n) failed samples that are singular poses; xs : (B, n) abscissae;
+    polish(q0, index) -> (q, converged): Newton's method at that sample's driver values.
+    """
+    ok = np.all(np.isfinite(q), axis=-1).reshape(B, n)
+    s3 = np.where(np.isfinite(sing), sing, np.inf).reshape(B, n)
+    target = (ok & (s3 < SINGULAR_TOL)) | iso
+    done = np.zeros(B * n, dtype=bool)
+    good = ok & (s3 >= SINGULAR_TOL)
+    for b, k in np.argwhere(target):
+        left = [j for j in range(k - 1, max(k - 3, -1), -1) if good[b, j]]
+        right = [j for j in range(k + 1, min(k + 3, n)) if good[b, j]]
+        # only neighbours next to k on each side (no gap in between)
+        left = [j for m, j in enumerate(left) if j == k - 1 - m]
+        right = [j for m, j in enumerate(right) if j == k + 1 + m]
+        if not left or not right:
+            continue
+        nodes = np.array(left[::-1] + right) + b * n
+        x = xs[b, nodes - b * n]
+        qs = q[nodes].copy()
+        qs[:, 2::3] = np.unwrap(qs[:, 2::3], axis=0)
+        qi = lagrange(x, qs, xs[b, k])
+        i = b * n + k
+        if iso[b, k] or not np.all(np.isfinite(q[i])) or pose_distance(q[i], qi, 1.0) > 1e-6:
+            qn, conv = polish(qi, i)
+            if not conv:
+                continue
+            q[i] = qn
+        else:
+            q[i, 2::3] = qi[2::3] + wrap(q[i, 2::3] - qi[2::3])
+        qd[i] = lagrange(x, qd[nodes], xs[b, k])
+        qdd[i] = lagrange(x, qdd[nodes], xs[b, k])
+        done[i] = True
+    return done
