@@ -14,6 +14,7 @@ from its first joint to its second (its "link angle", theta in the textbooks).
 
 from __future__ import annotations
 
+import difflib
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -417,7 +418,10 @@ class _Compiler:
         self.units = _default_units(spec.units)
 
     def problem(self, loc, msg):
-        self.problems.append(Problem(tuple(loc), msg))
+        loc = tuple(loc)
+        if "got nan" in msg and any(p.location == loc for p in self.problems):
+            return  # a consequence of the unreadable value already reported here
+        self.problems.append(Problem(loc, msg))
 
     def q(self, value, kind, loc, default=None):
         if value is None:
@@ -511,11 +515,18 @@ class _Compiler:
             loc = ("joints", jname)
             bad = [l for l in js.links if l not in index]
             for l in bad:
+                close = difflib.get_close_matches(l, list(index), n=1)
                 self.problem((*loc, "links"), f"names the link {l!r}, which is not among the bodies "
-                                              f"({', '.join(['ground', *index.keys() - {'ground'}])})")
+                                              f"({', '.join(['ground', *index.keys() - {'ground'}])})"
+                                              + (f" (did you mean {close[0]!r}?)" if close else ""))
             if len(set(js.links)) != len(js.links):
                 self.problem((*loc, "links"), "lists a link twice")
-            if bad:
+            if bad:  # still read the joint's places, so their unit mistakes are reported too
+                for f in ("at", "centre", "follower_point"):
+                    if getattr(js, f, None) is not None:
+                        self.point(getattr(js, f), (*loc, f))
+                for n, c in enumerate(getattr(js, "centres", None) or ()):
+                    self.point(c, (*loc, "centres", n))
                 continue
             if isinstance(js, S.GearSpec):
                 pts = [self.point(c, (*loc, "centres", k)) for k, c in enumerate(js.centres)]
@@ -592,6 +603,10 @@ class _Compiler:
             if bs.cg is not None or shape_cg is not None:
                 c = shape_cg if shape_cg is not None else self.point(bs.cg, (*loc, "cg"))
                 cg = (c[0] - origin[0], c[1] - origin[1])
+            kinds = {type(spec.joints[jn]) for jn, _ in pts}
+            if len(pts) >= 2 and len(distinct) == 1 and kinds == {S.RevoluteSpec}:
+                self.problem(loc, "is a zero-length link: its joints " + ", ".join(jn for jn, _ in pts)
+                             + " are at the same point")
             bodies.append(Body(name, k, origin, ref, mass, inertia, cg))
         origins = {b.index: b.origin for b in bodies}
         origins[GROUND] = (0.0, 0.0)
