@@ -11,8 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .dynamics import _as_states
 from .model import SerialChain, StateError
+from .model import as_states as _as_states
 
 __all__ = ["forward_kinematics", "joint_frames", "jacobian", "analytic_jacobian", "point_kinematics",
            "PointKinematics", "jacobian_derivative"]

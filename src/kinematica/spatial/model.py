@@ -566,3 +566,36 @@ def dh_chain(rows, links=None, *, convention: str = "standard", types=None, name
     links = [lk if lk.name else Link(f"link{i + 1}", lk.parts, lk.mass, lk.com, lk.inertia)
              for i, lk in enumerate(links)]
     return build_chain(joints, links, gravity=gravity, base=base, name=name, description=description)
+
+
+def as_states(chain: SerialChain, **arrays):
+    """Broadcast the named arrays to one batch shape (..., n); returns (batch_shape, flat arrays)."""
+    n = chain.n
+    out = {}
+    for name, a in arrays.items():
+        if a is None:
+            continue
+        try:
+            x = np.asarray(a, dtype=float)
+        except (TypeError, ValueError):
+            raise StateError(f"{name} must be an array of numbers with last axis of length {n} "
+                             f"(one value per joint), got {a!r}") from None
+        if x.ndim == 0 or x.shape[-1] != n:
+            raise StateError(f"{name} must have a last axis of length {n} (one value per joint of "
+                             f"{chain.name!r}: {', '.join(chain.joint_names)}), got shape {x.shape}")
+        if not np.all(np.isfinite(x)):
+            bad = np.argwhere(~np.isfinite(x))[0]
+            raise StateError(f"{name} must be finite; found {x[tuple(bad)]} at index {tuple(bad.tolist())} "
+                             f"(joint {chain.joint_names[bad[-1]]!r})")
+        out[name] = x
+    try:
+        shape = np.broadcast_shapes(*(x.shape for x in out.values()))
+    except ValueError:
+        raise StateError("the batch shapes of " + ", ".join(f"{k} {v.shape}" for k, v in out.items())
+                         + " do not broadcast") from None
+    # plain writeable contiguous arrays: numba compiles read-only (broadcast) views as another,
+    # much slower type
+    flat = {k: (np.ascontiguousarray(v.reshape(-1, n)) if v.shape == shape and v.flags.writeable
+                else np.array(np.broadcast_to(v, shape).reshape(-1, n), order="C"))
+            for k, v in out.items()}
+    return shape[:-1], flat
