@@ -33,7 +33,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .design import TWO_PI, SynthesisError
+from .errors import SynthesisError
+
+TWO_PI = 2 * math.pi
 
 __all__ = ["DefectReport", "four_bar_defects"]
 

@@ -18,16 +18,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import KinematicaError
 from ..kinematics import closed_form as cf
+from .defects import DefectReport, four_bar_defects
+from .errors import SynthesisError
 
 __all__ = ["TWO_PI", "FourBarDesign", "SliderCrankDesign", "SynthesisError"]
 
 TWO_PI = 2 * math.pi
-
-
-class SynthesisError(KinematicaError, ValueError):
-    """A synthesis problem is ill-posed: bad input, too few points, or no real solution."""
 
 
 def _pt(p, what="point") -> np.ndarray:
@@ -222,7 +219,6 @@ class FourBarDesign:
         -------
         DefectReport
         """
-        from .defects import four_bar_defects
 
         th = np.atleast_1d(np.asarray(theta2, dtype=float))
         branches = [self.branch] * len(th) if branches is None else list(branches)
@@ -241,7 +237,6 @@ class FourBarDesign:
         if good.any():
             rep = four_bar_defects(self.O2, self.O4, A[good], B[good])
             return dataclasses.replace(rep, messages=[msg] + rep.messages, unassembled=bad)
-        from .defects import DefectReport
 
         cls = self.classify()
         return DefectReport(False, False, False, (), (), np.full(len(th), np.nan), 0, cls.kind,
