@@ -87,6 +87,9 @@ def isolated_singular(ok, gm):
     if ok.shape[1] >= 3:
         small = np.nanmin(np.where(np.isfinite(gm), gm, np.inf), axis=-1) < CANDIDATE_TOL
         iso[:, 1:-1] = ~ok[:, 1:-1] & ok[:, :-2] & ok[:, 2:] & small[:, :-2] & small[:, 2:]
+        # the first or last sample, next to two assembled ones
+        iso[:, 0] = ~ok[:, 0] & ok[:, 1] & ok[:, 2] & small[:, 1]
+        iso[:, -1] = ~ok[:, -1] & ok[:, -2] & ok[:, -3] & small[:, -2]
     return iso
 
 
@@ -221,15 +224,23 @@ def repair_singular(q, qd, qdd, sing, iso, xs, B, n, polish):
         # only neighbours next to k on each side (no gap in between)
         left = [j for m, j in enumerate(left) if j == k - 1 - m]
         right = [j for m, j in enumerate(right) if j == k + 1 + m]
-        if not left or not right:
+        if not left and not right:
             continue
-        nodes = np.array(left[::-1] + right) + b * n
+        if not left or not right:  # at an end of a run: extrapolate from one side
+            side = left if left else right
+            j = side[-1]
+            step = -1 if left else 1
+            while len(side) < 3 and 0 <= j + step < n and good[b, j + step]:
+                j += step
+                side.append(j)
+            left, right = (side, []) if left else ([], side)
+        nodes = np.array(sorted(left + right)) + b * n
         x = xs[b, nodes - b * n]
         qs = q[nodes].copy()
         qs[:, 2::3] = np.unwrap(qs[:, 2::3], axis=0)
         qi = lagrange(x, qs, xs[b, k])
         i = b * n + k
-        if iso[b, k] or not np.all(np.isfinite(q[i])) or pose_distance(q[i], qi, 1.0) > 1e-6:
+        if iso[b, k] or not np.all(np.isfinite(q[i])) or pose_distance(q[i], qi, 1.0) > 1e-3:
             qn, conv = polish(qi, i)
             if not conv:
                 continue

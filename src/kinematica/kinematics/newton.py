@@ -122,8 +122,11 @@ def newton_positions(mech: Mechanism, q0, t=None, *, drive=None, tol=1e-12, max_
         if it == max_iter:
             break
         if not go.any():
-            # one more step to polish the converged poses to round-off (quadratic convergence)
-            q[active] += _solve(jac, -phi)
+            # one more step to polish the converged poses to round-off (quadratic convergence); not at
+            # a singular pose, where the step of a rank-deficient Jacobian is huge and meaningless
+            dx = _solve(jac, -phi)
+            small = np.max(np.abs(dx), axis=-1) <= 1e-6 * mech.characteristic_length
+            q[active[small]] += dx[small]
             break
         active, jac, phi = active[go], jac[go], phi[go]
         q[active] += _solve(jac, -phi)

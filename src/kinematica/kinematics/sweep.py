@@ -296,9 +296,8 @@ def _solve(mech, solver, modes, x, xd, xdd, t, progress=None):
         xs = B.arc(x)
 
         def polish(q0, i):
-            qn, conv, _, _ = N_.newton_positions(mech, q0, drive=(_near_targets(mech, q0, drv[:, 0, i]), drv[:, 1, i],
-                                                                  drv[:, 2, i]))
-            return qn, bool(conv)
+            drive = (_near_targets(mech, q0, drv[:, 0, i]), drv[:, 1, i], drv[:, 2, i])
+            return _polish(mech, q0, drive)
         repaired = B.repair_singular(q, qd, qdd, sing, iso, xs, nb, n, polish)
     ok = np.all(np.isfinite(q), axis=1)
     status[~ok] = failed_code
@@ -311,7 +310,7 @@ def _solve(mech, solver, modes, x, xd, xdd, t, progress=None):
     for b in range(nb):
         _unwrap_rotations(q3[b])
     mode_keys = tuple(k for k in keys if k is not None)
-    mode_arr, passages = _mode_record(mech, q, keyed, keys, nb, n, ok)
+    mode_arr, passages = _mode_record(mech, q, keyed, keys, nb, n, ok, status == NEAR_SINGULAR)
     flat = nb == 1
     shp = (n,) if flat else (nb, n)
     res = KinematicResult(
@@ -324,7 +323,7 @@ def _solve(mech, solver, modes, x, xd, xdd, t, progress=None):
     return dataclasses.replace(res, message=_message(res) if flat else _batch_message(res))
 
 
-def _mode_record(mech, q, keyed, keys, nb, n, ok):
+def _mode_record(mech, q, keyed, keys, nb, n, ok, singular):
     """Per-sample mode of each key (+1 as sketched, -1 mirrored, 0 unknown) and the passages."""
     plan = dyad_plan(mech)
     G = int(keyed.sum())
@@ -337,7 +336,7 @@ def _mode_record(mech, q, keyed, keys, nb, n, ok):
     for c, k in enumerate(names):
         if k in pkeys:
             modes[:, c] = o[:, pkeys.index(k)].astype(np.int8)
-    modes[~ok] = 0
+    modes[~ok | singular] = 0  # at a singular pose the modes meet
     word = {1: "as_sketched", -1: "mirrored", 0: "unknown"}
     passages = []
     m3, ok3 = modes.reshape(nb, n, G), ok.reshape(nb, n)
@@ -356,7 +355,7 @@ def _mode_record(mech, q, keyed, keys, nb, n, ok):
                     if cur[c] != prev[c] and cur[c] != 0 and prev[c] != 0:
                         passages.append(Passage(k, b, "change point", nm, f"{word[int(prev[c])]} -> "
                                                 f"{word[int(cur[c])]}", {}))
-            prev, gap = cur, False
+            prev, gap = (cur if prev is None else np.where(cur != 0, cur, prev)), False
     return modes, passages
 
 
@@ -436,6 +435,20 @@ def describe_inputs(res: KinematicResult, k: int) -> str:
         v = res.inputs[k, n]
         out.append(f"{d.name} = {np.degrees(v):.4g} deg" if d.kind == "angle" else f"{d.name} = {v:.4g} m")
     return f"t = {res.t[k]:.4g} s (" + ", ".join(out) + ")"
+
+
+def _polish(mech, q0, drive, iters=20):
+    """Gauss–Newton with a truncated pseudo-inverse: the assembled pose nearest q0 at a singular pose
+    (where the Jacobian is rank deficient and a full Newton step is huge)."""
+    q = np.array(q0, dtype=float)
+    tol = 1e-12 * mech.characteristic_length
+    for _ in range(iters):
+        phi, jac, _, _ = N_.evaluate_at(mech, q, drive)
+        if np.max(np.abs(phi)) <= tol:
+            return q, True
+        q = q - np.linalg.pinv(jac, rcond=1e-8) @ phi
+    phi, _, _, _ = N_.evaluate_at(mech, q, drive, need_jac=False)
+    return q, bool(np.max(np.abs(phi)) <= 1e-9 * mech.characteristic_length)
 
 
 def _near_targets(mech, q, f):
@@ -535,14 +548,18 @@ def _newton_sweep(mech, drv, nb, n, signs0, L, progress=None):
         a = N_.accelerations(mech, qg, v, drive=dr)
         q[good, k], qd[good, k], qdd[good, k] = qg, v, a
         sm = N_.singularity_measure(jac)
-        well = (sm > 1e-4) | ~cont[good]  # a fresh start is the base of what follows, whatever its measure
+        well = sm > 1e-4
+        fresh_sing = ~well & ~cont[good]
+        well |= ~cont[good] & (plan is None)  # no modes to restart on: continue from here
         upd = good[well]
         prev_q[upd], prev_qd[upd], prev_qdd[upd] = qg[well], v[well], a[well]
         prev_x[upd], prev_rate[upd] = f[upd], fd[upd]
         run_long[:] = 0.0
         run_long[good[cont[good]]] = 1.0
-        # a singular sample: predict from the last well-conditioned one, positions from here
+        # a singular sample: predict from the last well-conditioned one; started at one: start again
+        # on the requested modes at the next sample (the modes meet here)
         last_ok[good[~well]] = np.all(np.isfinite(prev_q[good[~well]]), axis=1)
+        last_ok[good[fresh_sing & (plan is not None)]] = False
     if progress is not None:
         progress(n, n)
     q, qd, qdd = (a.reshape(nb * n, nq) for a in (q, qd, qdd))
