@@ -6,6 +6,7 @@ found, and list every problem at once (:class:`~kinematica.errors.MechanismFileE
 
 from __future__ import annotations
 
+import copy
 import difflib
 import io
 import json
@@ -106,14 +107,24 @@ def _problems_from_validation(exc: pydantic.ValidationError, data, lines) -> lis
             if not isinstance(found, (dict, list)):
                 msg = f"{msg}; found {found!r}"
         problems.append(Problem(path, msg, line))
-    # one message per location and text
+    # one message per location and text; the alternatives of a union in one sentence
     seen, out = set(), []
     for p in problems:
         key = (p.location, p.message)
         if key not in seen:
             seen.add(key)
             out.append(p)
-    return out
+    merged: list[Problem] = []
+    for p in out:
+        prev = merged[-1] if merged else None
+        if (prev is not None and prev.location == p.location and prev.message.startswith("Input should be a valid ")
+                and p.message.startswith("Input should be a valid ")):
+            a, _, found = prev.message.partition("; found ")
+            b = p.message.partition("; found ")[0].replace("Input should be ", "")
+            merged[-1] = Problem(p.location, f"{a} or {b}" + (f"; found {found}" if found else ""), prev.line)
+        else:
+            merged.append(p)
+    return merged
 
 
 def _all_field_names():
@@ -166,11 +177,73 @@ def validate_and_compile(data, spec_class, compile_fn, error_class, source=None,
     try:
         spec = spec_class.model_validate(data)
     except pydantic.ValidationError as exc:
-        raise error_class(_problems_from_validation(exc, data, lines), source) from None
+        problems = _problems_from_validation(exc, data, lines)
+        later = _later_stage_problems(data, exc, spec_class, compile_fn, compile_errors)
+        seen = {(p.location, p.message) for p in problems}
+        problems += [p for p in locate_problems(later, data, lines) if (p.location, p.message) not in seen]
+        raise error_class(problems, source) from None
     try:
         return compile_fn(spec)
     except compile_errors as exc:
         raise error_class(locate_problems(exc.problems, data, lines), source) from None
+
+
+def _delete(node, path):
+    for part in path[:-1]:
+        node = node[part]
+    del node[path[-1]]
+
+
+def _later_stage_problems(data, exc, spec_class, compile_fn, compile_errors, rounds=4) -> list[Problem]:
+    """The problems of the later stages (references, units, ranges, geometry) despite schema errors.
+
+    The schema's refused fields are taken out of a copy of the data (a field, or the named entry
+    that needs it when it is required) and the rest is validated and compiled; problems that could
+    follow from a removal (under a removed path, naming a removed entry, connectivity) are left
+    out.  Returns an empty list where nothing sound can be said.
+    """
+    work = copy.deepcopy(data)
+    removed: list[tuple] = []
+    for _ in range(rounds):
+        before = list(removed)
+        located = [(err, _locate(work, err["loc"], {})[0]) for err in exc.errors(include_url=False)]
+        for err, path in located:
+            if any(path[:k] in removed for k in range(len(path) + 1)) and path not in before:
+                continue  # already taken out in this round
+            if err["type"] == "missing" or path in before:
+                path = path[:2]  # the entry of a named collection, e.g. ("joints", "A")
+            if len(path) < 2 or not isinstance(path[-1], str) or any(not isinstance(x, str) for x in path[:2]):
+                return []  # a top-level field or an element of a list: removing it would shift the rest
+            try:
+                _delete(work, path)
+            except (KeyError, IndexError, TypeError):
+                pass
+            removed.append(path)
+        try:
+            spec = spec_class.model_validate(work)
+            break
+        except pydantic.ValidationError as again:
+            exc = again
+    else:
+        return []
+    try:
+        compile_fn(spec)
+        return []
+    except compile_errors as cexc:
+        found = list(getattr(cexc, "problems", []))
+    except Exception:  # noqa: BLE001 - a partial description may trip what a full one would not
+        return []
+    entries = {p[1] for p in removed if len(p) == 2}
+
+    def consequence(p: Problem) -> bool:
+        loc = tuple(p.location)
+        if any(loc[:len(r)] == r or r[:len(loc)] == loc for r in removed):
+            return True
+        if any(repr(name) in p.message for name in entries):
+            return True
+        return bool(entries) and ("connected" in p.message or "exist" in p.message)
+
+    return [p for p in found if not consequence(p)]
 
 
 def read_file_data(path, error_class):
