@@ -7,7 +7,6 @@ puma560).  Thin: it loads, calls the library, writes a CSV, PNG plots and ``repo
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Optional
 
 import numpy as np
 import typer
@@ -70,7 +69,7 @@ def read_trajectory_csv(path: Path, n: int):
 def arm(
     file: str = typer.Argument(..., help="arm file (YAML/JSON), URDF, or catalogue name (horn, scheinman, puma560)"),
     out: Path = typer.Option(Path("out"), "-o", "--out", help="results folder (created or replaced)"),
-    trajectory: Optional[Path] = typer.Option(None, "--trajectory", "-t",
+    trajectory: Path | None = typer.Option(None, "--trajectory", "-t",
                                               help="CSV of t, q1..qn, qd1..qdn, qdd1..qddn (SI)"),
     duration: float = typer.Option(2.0, "--duration", help="built-in trajectory duration, s (finite, > 0)"),
     steps: int = typer.Option(201, "--steps", help=f"samples of the built-in trajectory (2 … {MAX_SAMPLES:,})"),

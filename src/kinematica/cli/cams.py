@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Optional
 
 import numpy as np
 import typer
@@ -15,8 +14,18 @@ from ..cams.geneva import geneva_geometry, geneva_motion, geneva_peaks
 from ..cams.profile import cam_profile
 from ..report import cams as P
 from ..report.document import write_simple_report
-from .common import (MAX_POINTS, MAX_SAMPLES, count, emit_json, json_text, memory, out_console, positive, print_error,
-                     quantity)
+from .common import (
+    MAX_POINTS,
+    MAX_SAMPLES,
+    count,
+    emit_json,
+    json_text,
+    memory,
+    out_console,
+    positive,
+    print_error,
+    quantity,
+)
 from .output import OutputFolder
 
 CAM_FILES = ("svaj.csv", "profile_data.csv", "profile.csv", "profile.dxf", "profile.svg", "summary.json", "*.png",
@@ -33,8 +42,8 @@ def write_csv_table(path: Path, cols: dict) -> Path:
 def cam(
     file: Path = typer.Argument(..., help="cam file (YAML or JSON)"),
     out: Path = typer.Option(Path("out"), "-o", "--out", help="results folder (created or replaced)"),
-    points: Optional[int] = typer.Option(None, "--points", help=f"points of the exported profile (8 … {MAX_POINTS:,})"),
-    tolerance: Optional[str] = typer.Option(None, "--tolerance", help="chord tolerance of the export, e.g. '0.01 mm'"),
+    points: int | None = typer.Option(None, "--points", help=f"points of the exported profile (8 … {MAX_POINTS:,})"),
+    tolerance: str | None = typer.Option(None, "--tolerance", help="chord tolerance of the export, e.g. '0.01 mm'"),
     plots: bool = typer.Option(True, "--plots/--no-plots", help="write PNG plots"),
     quiet: bool = typer.Option(False, "--quiet", "-q"),
     as_json: bool = typer.Option(False, "--json", help="print the summary as JSON on stdout"),
@@ -134,7 +143,7 @@ def geneva(
     crank_radius: str = typer.Option("1", "--crank-radius", help="drive-pin radius, e.g. '50 mm' (m if bare)"),
     speed: str = typer.Option("1", "--speed", help="crank speed, e.g. '60 rpm' (rad/s if bare)"),
     steps: int = typer.Option(721, "--steps", help=f"samples of the crank turn (8 … {MAX_SAMPLES:,})"),
-    out: Optional[Path] = typer.Option(None, "-o", "--out", help="results folder (table, plot, summary)"),
+    out: Path | None = typer.Option(None, "-o", "--out", help="results folder (table, plot, summary)"),
     as_json: bool = typer.Option(False, "--json", help="print the summary as JSON"),
 ):
     """An external Geneva drive: pin geometry, index/dwell angles, wheel motion and its peaks."""

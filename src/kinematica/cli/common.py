@@ -74,6 +74,10 @@ def memory(n_bytes: float, what: str, remedy: str) -> None:
         raise bad_input(str(exc)) from None
 
 
+def _article(word: str) -> str:
+    return "an" if word[:1].lower() in "aeiou" else "a"
+
+
 def quantity(option: str, text: str, kind: str, default_unit: str | None = None) -> float:
     """An option with a unit (``"50 mm"``, ``"60 rpm"``) in SI; a wrong unit or a non-finite value is exit 2."""
     try:
@@ -110,7 +114,8 @@ class Progress:
         if self.quiet:
             return
         if self.bar is None:
-            from rich.progress import BarColumn, Progress as RichProgress, TextColumn, TimeRemainingColumn
+            from rich.progress import BarColumn, TextColumn, TimeRemainingColumn
+            from rich.progress import Progress as RichProgress
 
             self.bar = RichProgress(TextColumn(self.label), BarColumn(), TextColumn("{task.completed}/{task.total}"),
                                     TimeRemainingColumn(), console=err_console, transient=True)

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Optional
 
 import typer
 from rich.console import Console
@@ -59,7 +58,7 @@ def pair_table(pairs: dict) -> Table:
 
 def gears(
     file: Path = typer.Argument(..., help="gear file (YAML or JSON): gears, pairs, trains, planetary, bicycles"),
-    out: Optional[Path] = typer.Option(None, "-o", "--out", help="folder for SVG, DXF and PNG files"),
+    out: Path | None = typer.Option(None, "-o", "--out", help="folder for SVG, DXF and PNG files"),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="print nothing but errors"),
     as_json: bool = typer.Option(False, "--json", help="print the numbers as JSON on stdout"),
 ):

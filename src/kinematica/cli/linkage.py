@@ -5,7 +5,6 @@ from __future__ import annotations
 import json
 import shutil
 from pathlib import Path
-from typing import List, Optional
 
 import numpy as np
 import typer
@@ -20,7 +19,7 @@ from ..model import dumps_mechanism, load_mechanism, save_mechanism
 from ..model.spec import MechanismSpec
 from ..report import write_animation, write_diagram, write_force_plots, write_plots, write_report, write_table
 from ..report.text import design_lines, force_lines, summary_text
-from .common import MAX_FRAMES, MAX_SAMPLES, Progress, count, emit_json, json_text, memory, out_console, print_error
+from .common import MAX_FRAMES, MAX_SAMPLES, Progress, count, emit_json, json_text, memory, out_console
 from .errors import EXIT_INTERNAL, EXIT_NOTHING, EXIT_PARTIAL, CommandExit, bad_input
 from .output import OutputFolder, check_output_file
 
@@ -46,20 +45,21 @@ def sweep_bytes(mech, n: int) -> float:
     """Estimated peak memory of a sweep of *n* samples with its tables and summary, bytes.
 
     Per sample: q, q', q'' (3 nq), point positions, velocities and accelerations (6 per point),
-    forces (about 2 nq), status columns, and a factor 6 for the solver's temporaries and the
-    table written from them (measured: 200 000 samples of the four-bar peak at ~0.4 GiB).
+    forces (about 2 nq), status columns, and a factor 3 for the solver's temporaries and the
+    table written from them (measured: 200 000 samples of the four-bar add ~0.28 GiB to the peak,
+    1.4 kB a sample; this estimate says 1.7 kB).
     """
     nq = int(getattr(mech, "nq", 3 * getattr(mech, "n_bodies", 1)))
     npts = len(getattr(mech, "points", ()) or ())
-    return 6.0 * 8.0 * n * (5 * nq + 6 * npts + 8)
+    return 3.0 * 8.0 * n * (5 * nq + 6 * npts + 8)
 
 
 def analyze(
     file: Path = typer.Argument(..., help="mechanism file (YAML or JSON)"),
     out: Path = typer.Option(Path("out"), "-o", "--out", help="results folder (created or replaced)"),
-    steps: Optional[int] = typer.Option(None, "--steps", help=f"samples over the sweep (2 … {MAX_SAMPLES:,})"),
+    steps: int | None = typer.Option(None, "--steps", help=f"samples over the sweep (2 … {MAX_SAMPLES:,})"),
     method: str = typer.Option("auto", "--method", help="auto, closed_form, dyads or newton"),
-    assembly: List[str] = typer.Option([], "--assembly", help="JOINT=mirrored to flip a dyad's assembly mode"),
+    assembly: list[str] = typer.Option([], "--assembly", help="JOINT=mirrored to flip a dyad's assembly mode"),
     plots: bool = typer.Option(True, "--plots/--no-plots", help="write PNG plots"),
     html_report: bool = typer.Option(True, "--report/--no-report",
                                      help="write report.html, diagram.png/svg and animation.gif"),
@@ -176,8 +176,8 @@ def schema(as_json: bool = typer.Option(False, "--json", help="(the schema is al
 
 
 def catalogue(
-    name: Optional[str] = typer.Argument(None, help="a catalogue mechanism to write out"),
-    out: Optional[Path] = typer.Option(None, "-o", "--out", help="file to write (YAML or JSON)"),
+    name: str | None = typer.Argument(None, help="a catalogue mechanism to write out"),
+    out: Path | None = typer.Option(None, "-o", "--out", help="file to write (YAML or JSON)"),
     as_json: bool = typer.Option(False, "--json", help="list the catalogue as JSON"),
 ):
     """List the catalogue of classic mechanisms, or write one as a mechanism file."""
@@ -242,8 +242,8 @@ def example_title(path: Path) -> str:
 
 
 def examples(
-    names: List[str] = typer.Argument(None, help="examples to copy (as listed); all when none is given"),
-    out: Optional[Path] = typer.Option(None, "-o", "--out", help="folder to copy them into"),
+    names: list[str] = typer.Argument(None, help="examples to copy (as listed); all when none is given"),
+    out: Path | None = typer.Option(None, "-o", "--out", help="folder to copy them into"),
     as_json: bool = typer.Option(False, "--json", help="list (or report the copies) as JSON"),
 ):
     """List the bundled example files, or copy them (keeping their folders) into a folder."""

@@ -164,7 +164,7 @@ class OutputFolder:
         return self.out / Path(tmp_path).resolve().relative_to(self.tmp.resolve())
 
     # -- the context ----------------------------------------------------------------------------------
-    def __enter__(self) -> "OutputFolder":
+    def __enter__(self) -> OutputFolder:
         parent = self.out.parent
         try:
             parent.mkdir(parents=True, exist_ok=True)

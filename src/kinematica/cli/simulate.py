@@ -5,7 +5,6 @@ from __future__ import annotations
 import csv
 import math
 from pathlib import Path
-from typing import List
 
 import numpy as np
 import typer
@@ -51,7 +50,7 @@ def simulate(
     file: Path = typer.Argument(..., help="mechanism file with masses (YAML or JSON)"),
     t_end: float = typer.Option(..., "--t-end", help="final time, s (finite, > 0)"),
     out: Path = typer.Option(Path("out"), "-o", "--out", help="results folder (created or replaced)"),
-    effort: List[str] = typer.Option([], "--effort", help="DRIVER=VALUE: a constant torque (N·m) or force (N)"),
+    effort: list[str] = typer.Option([], "--effort", help="DRIVER=VALUE: a constant torque (N·m) or force (N)"),
     method: str = typer.Option("DOP853", "--method", help="DOP853, RK45, RK23, Radau, BDF or LSODA"),
     rtol: float = typer.Option(1e-10, "--rtol", help="relative tolerance (> 0)"),
     atol: float = typer.Option(1e-12, "--atol", help="absolute tolerance (> 0)"),

@@ -20,7 +20,6 @@ import math
 import os
 import shutil
 from pathlib import Path
-from typing import Optional
 
 import typer
 from rich.console import Console
@@ -84,11 +83,11 @@ def _connect(address: str, timeout: float):
 
 def sweep(
     file: Path = typer.Argument(..., help="sweep file (YAML or JSON): mechanism template, parameters, metrics"),
-    out: Optional[Path] = typer.Option(None, "-o", "--out",
+    out: Path | None = typer.Option(None, "-o", "--out",
                                        help="results folder (default: FILE without suffix + '.sweep')"),
-    scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Dask scheduler address, e.g. tcp://host:8786"),
-    workers: Optional[int] = typer.Option(None, "--workers", "-j", help="local processes, >= 1 (default: all CPUs)"),
-    chunk_size: Optional[int] = typer.Option(None, "--chunk-size", help="designs per task, >= 1 (default: the file's)"),
+    scheduler: str | None = typer.Option(None, "--scheduler", help="Dask scheduler address, e.g. tcp://host:8786"),
+    workers: int | None = typer.Option(None, "--workers", "-j", help="local processes, >= 1 (default: all CPUs)"),
+    chunk_size: int | None = typer.Option(None, "--chunk-size", help="designs per task, >= 1 (default: the file's)"),
     timeout: float = typer.Option(10.0, "--timeout", help="seconds to wait for the scheduler"),
     overwrite: bool = typer.Option(False, "--overwrite", help="start afresh in a folder holding other results"),
     top: int = typer.Option(10, "--top", help="rows of the Pareto front to print"),
