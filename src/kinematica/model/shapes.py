@@ -756,7 +756,9 @@ def _build(data, units, path, problems, inherited):
         return None
     raw_kind = data.get("shape")
     if raw_kind is None:
-        problems.append(Problem(path + ("shape",), f"the field 'shape' is required (one of {', '.join(SHAPE_KINDS)})"))
+        hint = f" (write shape: {data['type']}, not type: {data['type']})" if isinstance(data.get("type"), str) else ""
+        problems.append(Problem(path + ("shape",), f"the field 'shape' is required (one of {', '.join(SHAPE_KINDS)})"
+                                + hint))
         return None
     kind = _ALIASES.get(raw_kind, raw_kind) if isinstance(raw_kind, str) else None
     if kind not in _FIELDS:

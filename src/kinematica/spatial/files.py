@@ -23,6 +23,7 @@ file, the line and the field, and list every problem at once (like mechanism fil
 
 from __future__ import annotations
 
+import math
 import os
 from typing import Annotated, List, Literal, Optional, Union
 
@@ -127,6 +128,14 @@ def _compile(spec: ArmSpec) -> SerialChain:
             problems.append(Problem(loc, str(exc)))
             return 0.0
 
+    def positive(v, kind, loc, what):
+        x = qty(v, kind, loc)
+        if not x > 0:
+            if not any(p.location == loc for p in problems):
+                problems.append(Problem(loc, f"{what} must be positive, got {v!r}"))
+            return 1.0
+        return x
+
     def vec(v, kind, loc, n=3):
         if len(v) != n:
             problems.append(Problem(loc, f"expected {n} values, got {len(v)}"))
@@ -150,11 +159,18 @@ def _compile(spec: ArmSpec) -> SerialChain:
                 if sum(abs(x) for x in p.axis) == 0:
                     problems.append(Problem((*pl, "axis"), "the axis must be non-zero"))
                     continue
-                parts.append(solid_cylinder(m, qty(p.radius, "length", (*pl, "radius")),
-                                            qty(p.length, "length", (*pl, "length")),
+                if not all(math.isfinite(x) for x in p.axis):
+                    problems.append(Problem((*pl, "axis"), f"the axis must be finite, got {p.axis!r}"))
+                    continue
+                parts.append(solid_cylinder(m, positive(p.radius, "length", (*pl, "radius"), "a radius"),
+                                            positive(p.length, "length", (*pl, "length"), "a length"),
                                             vec(p.centre, "length", (*pl, "centre")), p.axis))
             elif isinstance(p, BoxSpec):
-                parts.append(box(m, vec(p.size, "length", (*pl, "size")), vec(p.centre, "length", (*pl, "centre"))))
+                size = vec(p.size, "length", (*pl, "size"))
+                for n, x in enumerate(size):
+                    if not x > 0 and not any(q.location[:len(pl) + 1] == (*pl, "size") for q in problems):
+                        problems.append(Problem((*pl, "size", n), f"a box side must be positive, got {x!r} m"))
+                parts.append(box(m, [x if x > 0 else 1.0 for x in size], vec(p.centre, "length", (*pl, "centre"))))
             elif isinstance(p, PointMassSpec):
                 parts.append(point_mass(m, vec(p.at, "length", (*pl, "at"))))
             else:
@@ -163,6 +179,10 @@ def _compile(spec: ArmSpec) -> SerialChain:
                     problems.append(Problem((*pl, "inertia"), f"expected 3, 6 or 9 values, got {len(flat)}"))
                     continue
                 vals = [qty(x, "inertia", (*pl, "inertia", n)) for n, x in enumerate(flat)]
+                for n, x in enumerate(vals[:3] if len(vals) != 9 else vals[0:9:4]):
+                    if x < 0:
+                        problems.append(Problem((*pl, "inertia", n if len(vals) != 9 else 4 * n),
+                                                f"a principal moment must not be negative, got {x!r} kg·m²"))
                 I = vals if len(vals) != 9 else [vals[0:3], vals[3:6], vals[6:9]]
                 parts.append(rigid_body(m, vec(p.com, "length", (*pl, "com")), I))
         links.append(link(j.link.name or j.name, parts))

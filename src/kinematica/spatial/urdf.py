@@ -7,6 +7,8 @@ unbranched chain.  Link frames are the URDF link frames.
 
 from __future__ import annotations
 
+import difflib
+import math
 import os
 from pathlib import Path
 
@@ -15,11 +17,158 @@ import numpy as np
 from ..errors import MechanismFileError, Problem
 from .model import Joint, SerialChain, _ro, build_chain, link, rigid_body
 
-__all__ = ["load_urdf"]
+__all__ = ["load_urdf", "check_urdf_structure"]
 
 
 def _origin(x):
     return np.eye(4) if x is None else np.asarray(x, dtype=float)
+
+
+#: largest URDF file read, bytes
+MAX_URDF_BYTES = 50_000_000
+
+
+def check_urdf_structure(path: str | os.PathLike) -> None:
+    """Parse a URDF strictly and check its tree structure, before any URDF library sees it.
+
+    No recovery mode: malformed or truncated XML is an error naming the line and column. No
+    DTDs or entities. Every joint needs a name, a type and parent and child links that exist;
+    a link with two parents, a joint whose child is its own ancestor (a closed loop) or two
+    elements of the same name are errors naming the element and its line.
+
+    Raises
+    ------
+    MechanismFileError
+        With every problem found, each located by element and line.
+    """
+    from lxml import etree
+
+    path = Path(path)
+    source = str(path)
+    try:
+        size = path.stat().st_size
+    except FileNotFoundError:
+        raise MechanismFileError([Problem((), "no such file")], source) from None
+    except OSError as exc:
+        raise MechanismFileError([Problem((), f"cannot read the file: {exc}")], source) from None
+    if size > MAX_URDF_BYTES:
+        raise MechanismFileError([Problem((), f"the file is {size} bytes; at most {MAX_URDF_BYTES} are read")],
+                                 source)
+    try:
+        data = path.read_bytes()
+    except OSError as exc:
+        raise MechanismFileError([Problem((), f"cannot read the file: {exc}")], source) from None
+    if b"<!DOCTYPE" in data or b"<!ENTITY" in data:
+        raise MechanismFileError([Problem((), "DTDs and entities are not allowed in a URDF")], source)
+    parser = etree.XMLParser(recover=False, resolve_entities=False, no_network=True, huge_tree=False,
+                             load_dtd=False)
+    try:
+        root = etree.fromstring(data, parser)
+    except etree.XMLSyntaxError as exc:
+        line, col = (exc.position if getattr(exc, "position", None) else (getattr(exc, "lineno", None), None))
+        where = f" (line {line}, column {col})" if col is not None else ""
+        msg = (exc.msg or str(exc)).strip()
+        raise MechanismFileError([Problem((), f"the URDF is not well-formed XML{where}: {msg}", line)],
+                                 source) from None
+    if root.tag != "robot":
+        raise MechanismFileError([Problem((), f"the root element is <{root.tag}>, expected <robot>",
+                                          root.sourceline)], source)
+    problems: list[Problem] = []
+    links: dict[str, int] = {}
+    for el in root.findall("link"):
+        name = el.get("name")
+        if not name:
+            problems.append(Problem(("link",), "a <link> without a name", el.sourceline))
+        elif name in links:
+            problems.append(Problem(("link", name), f"a second link named {name!r} (the first is on line "
+                                                    f"{links[name]})", el.sourceline))
+        else:
+            links[name] = el.sourceline
+    parent_of: dict[str, tuple[str, str]] = {}
+    joints: dict[str, int] = {}
+    for el in root.findall("joint"):
+        jname = el.get("name")
+        line = el.sourceline
+        if not jname:
+            problems.append(Problem(("joint",), "a <joint> without a name", line))
+            continue
+        if jname in joints:
+            problems.append(Problem(("joint", jname), f"a second joint named {jname!r} (the first is on line "
+                                                      f"{joints[jname]})", line))
+            continue
+        joints[jname] = line
+        if not el.get("type"):
+            problems.append(Problem(("joint", jname, "type"), "the joint has no type", line))
+        ends = {}
+        for end in ("parent", "child"):
+            sub = el.find(end)
+            lk = sub.get("link") if sub is not None else None
+            if not lk:
+                problems.append(Problem(("joint", jname, end), f"the joint has no <{end} link=...>", line))
+                continue
+            if lk not in links:
+                close = difflib.get_close_matches(lk, list(links), n=1)
+                problems.append(Problem(("joint", jname, end), f"the {end} link {lk!r} does not exist"
+                                        + (f" (did you mean {close[0]!r}?)" if close else ""), sub.sourceline))
+                continue
+            ends[end] = lk
+        if len(ends) != 2:
+            continue
+        parent, child = ends["parent"], ends["child"]
+        if parent == child:
+            problems.append(Problem(("joint", jname), f"the joint connects the link {child!r} to itself", line))
+            continue
+        if child in parent_of:
+            problems.append(Problem(("joint", jname, "child"),
+                                    f"the link {child!r} already has the parent joint {parent_of[child][0]!r}: a "
+                                    "link with two parents (a closed loop) is not a tree", line))
+            continue
+        parent_of[child] = (jname, parent)
+    # a closed loop through parents only: walk up from every link, at most len(links) steps
+    reported: set[str] = set()
+    for start in parent_of:
+        seen, cur = [], start
+        while cur in parent_of and cur not in seen:
+            seen.append(cur)
+            cur = parent_of[cur][1]
+        if cur in seen and cur not in reported:
+            loop = seen[seen.index(cur):]
+            reported.update(loop)
+            problems.append(Problem(("joint", parent_of[cur][0]),
+                                    "the joints form a closed loop through the links " + " -> ".join(loop),
+                                    joints.get(parent_of[cur][0])))
+    if not links and not problems:
+        problems.append(Problem(("link",), "the URDF has no links", root.sourceline))
+    if problems:
+        raise MechanismFileError(problems, source)
+
+
+#: largest sane coordinate of a URDF origin, m
+MAX_URDF_COORDINATE = 1e9
+
+
+def _value_problems(robot) -> list[Problem]:
+    """Origins finite and of sane size, masses positive and finite, inertias finite."""
+    out = []
+    for j in robot.joints:
+        if j.origin is not None:
+            o = np.asarray(j.origin, dtype=float)
+            if not np.all(np.isfinite(o)) or np.max(np.abs(o[:3, 3])) > MAX_URDF_COORDINATE:
+                out.append(Problem(("joint", j.name, "origin"), f"the origin must be finite and within "
+                                   f"{MAX_URDF_COORDINATE:g} m, got xyz {o[:3, 3].tolist()}"))
+        if j.axis is not None and not np.all(np.isfinite(np.asarray(j.axis, dtype=float))):
+            out.append(Problem(("joint", j.name, "axis"), f"the axis must be finite, got {list(j.axis)}"))
+    for lk in robot.links:
+        inr = lk.inertial
+        if inr is None:
+            continue
+        if inr.mass is not None and not (math.isfinite(float(inr.mass)) and 0 <= float(inr.mass) < 1e12):
+            out.append(Problem(("link", lk.name, "mass"), f"the mass must be finite and not negative, got {inr.mass}"))
+        if inr.inertia is not None and not np.all(np.isfinite(np.asarray(inr.inertia, dtype=float))):
+            out.append(Problem(("link", lk.name, "inertia"), "the inertia must be finite"))
+        if inr.origin is not None and not np.all(np.isfinite(np.asarray(inr.origin, dtype=float))):
+            out.append(Problem(("link", lk.name, "inertial"), "the inertial origin must be finite"))
+    return out
 
 
 def load_urdf(path: str | os.PathLike, *, gravity=(0.0, 0.0, -9.81)) -> SerialChain:
@@ -34,7 +183,8 @@ def load_urdf(path: str | os.PathLike, *, gravity=(0.0, 0.0, -9.81)) -> SerialCh
     Raises
     ------
     MechanismFileError
-        The file cannot be read or parsed, is not one unbranched chain, or has a joint type
+        The file cannot be read or parsed (strictly: :func:`check_urdf_structure`), names a
+        missing link, has a closed loop, is not one unbranched chain, or has a joint type
         other than revolute, continuous, prismatic and fixed (naming the joint).
     """
     import yourdfpy
@@ -43,11 +193,15 @@ def load_urdf(path: str | os.PathLike, *, gravity=(0.0, 0.0, -9.81)) -> SerialCh
     source = str(path)
     if not path.exists():
         raise MechanismFileError([Problem((), "no such file")], source)
+    check_urdf_structure(path)
     try:
         robot = yourdfpy.URDF.load(str(path), load_meshes=False, build_scene_graph=False,
                                    build_collision_scene_graph=False).robot
     except Exception as exc:  # noqa: BLE001 - lxml/yourdfpy raise many kinds
         raise MechanismFileError([Problem((), f"the URDF does not parse: {exc}")], source) from None
+    problems = _value_problems(robot)
+    if problems:
+        raise MechanismFileError(problems, source)
     links = {lk.name: lk for lk in robot.links}
     children: dict[str, list] = {}
     child_names = set()
