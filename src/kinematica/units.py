@@ -70,7 +70,7 @@ class UnitError(KinematicaError, ValueError):
 # pint evaluates the arithmetic in a quantity string itself ("9**9**9 m" would run for ever):
 # a power's exponent must be a short literal number and powers must not be chained.
 _POWER = re.compile(r"(\*\*|\^)\s*")
-_SMALL_EXPONENT = re.compile(r"\(?\s*[+-]?\d{1,2}(\.\d{1,3})?\s*\)?")
+_SMALL_EXPONENT = re.compile(r"\(?\s*[+-]?\d{1,2}(\.\d{1,3})?(?![\d.])\s*\)?")
 _ODD = re.compile(r"[^\w\s.+\-*/^()°µμΩ·']")
 
 
