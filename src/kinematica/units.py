@@ -91,6 +91,11 @@ def _guard(text: str, what: str) -> None:
             raise UnitError(f"{what} {text!r}: powers must not be chained")
 
 
+def check_quantity_text(text: str, what: str = "the quantity") -> None:
+    """Raise :class:`UnitError` unless *text* is safe to hand to pint (length, characters, powers)."""
+    _guard(text, what)
+
+
 def _unit_uncached(unit: str) -> pint.Unit:
     if not isinstance(unit, str):
         raise UnitError(f"a unit must be text, got {unit!r}")

@@ -11,7 +11,7 @@ import pint
 
 from ..errors import Problem
 from ..model.files import read_file_data, validate_and_compile
-from ..units import UnitError, parse_quantity, ureg
+from ..units import MAX_MAGNITUDE, UnitError, check_quantity_text, parse_quantity, ureg
 from .errors import CamError, CamFileError
 from .profile import Follower
 from .program import MotionProgram, SegmentDef, motion_program
@@ -57,12 +57,16 @@ def _rate(value, kind_unit: str, order: int, default_unit: str, loc, problems):
     si = "m" if kind_unit == "length" else "rad"
     try:
         if isinstance(value, str):
+            check_quantity_text(value)
             q = ureg.Quantity(value)
             if not isinstance(q, pint.Quantity) or (q.dimensionless and str(q.units) in ("dimensionless", "")):
                 q = ureg.Quantity(float(q.magnitude if isinstance(q, pint.Quantity) else q), default_unit)
         else:
             q = ureg.Quantity(float(value), default_unit)
-        return float(q.to(si).magnitude)
+        out = float(q.to(si).magnitude)
+        if not math.isfinite(out) or abs(out) > MAX_MAGNITUDE["length"]:
+            raise UnitError("not finite or not sane")
+        return out
     except Exception:  # noqa: BLE001 - pint raises many kinds
         problems.append(Problem(loc, f"cannot read {value!r} as a {kind_unit} per cam angle"
                                      f"{'' if order == 1 else f'**{order}'}"))

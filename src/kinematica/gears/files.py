@@ -28,8 +28,15 @@ from typing import Literal, Optional, Union
 import pydantic
 from pydantic import BaseModel, ConfigDict, Field
 
-from ..errors import MechanismFileError, Problem
-from ..model.files import _locate, _problems_from_validation, read_mechanism_data
+from ..errors import MechanismFileError, ModelError, Problem
+from ..model.files import (
+    _later_stage_problems,
+    _locate,
+    _problems_from_validation,
+    drop_echoes,
+    locate_problems,
+    read_mechanism_data,
+)
 from ..units import UnitError, check_unit, parse_quantity
 from .errors import GearError, GearFileError
 from .involute import INCH, BasicRack, GearPair, InvoluteGear
@@ -285,6 +292,14 @@ def _suggest(p: Problem) -> Problem:
     return Problem(p.location, msg, p.line)
 
 
+def _compile_or_raise(spec: GearFileSpec) -> GearSet:
+    raw: list = []
+    gs = _compile(spec, raw)
+    if raw:
+        raise ModelError([Problem(tuple(loc), msg) for loc, msg in raw])
+    return gs
+
+
 def gear_set_from_data(data, source=None, lines=None) -> GearSet:
     """Validate and compile plain data (as parsed from a gear file); raises :class:`GearFileError`."""
     lines = lines or {}
@@ -294,15 +309,20 @@ def gear_set_from_data(data, source=None, lines=None) -> GearSet:
         spec = GearFileSpec.model_validate(data)
     except pydantic.ValidationError as exc:
         probs = [_suggest(p) for p in _problems_from_validation(exc, data, lines)]
-        raise GearFileError("gear file", [p.format(source) for p in probs]) from None
+        # the later stages (units, ranges, references) of what the schema accepted, at once
+        seen = {(p.location, p.message) for p in probs}
+        later = locate_problems(_later_stage_problems(data, exc, GearFileSpec, _compile_or_raise, (ModelError,)),
+                                data, lines)
+        probs += [p for p in later if (p.location, p.message) not in seen]
+        raise GearFileError("gear file", [p.format(source) for p in drop_echoes(probs)]) from None
     raw = []
     gs = _compile(spec, raw)
     if raw:
-        probs = []
+        located = []
         for loc, msg in raw:
             _, line, _ = _locate(data, loc, lines)
-            probs.append(Problem(loc, msg, line).format(source))
-        raise GearFileError("gear file", probs)
+            located.append(Problem(tuple(loc), msg, line))
+        raise GearFileError("gear file", [p.format(source) for p in drop_echoes(located)])
     gs.source = source
     return gs
 

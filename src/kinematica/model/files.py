@@ -181,11 +181,23 @@ def validate_and_compile(data, spec_class, compile_fn, error_class, source=None,
         later = _later_stage_problems(data, exc, spec_class, compile_fn, compile_errors)
         seen = {(p.location, p.message) for p in problems}
         problems += [p for p in locate_problems(later, data, lines) if (p.location, p.message) not in seen]
-        raise error_class(problems, source) from None
+        raise error_class(drop_echoes(problems), source) from None
     try:
         return compile_fn(spec)
     except compile_errors as exc:
-        raise error_class(locate_problems(exc.problems, data, lines), source) from None
+        raise error_class(drop_echoes(locate_problems(exc.problems, data, lines)), source) from None
+
+
+def drop_echoes(problems: list[Problem]) -> list[Problem]:
+    """Leave out the problems that only echo an unreadable value reported at (or below) their field."""
+    def echo(k, p):
+        if "nan" in p.message and any(q is not p and tuple(q.location[:len(p.location)]) == tuple(p.location)
+                                      and "nan" not in q.message for q in problems):
+            return True
+        # a range check of the placeholder put in for a value already reported as unreadable
+        return p.message.startswith(("must be", "must not")) and any(
+            tuple(q.location) == tuple(p.location) for q in problems[:k])
+    return [p for k, p in enumerate(problems) if not echo(k, p)]
 
 
 def _delete(node, path):
