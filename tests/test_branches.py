@@ -170,9 +170,9 @@ def test_solve_positions_batches_and_rates():
 def test_parallelogram_simulate_matches():
     """simulate (the crank prescribed) keeps the parallelogram through its change points: its positions
     at the sample times match solve_sweep's."""
-    from kinematica.dynamics import simulate
-
     import dataclasses
+
+    from kinematica.dynamics import simulate
 
     m = four_bar(5.0, 2.0, 5.0, 2.0, theta="30 deg", speed=1.0)
     # the catalogue gives no masses; dynamics needs them (the kinematics does not depend on them)

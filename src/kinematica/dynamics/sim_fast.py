@@ -448,9 +448,8 @@ def tabulate(mech: Mechanism, *, period: float = 2 * math.pi, tol: float = 1e-12
     constant torques: no dampers, friction or functions of time)."""
     from dataclasses import replace
 
-    from ..kinematics.sweep import solve_sweep
+    from ..kinematics.sweep import solve_positions
     from ..model.mechanism import BodyTorque, JointFriction, SpringDamper
-    from ..model.motion import ConstantSpeed
     from .system import applied_forces, mass_matrix, quadratic_velocity_forces
 
     if len(mech.drivers) != 1:
@@ -461,13 +460,11 @@ def tabulate(mech: Mechanism, *, period: float = 2 * math.pi, tol: float = 1e-12
         if isinstance(ld, JointFriction) or (isinstance(ld, SpringDamper) and ld.damping != 0) or \
                 (isinstance(ld, BodyTorque) and ld.function is not None):
             raise UnsupportedError(f"the tabulated path takes pose-dependent loads only; {ld.name!r} is not")
-    d = mech.drivers[0]
-    unit = replace(mech, drivers=(replace(d, motion=ConstantSpeed(start=0.0, speed=1.0)),))
     free = replace(mech, drivers=())
     th0 = float(mech.sketch_driver_values()[0])
 
     def sample(th):
-        r = solve_sweep(unit, th, method=kinematics)
+        r = solve_positions(mech, th, method=kinematics)
         if not np.all(np.isfinite(r.q)):
             raise UnsupportedError("the mechanism cannot be assembled over the whole period")
         q, qt, qtt = r.q, r.qd, r.qdd
@@ -519,16 +516,12 @@ def simulate_tabulated(mech: Mechanism, t_end: float, *, effort: float = 0.0, th
 def pose(mech: Mechanism, theta: float, *, steps_per_turn: int = 256, kinematics: str = "auto") -> np.ndarray:
     """Body coordinates ``q`` (nq,) of a one-driver mechanism at driver value ``theta``, continued from
     the sketch along the branch (a sweep), with the driven body's rotation not wrapped."""
-    from dataclasses import replace
-
-    from ..kinematics.sweep import solve_sweep
-    from ..model.motion import ConstantSpeed
+    from ..kinematics.sweep import solve_positions
 
     d = mech.drivers[0]
-    unit = replace(mech, drivers=(replace(d, motion=ConstantSpeed(start=0.0, speed=1.0)),))
     th0 = float(mech.sketch_driver_values()[0])
     n = max(2, int(abs(theta - th0) / (2 * math.pi) * steps_per_turn) + 2)
-    q = solve_sweep(unit, np.linspace(th0, float(theta), n), method=kinematics).q[-1].copy()
+    q = solve_positions(mech, np.linspace(th0, float(theta), n), method=kinematics).q[-1].copy()
     if isinstance(d, AngleDriver) and d.i == GROUND:
         q[3 * d.j + 2] = theta - d.offset
     return q

@@ -672,17 +672,14 @@ def sweep_coefficients(mech: Mechanism, method: str = "auto"):
     with the driver moving at unit rate (closed forms where the topology allows; the
     assembly branch is the sketch's).
     """
-    from ..kinematics.sweep import solve_sweep
-    from ..model.motion import ConstantSpeed
+    from ..kinematics.sweep import solve_positions
 
     if len(mech.drivers) != 1:
         raise SimulationError(f"the minimal-coordinate path needs exactly one driver; {mech.name!r} has "
                               f"{len(mech.drivers)}")
-    d = mech.drivers[0]
-    unit = replace(mech, drivers=(replace(d, motion=ConstantSpeed(start=0.0, speed=1.0)),))
 
     def coefficients(theta):
-        r = solve_sweep(unit, [float(theta)], method=method)
+        r = solve_positions(mech, [float(theta)], method=method)
         if not np.all(np.isfinite(r.q)):
             raise SimulationError(f"{mech.name!r} cannot be assembled at driver value {float(theta):.9g}")
         return r.q[0], r.qd[0], r.qdd[0]

@@ -24,8 +24,7 @@ import numpy as np
 from ..errors import KinematicaError, ModelError, Problem
 from ..kinematics import constraints as C
 from ..kinematics.results import NOT_ASSEMBLED, KinematicResult, point_kinematics
-from ..kinematics.sweep import solve_sweep
-from ..model import motion as _motion
+from ..kinematics.sweep import solve_positions, solve_sweep
 from ..model.mechanism import BodyTorque, Mechanism, PointForce, SpringDamper
 from .inverse import ForceResult, inverse_dynamics
 
@@ -66,22 +65,13 @@ def solve_at_inputs(mech: Mechanism, values, *, method: str = "auto", assembly: 
     v = np.asarray(values, dtype=float)
     nd = len(mech.drivers)
     if v.ndim == 1 and nd == 1:
-        drivers = (dataclasses.replace(mech.drivers[0], motion=_motion.ConstantSpeed(0.0, 1.0)),)
-        return solve_sweep(dataclasses.replace(mech, drivers=drivers), v, method=method, assembly=assembly)
+        return solve_positions(mech, v, method=method, assembly=assembly)
     v = np.atleast_2d(v)
     if v.shape[-1] != nd:
         raise KinematicaError(f"{mech.name!r} has {nd} drivers; give {nd} input values per sample")
-    parts = []
-    for row in v:
-        drivers = tuple(dataclasses.replace(d, motion=_motion.ConstantSpeed(float(x), 0.0))
-                        for d, x in zip(mech.drivers, row))
-        parts.append(solve_sweep(dataclasses.replace(mech, drivers=drivers), [0.0], method=method,
-                                 assembly=assembly))
-    cat = lambda name: np.concatenate([getattr(p, name) for p in parts])  # noqa: E731
-    first = parts[0]
-    return dataclasses.replace(first, t=np.zeros(len(v)), q=cat("q"), qd=cat("qd"), qdd=cat("qdd"),
-                               inputs=v.copy(), input_rates=cat("input_rates"), input_rates2=cat("input_rates2"),
-                               status=cat("status"), singularity=cat("singularity"))
+    if nd == 1:
+        return solve_positions(mech, v[:, 0], method=method, assembly=assembly)
+    return solve_positions(mech, v, method=method, assembly=assembly, rates=np.zeros_like(v))
 
 
 def _positions(obj, t):

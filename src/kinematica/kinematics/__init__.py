@@ -5,7 +5,14 @@ from .dyads import DyadPlan, build_plan
 from .mobility import Mobility, mobility
 from .newton import accelerations, assemble, newton_positions, velocities
 from .results import (
-    NEAR_SINGULAR, NOT_ASSEMBLED, NOT_CONVERGED, OK, STATUS_NAMES, KinematicResult, Passage, point_kinematics,
+    NEAR_SINGULAR,
+    NOT_ASSEMBLED,
+    NOT_CONVERGED,
+    OK,
+    STATUS_NAMES,
+    KinematicResult,
+    Passage,
+    point_kinematics,
 )
 from .sweep import METHODS, check_drivers, dyad_plan, solve_pose, solve_positions, solve_sweep, sweep_times
 

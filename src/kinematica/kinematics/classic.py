@@ -17,7 +17,6 @@ import numpy as np
 from ..errors import KinematicaError
 from ..model.mechanism import GROUND, AngleDriver, Mechanism, Prismatic, Revolute, TravelDriver
 from . import closed_form as CF
-from .dyads import _unwrap_rotations
 from .results import NEAR_SINGULAR, NOT_ASSEMBLED, OK, KinematicResult
 
 KINDS = ("four_bar", "slider_crank", "inverted_slider_crank", "crank_shaper")

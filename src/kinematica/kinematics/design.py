@@ -15,8 +15,13 @@ import numpy as np
 from .classic import recognize
 from .grashof import classify_four_bar
 from .instant_centres import instant_centres
-from .limits import (crank_shaper_limit_positions, find_toggle_positions, four_bar_limit_positions,
-                     slider_crank_limit_positions, transmission_angles)
+from .limits import (
+    crank_shaper_limit_positions,
+    find_toggle_positions,
+    four_bar_limit_positions,
+    slider_crank_limit_positions,
+    transmission_angles,
+)
 from .results import NOT_ASSEMBLED, KinematicResult
 
 

@@ -30,7 +30,6 @@ from ..errors import KinematicaError
 from ..model.mechanism import GROUND, AngleDriver, Mechanism, PinInSlot, Prismatic, Revolute, TravelDriver
 from . import constraints as C
 
-
 #: samples per chunk in DyadPlan.solve
 CHUNK = 4096
 #: a negative discriminant above -TANGENT_TOL (relative) is round-off at tangent circles (a change

@@ -9,6 +9,7 @@ from .design import design_summary
 from .mobility import mobility
 from .results import NEAR_SINGULAR, NOT_ASSEMBLED, STATUS_NAMES, KinematicResult
 
+
 def _rng(x):
     x = x[np.isfinite(x)]
     return (float(x.min()), float(x.max())) if x.size else (float("nan"), float("nan"))

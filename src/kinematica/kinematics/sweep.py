@@ -11,10 +11,10 @@ import numpy as np
 
 from ..errors import AssemblyError, KinematicaError, MobilityError
 from ..model.mechanism import Mechanism, analysis_duration
+from . import branches as B
 from . import newton as N_
 from .dyads import DyadPlan, _unwrap_rotations, build_plan
 from .mobility import mobility
-from . import branches as B
 from .results import NEAR_SINGULAR, NOT_ASSEMBLED, NOT_CONVERGED, OK, KinematicResult, Passage
 
 #: a pose whose singularity measure is below this is flagged NEAR_SINGULAR
