@@ -39,7 +39,7 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from ..errors import ModelError, Problem
 from ..model.files import read_file_data, validate_and_compile
-from ..units import SI_UNITS, UnitError, parse_quantity, ureg
+from ..units import SI_UNITS, UnitError, check_unit, parse_quantity, ureg
 from . import sweep_metrics as SM
 
 __all__ = ["SweepError", "SweepFileSpec", "SweepPlan", "SweepResult", "load_sweep", "plan_from_data",
@@ -343,6 +343,13 @@ def plan_from_data(data, source: str | None = None, lines=None) -> SweepPlan:
 def _compile(spec: SweepFileSpec, source) -> SweepPlan:
     problems: list[Problem] = []
     u = spec.units
+    for kind in ("length", "angle", "time", "mass", "force"):  # the units section first, located
+        try:
+            check_unit(getattr(u, kind), kind)
+        except UnitError as exc:
+            problems.append(Problem(("units", kind), str(exc)))
+    if problems:
+        raise SweepError(problems, source)
     tpl = spec.mechanism
     mk = tpl.type
     kinds = _FIELD_KINDS[mk]
