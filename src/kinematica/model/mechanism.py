@@ -27,6 +27,7 @@ from ..errors import ModelError, Problem
 from ..units import UnitError, check_unit, parse_quantity
 from . import motion as _motion
 from . import spec as S
+from .validation import spec_from_data
 
 GROUND = -1
 
@@ -892,8 +893,6 @@ def compile_mechanism(spec: S.MechanismSpec | dict, source: str | None = None) -
         Listing every problem found, each with its location.
     """
     if isinstance(spec, dict):
-        from .files import spec_from_data
-
         spec = spec_from_data(spec, source=source)
     return _Compiler(spec).run(source)
 
