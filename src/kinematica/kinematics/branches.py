@@ -22,8 +22,9 @@ import numpy as np
 
 #: a sample whose measure is below this is singular (velocities from the neighbours)
 SINGULAR_TOL = 1e-6
-#: a local minimum of a group's measure below this is a candidate change point
-CANDIDATE_TOL = 0.3
+#: a local minimum of a group's measure below this is a candidate change point (the measure is about
+#: |sin| of the angle to the change point, so a grid of up to ~10 degrees per sample still finds it)
+CANDIDATE_TOL = 0.1
 
 
 def wrap(a):
@@ -117,50 +118,55 @@ def track(solve_fixed, drv, signs0, B, n, inputs, length, keyed):
     signs : ndarray, shape (B * n, G)
     """
     G = len(signs0)
-    S = np.broadcast_to(np.asarray(signs0, float), (B * n, G)).copy()
-    q, qd, qdd, gm = solve_patterns(solve_fixed, drv, S)
+    signs0 = np.asarray(signs0, float)
+    q, qd, qdd, gm = solve_fixed(drv, signs0)
+    S = np.broadcast_to(signs0, (B * n, G))  # read-only until a flip
     if G == 0 or not keyed.any() or n < 3:
         return q, qd, qdd, gm, S
-    q3, gm3 = q.reshape(B, n, -1), gm.reshape(B, n, G)
-    ok = np.all(np.isfinite(q3), axis=-1)
-    iso = isolated_singular(ok, gm3)
-    g_eff = np.where(np.isfinite(gm3), gm3, np.where(iso[..., None], 0.0, np.inf))
-    g_eff[..., ~keyed] = np.inf
-    lo = g_eff[:, 1:-1] <= g_eff[:, :-2]
-    lo &= g_eff[:, 1:-1] <= g_eff[:, 2:]
-    lo &= g_eff[:, 1:-1] < CANDIDATE_TOL
-    rows = np.nonzero(lo.any(axis=(1, 2)))[0]
-    xs_all = arc(inputs)
-    for b in rows:
-        _track_row(solve_fixed, drv, S, q, qd, qdd, gm, b, n, G, xs_all[b], length, keyed)
+    if np.min(gm[:, keyed], initial=np.inf) >= CANDIDATE_TOL:  # NaN (failed samples) compares False
+        return q, qd, qdd, gm, S  # every sample well away from a change point
+    S0, S = S, S.copy()
+    rows = np.nonzero(~(np.min(gm.reshape(B, n, G)[..., keyed], axis=(1, 2)) >= CANDIDATE_TOL))[0]
+    xs_all = arc(inputs[rows])
+    flipped = False
+    for r, b in enumerate(rows):
+        flipped |= _track_row(solve_fixed, drv, S, q, qd, qdd, gm, b, n, G, xs_all[r], length, keyed)
+    if not flipped:
+        S = S0  # one mode throughout (a broadcast view: callers test its stride)
     return q, qd, qdd, gm, S
 
 
+def _candidates(gr, ok, keyed, k0):
+    """Candidate change points (sample, group) at or after k0 of one sweep, in order."""
+    iso = isolated_singular(ok[None], gr[None])[0]
+    ge = np.where(np.isfinite(gr), gr, np.where(iso[:, None], 0.0, np.inf))
+    ge[:, ~keyed] = np.inf
+    c = (ge[1:-1] < CANDIDATE_TOL) & (ge[1:-1] <= ge[:-2]) & (ge[1:-1] <= ge[2:])
+    ks, gs = np.nonzero(c)
+    ks = ks + 1
+    sel = ks >= k0
+    return list(zip(ks[sel].tolist(), gs[sel].tolist())), iso
+
+
 def _track_row(solve_fixed, drv, S, q, qd, qdd, gm, b, n, G, xs, length, keyed):
+    """Follow one sweep through its change points (in place); True where a group was flipped."""
     off = b * n
+    any_flip = False
     k = 1
+    ok = np.all(np.isfinite(q[off:off + n]), axis=-1)
+    cands, iso = _candidates(gm[off:off + n], ok, keyed, k)
     while k < n - 1:
-        qr, gr = q[off:off + n], gm[off:off + n]
-        ok = np.all(np.isfinite(qr), axis=-1)
-        iso = isolated_singular(ok[None], gr[None])[0]
-        ge = np.where(np.isfinite(gr), gr, np.where(iso[:, None], 0.0, np.inf))
-        ge[:, ~keyed] = np.inf
-        found = None
-        for kk in range(k, n - 1):
-            for g in np.nonzero(keyed)[0]:
-                if ge[kk, g] < CANDIDATE_TOL and ge[kk, g] <= ge[kk - 1, g] and ge[kk, g] <= ge[kk + 1, g]:
-                    found = (kk, g)
-                    break
-            if found:
+        flipped = None
+        alts = _alternatives(solve_fixed, drv, S, off, n, cands)
+        for kk, g in cands:
+            s = _decide(alts, S, q, gm, off, kk, g, n, xs, length, ok, iso)
+            if s is not None:
+                flipped = (s, g)
                 break
-        if found is None:
-            return
-        kk, g = found
-        flipped_at = _decide(solve_fixed, drv, S, q, gm, off, kk, g, n, xs, length, ok, iso)
-        if flipped_at is None:
-            k = kk + 1
-            continue
-        s = flipped_at
+        if flipped is None:
+            return any_flip
+        s, g = flipped
+        any_flip = True
         # to the end of this run of assembled (or singular) samples
         e = s
         while e < n and (ok[e] or iso[e]):
@@ -171,9 +177,25 @@ def _track_row(solve_fixed, drv, S, q, qd, qdd, gm, b, n, G, xs, length, keyed):
         for arr, x in zip((q, qd, qdd, gm), part):
             arr[idx] = x
         k = s + 1
+        ok = np.all(np.isfinite(q[off:off + n]), axis=-1)
+        cands, iso = _candidates(gm[off:off + n], ok, keyed, k)
+    return any_flip
 
 
-def _decide(solve_fixed, drv, S, q, gm, off, k, g, n, xs, length, ok, iso):
+def _alternatives(solve_fixed, drv, S, off, n, cands):
+    """Poses of the samples k, k+1, k+2 of every candidate (k, g) with group g flipped, in one solve."""
+    keys = [(s, g) for k, g in cands for s in range(k, min(k + 3, n))]
+    keys = list(dict.fromkeys(keys))
+    if not keys:
+        return {}
+    idx = np.array([off + s for s, _ in keys])
+    sig = S[idx].copy()
+    sig[np.arange(len(keys)), [g for _, g in keys]] *= -1.0
+    qa = solve_patterns(solve_fixed, drv[..., idx], sig)[0]
+    return {key: qa[m] for m, key in enumerate(keys)}
+
+
+def _decide(alts, S, q, gm, off, k, g, n, xs, length, ok, iso):
     """The sample from which group g flips at the candidate k, or None."""
     base = []
     j = k - 1
@@ -193,9 +215,7 @@ def _decide(solve_fixed, drv, S, q, gm, off, k, g, n, xs, length, ok, iso):
             continue  # the modes meet here: the next sample decides
         qs = _extrapolate(q[off:off + n], s, base)
         pred = lagrange(xs[base], qs, xs[s])
-        sig = S[off + s].copy()
-        sig[g] *= -1.0
-        alt = solve_fixed(drv[..., off + s:off + s + 1], sig)[0][0]
+        alt = alts[(s, g)]
         d_fix = pose_distance(pred, q[off + s], length)
         d_alt = pose_distance(pred, alt, length) if np.all(np.isfinite(alt)) else np.inf
         if d_alt < 0.5 * d_fix:

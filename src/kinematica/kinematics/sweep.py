@@ -283,34 +283,42 @@ def _solve(mech, solver, modes, x, xd, xdd, t, progress=None):
     L = mech.characteristic_length
     status = np.full(N, OK, dtype=np.int8)
     with np.errstate(all="ignore"):
+        S = None
         if solver.tracks:
-            q, qd, qdd, gm, _ = B.track(lambda d, s: solver.solve_fixed(mech, d, s), drv, signs0, nb, n, x, L, keyed)
+            q, qd, qdd, gm, S = B.track(lambda d, s: solver.solve_fixed(mech, d, s), drv, signs0, nb, n, x, L, keyed)
             sing = np.min(gm, axis=1) if gm.shape[1] else np.where(np.all(np.isfinite(q), axis=1), 1.0, np.nan)
             failed_code = NOT_ASSEMBLED
         else:
             q, qd, qdd, sing, ok = _newton_sweep(mech, drv, nb, n, signs0, L, progress)
             failed_code = NOT_CONVERGED
         ok = np.all(np.isfinite(q), axis=1)
-        gm_like = np.where(np.isfinite(sing), sing, np.nan)[:, None]
-        iso = B.isolated_singular(ok.reshape(nb, n), gm_like.reshape(nb, n, 1))
-        xs = B.arc(x)
+        all_ok = bool(ok.all())
+        if all_ok and not np.min(sing, initial=1.0) < SINGULAR_TOL:
+            repaired = np.zeros(N, dtype=bool)  # nothing singular: nothing to repair
+        else:
+            gm_like = np.where(np.isfinite(sing), sing, np.nan)[:, None]
+            iso = B.isolated_singular(ok.reshape(nb, n), gm_like.reshape(nb, n, 1))
+            xs = B.arc(x)
 
-        def polish(q0, i):
-            drive = (_near_targets(mech, q0, drv[:, 0, i]), drv[:, 1, i], drv[:, 2, i])
-            return _polish(mech, q0, drive)
-        repaired = B.repair_singular(q, qd, qdd, sing, iso, xs, nb, n, polish)
-    ok = np.all(np.isfinite(q), axis=1)
+            def polish(q0, i):
+                drive = (_near_targets(mech, q0, drv[:, 0, i]), drv[:, 1, i], drv[:, 2, i])
+                return _polish(mech, q0, drive)
+            repaired = B.repair_singular(q, qd, qdd, sing, iso, xs, nb, n, polish)
+            ok = np.all(np.isfinite(q), axis=1)
+            all_ok = bool(ok.all())
     status[~ok] = failed_code
     status[ok & (np.where(np.isfinite(sing), sing, 0.0) < SINGULAR_TOL)] = NEAR_SINGULAR
     status[repaired] = NEAR_SINGULAR
-    sing = np.where(repaired, 0.0, sing)
-    sing[~ok] = np.nan
-    q[~ok] = qd[~ok] = qdd[~ok] = np.nan  # a sample is assembled whole, or not at all
+    if repaired.any():
+        sing = np.where(repaired, 0.0, sing)
+    if not all_ok:
+        sing[~ok] = np.nan
+        q[~ok] = qd[~ok] = qdd[~ok] = np.nan  # a sample is assembled whole, or not at all
     q3 = q.reshape(nb, n, -1)
     for b in range(nb):
-        _unwrap_rotations(q3[b])
+        _unwrap(q3[b])
     mode_keys = tuple(k for k in keys if k is not None)
-    mode_arr, passages = _mode_record(mech, q, keyed, keys, nb, n, ok, status == NEAR_SINGULAR)
+    mode_arr, passages = _mode_record(mech, q, keyed, keys, nb, n, ok, status == NEAR_SINGULAR, S, solver.name, all_ok)
     flat = nb == 1
     shp = (n,) if flat else (nb, n)
     res = KinematicResult(
@@ -323,39 +331,70 @@ def _solve(mech, solver, modes, x, xd, xdd, t, progress=None):
     return dataclasses.replace(res, message=_message(res) if flat else _batch_message(res))
 
 
-def _mode_record(mech, q, keyed, keys, nb, n, ok, singular):
-    """Per-sample mode of each key (+1 as sketched, -1 mirrored, 0 unknown) and the passages."""
+def _unwrap(q):
+    """Rotations continuous along one sweep (n, nq), the first in (-pi, pi] (compiled where there)."""
+    from . import _compiled
+
+    if _compiled.AVAILABLE:
+        _compiled.unwrap_rotations(q)
+    else:
+        _unwrap_rotations(q)
+
+
+def _mode_record(mech, q, keyed, keys, nb, n, ok, singular, S=None, sign_kind=None, all_ok=False):
+    """Per-sample mode of each key (+1 as sketched, -1 mirrored, 0 unknown) and the passages.
+
+    From the signs the closed-form solvers used (S, per sample), else read from the poses."""
     plan = dyad_plan(mech)
     G = int(keyed.sum())
     modes = np.zeros((nb * n, G), dtype=np.int8)
-    if plan is None or G == 0:
-        return modes, []
-    pkeys = [g.key for g in plan.groups]
-    o = plan.orientations(q) * np.array([g.sign for g in plan.groups])
     names = [k for k in keys if k is not None]
-    for c, k in enumerate(names):
-        if k in pkeys:
-            modes[:, c] = o[:, pkeys.index(k)].astype(np.int8)
+    if G == 0:
+        return modes, []
+    if S is not None and all_ok and S.strides[0] == 0 and not singular.any():
+        # one mode throughout, nothing failed or singular: no passages (the common, fast case)
+        sketch = np.array([g.sign for g in plan.groups if g.key is not None]) if sign_kind == "dyads" else 1.0
+        modes[:] = (S[:1, keyed] * sketch).astype(np.int8)
+        return modes, []
+    if S is not None:
+        # the signs the solver used: the dyads' are the orientation signs (as sketched = the sketch's
+        # sign), the closed forms' +1 as sketched / -1 mirrored
+        sketch = np.array([g.sign for g in plan.groups if g.key is not None]) if sign_kind == "dyads" else 1.0
+        modes[:] = (S[:, keyed] * sketch).astype(np.int8)
+    else:
+        if plan is None:
+            return modes, []
+        pkeys = [g.key for g in plan.groups]
+        o = plan.orientations(q) * np.array([g.sign for g in plan.groups])
+        for c, k in enumerate(names):
+            if k in pkeys:
+                modes[:, c] = o[:, pkeys.index(k)].astype(np.int8)
     modes[~ok | singular] = 0  # at a singular pose the modes meet
     word = {1: "as_sketched", -1: "mirrored", 0: "unknown"}
     passages = []
     m3, ok3 = modes.reshape(nb, n, G), ok.reshape(nb, n)
     for b in range(nb):
-        prev = None
-        gap = False
-        for k in range(n):
-            if not ok3[b, k]:
-                gap = prev is not None
-                continue
-            cur = m3[b, k]
-            if prev is not None and gap:
-                passages.append(Passage(k, b, "resumed", "", "", {nm: word[int(v)] for nm, v in zip(names, cur)}))
-            elif prev is not None:
-                for c, nm in enumerate(names):
-                    if cur[c] != prev[c] and cur[c] != 0 and prev[c] != 0:
-                        passages.append(Passage(k, b, "change point", nm, f"{word[int(prev[c])]} -> "
-                                                f"{word[int(cur[c])]}", {}))
-            prev, gap = (cur if prev is None else np.where(cur != 0, cur, prev)), False
+        good = np.nonzero(ok3[b])[0]
+        if len(good) < 2:
+            continue
+        mg = m3[b, good]
+        # forward-fill the unknown (singular) samples with the last known mode, per key
+        filled = np.empty_like(mg)
+        for c in range(G):
+            known = mg[:, c] != 0
+            last = np.maximum.accumulate(np.where(known, np.arange(len(good)), -1))
+            filled[:, c] = np.where(last >= 0, mg[np.maximum(last, 0), c], 0)
+        gap_after = np.diff(good) > 1  # a failed sample between consecutive assembled ones
+        for j in np.nonzero(gap_after)[0]:
+            k = int(good[j + 1])
+            passages.append(Passage(k, b, "resumed", "", "",
+                                    {nm: word[int(v)] for nm, v in zip(names, m3[b, k])}))
+        ch = (filled[1:] != filled[:-1]) & (filled[1:] != 0) & (filled[:-1] != 0) & ~gap_after[:, None]
+        for j, c in zip(*np.nonzero(ch)):
+            # the change is seen at the first sample with a known mode after the change point
+            passages.append(Passage(int(good[j + 1]), b, "change point", names[c],
+                                    f"{word[int(filled[j, c])]} -> {word[int(filled[j + 1, c])]}", {}))
+    passages.sort(key=lambda p: (p.batch, p.index))
     return modes, passages
 
 
