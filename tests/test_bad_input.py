@@ -471,6 +471,34 @@ add(
          (AT_LINE, r"gravity")),
     mech("friction-text", sub(SLIDER2, "coefficient: 0.2", "coefficient: rough"), (AT_LINE, r"coefficient")),
 )
+# numeric ranges and magnitudes: checked in one pass with the rest
+add(
+    mech("zero-length-link", sub(FOUR_BAR, "at: [2.59807621135332, 1.5]", "at: [0.0, 0.0]"), (r"m\.yaml", r"crank|\bA\b")),
+    mech("coordinate-huge", sub(FOUR_BAR, "at: [11.0, 2.0]", "at: [1e308, 2.0]"), (AT_LINE, r"O4")),
+    mech("coordinate-nan", sub(FOUR_BAR, "at: [11.0, 2.0]", "at: [.nan, 2.0]"), (AT_LINE, r"O4")),
+    mech("coordinate-inf", sub(FOUR_BAR, "at: [11.0, 2.0]", "at: [.inf, 2.0]"), (AT_LINE, r"O4")),
+    mech("speed-nan", sub(FOUR_BAR, "speed: 3.141592653589793 rad/s", "speed: nan rad/s"), (AT_LINE, r"speed")),
+    mech("inertia-negative", sub(TERM1, "inertia: 0.001757329079 kg*m^2", "inertia: -0.0017 kg*m^2"),
+         (AT_LINE, r"inertia")),
+    mech("unknown-link-hides-no-unit-error",
+         sub(sub(FOUR_BAR, "links: [crank, coupler]", "links: [crank, coupler2]"), "at: [11.0, 2.0]", "at: [11.0, 2 kg]"),
+         (r"2 problems", r"coupler2", r"kg")),
+    mech("analysis-steps-huge-schema-max", sub(TERM1, "analysis: {steps: 361}", "analysis: {steps: 1e12}"),
+         (AT_LINE, r"steps")),
+)
+
+# hostile names stay text in the HTML report
+_HOSTILE = sub(FOUR_BAR, "name: Term Example 1 four-bar", "name: '<script>alert(1)</script>'")
+
+
+def _escaped(w, so, se):
+    html = (w / "out" / "report.html").read_text(encoding="utf-8")
+    assert "<script>alert(1)</script>" not in html and "&lt;script&gt;alert(1)" in html
+
+
+add(mech("hostile-name-escaped", _HOSTILE, (), code=0, cmd="analyze", extra=("--report", "--frames", "2"),
+         check=_escaped))
+
 # a mechanism file's unit errors and unknown names reach analyze too: nothing is written into an old -o
 add(
     mech("unknown-joint", sub(FOUR_BAR, "joint: O2", "joint: O9"), (AT_LINE, r"O9"), cmd="analyze", old_out=True),
@@ -493,6 +521,7 @@ add(
     Case("analyze-assembly-syntax", [*AN, "--assembly", "B"], 2, (r"--assembly",), old_out=True),
     Case("analyze-assembly-mode", [*AN, "--assembly", "B=flipped"], 2, (r"flipped",), old_out=True),
     Case("analyze-frames-zero", [*AN, "--frames", "0"], 2, (r"--frames",)),
+    Case("analyze-frames-huge", [*AN[:-3], "--frames", "100000", "-q"], 2, (r"--frames",), old_out=True),
     Case("analyze-unknown-option", [*AN, "--colour", "red"], 2, (r"--colour",)),
     Case("analyze-ok", [*AN, "--steps", "9"], 0, (), old_out=True,
          check=lambda w, so, se: (w / "out" / "summary.json").exists()),
@@ -515,6 +544,10 @@ add(
     Case("simulate-effort-text", [*SIM, "--t-end", "0.01", "--effort", "crank=strong"], 2, (r"--effort",)),
     Case("simulate-effort-unknown-driver", [*SIM, "--t-end", "0.01", "--effort", "motor=1"], 2,
          (r"motor", r"crank"), old_out=True),
+    Case("simulate-rtol-negative", [*SIM, "--t-end", "0.01", "--rtol", "-1"], 2, (r"--rtol",), old_out=True),
+    Case("simulate-rtol-nan", [*SIM, "--t-end", "0.01", "--rtol", "nan"], 2, (r"--rtol",)),
+    Case("simulate-atol-negative", [*SIM, "--t-end", "0.01", "--atol", "-1"], 2, (r"--atol",)),
+    Case("simulate-method", [*SIM, "--t-end", "0.01", "--method", "Euler"], 2, (r"Euler|--method",), old_out=True),
     Case("simulate-samples-one", [*SIM, "--t-end", "0.01", "--samples", "1"], 2, (r"--samples",)),
     Case("simulate-missing-file", ["simulate", "nope.yaml", "--t-end", "1", "-o", "{out}"], 2, (r"nope\.yaml",),
          old_out=True),
@@ -885,6 +918,8 @@ add(
     sweep("chunk-size-negative", SWEEP, (r"--chunk-size|chunk.size",), extra=("--chunk-size", "-5")),
     sweep("timeout-text", SWEEP, (r"--timeout",), extra=("--timeout", "soon")),
     sweep("out-is-file", SWEEP, (r"outfile",), extra=("-o", "{w}/outfile"), files=OUTDIR_IS_FILE),
+    sweep("top-negative", SWEEP, (r"--top",), extra=("--top", "-1")),
+    sweep("timeout-negative", SWEEP, (r"--timeout",), extra=("--timeout", "-1", "--scheduler", "tcp://127.0.0.1:9")),
     sweep("ok", SWEEP, (), code=0),
     sweep("grid-ok", sub(sub(GRID, "steps: 21", "steps: 3"), "steps: 16", "steps: 2"), (), code=0),
 )
@@ -1008,6 +1043,8 @@ add(
     Case("arm-urdf-closed-loop", ["arm", "m.urdf", "-o", "{out}", "--steps", "5"], 2, (AT_URDF, r"loop|cycle|branch|forearm|column"),
          proc=True, timeout=30, files={"m.urdf": sub(URDF, '<parent link="base"/><child link="column"/>',
                                                      '<parent link="forearm"/><child link="column"/>')}),
+    Case("sweep-scheduler-unreachable", [*SW, "--scheduler", "tcp://127.0.0.1:9", "--timeout", "1"],
+         frozenset({2, 3}), (r"127\.0\.0\.1:9|scheduler",), files={"m.yaml": SWEEP}, proc=True, timeout=60),
     Case("arm-urdf-entity-bomb", ["arm", "m.urdf", "-o", "{out}"], 2, (AT_URDF,), proc=True, timeout=30,
          files={"m.urdf": '<?xml version="1.0"?>\n<!DOCTYPE r [<!ENTITY a "aaaaaaaaaa">'
                 + "".join(f'<!ENTITY {c} "{("&" + p + ";") * 10}">' for p, c in zip("abcdefgh", "bcdefghi"))

@@ -9,8 +9,9 @@ traceback and no "internal error", and must write nothing outside its ``-o`` fol
 
 Size: about 1 000 mutants in all (``max_examples`` per file kind, derandomised, no example
 database, so a run is reproducible).  ``KINEMATICA_FUZZ_EXAMPLES=N`` sets the total (the kinds
-share it by weight); ``KINEMATICA_FUZZ_RECORD=file.jsonl`` records every failing mutant there and
-goes on instead of stopping at the first (for the long runs; see the report of issue 13).
+share it by weight); ``KINEMATICA_FUZZ_RECORD=file.jsonl`` records every failing mutant there (and
+the counts) and goes on instead of stopping at the first; ``KINEMATICA_FUZZ_SEED=k`` makes a run
+random from seed k, so that several long runs see different mutants.
 """
 
 from __future__ import annotations
@@ -26,7 +27,7 @@ import tempfile
 from pathlib import Path
 
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, given, seed, settings
 from hypothesis import strategies as st
 
 HERE = Path(__file__).resolve().parent
@@ -61,6 +62,8 @@ KINDS = {
 }
 TOTAL = int(os.environ.get("KINEMATICA_FUZZ_EXAMPLES", "1000"))
 RECORD = os.environ.get("KINEMATICA_FUZZ_RECORD")
+#: KINEMATICA_FUZZ_SEED=k: a random (not derandomised) run from seed k, for more mutants in several runs
+SEED = int(os.environ["KINEMATICA_FUZZ_SEED"]) if os.environ.get("KINEMATICA_FUZZ_SEED") else None
 _WEIGHT = sum(w for _, _, w in KINDS.values())
 
 
@@ -269,7 +272,7 @@ def _record(kind, text, ops, why):
 def fuzz_kind(kind: str):
     """The hypothesis test body for one file kind."""
 
-    @settings(max_examples=examples_for(kind), deadline=None, derandomize=True, database=None,
+    @settings(max_examples=examples_for(kind), deadline=None, derandomize=SEED is None, database=None,
               suppress_health_check=list(HealthCheck), print_blob=False)
     @given(st.data())
     def run(data):
@@ -285,16 +288,21 @@ def fuzz_kind(kind: str):
 
     def counted(data):
         count[0] += 1
+        if RECORD and count[0] % 100 == 0:
+            with open(RECORD, "a", encoding="utf-8") as fh:
+                fh.write(json.dumps({"kind": kind, "seed": SEED, "progress": count[0]}) + "\n")
         inner(data)
 
     run.hypothesis.inner_test = counted
+    if SEED is not None:
+        run = seed(SEED)(run)
     try:
         with memory_ceiling():
             run()
     finally:
         if RECORD:
             with open(RECORD, "a", encoding="utf-8") as fh:
-                fh.write(json.dumps({"kind": kind, "count": count[0]}) + "\n")
+                fh.write(json.dumps({"kind": kind, "seed": SEED, "count": count[0]}) + "\n")
 
 
 def _pending_kinds() -> dict:
