@@ -546,9 +546,17 @@ def _newton_sweep(mech, drv, nb, n, signs0, L, progress=None):
     prev_rate = np.ones((nb, nd))
     last_ok = np.zeros(nb, dtype=bool)  # the previous sample assembled
     run_long = np.zeros(nb)  # 1 where the base of the predictor was reached by continuation
+    base_q, base_qd, base_qdd = np.full((nb, nq), np.nan), np.zeros((nb, nq)), np.zeros((nb, nq))
+    base_x, base_rate = np.full((nb, nd), np.nan), np.ones((nb, nd))
+    have_base = np.zeros(nb, dtype=bool)
+    snap = {}
+    last_good = np.zeros((nb, n), dtype=bool)
     rows_all = np.arange(nb)
-    for k in range(n):
-        if progress is not None and k % 64 == 0:
+    # the sequential continuation runs on at most ~720 samples; the rest are filled in afterwards,
+    # vectorised, each predicted from the last well-conditioned continuation sample before it
+    stride = max(1, int(np.ceil(n / 720)))
+    for n_done, k in enumerate(range(0, n, stride)):
+        if progress is not None and n_done % 16 == 0:
             progress(k, n)
         f, fd, fdd = at(k)
         guess = np.full((nb, nq), np.nan)
@@ -566,6 +574,7 @@ def _newton_sweep(mech, drv, nb, n, signs0, L, progress=None):
         has = np.all(np.isfinite(guess), axis=1)
         if not has.any():
             last_ok[:] = False
+            snap[k] = (base_q, base_qd, base_qdd, base_x, base_rate, np.zeros(nb, dtype=bool))
             continue
         r = rows_all[has]
         qk, conv, _, _ = N_.newton_positions(mech, guess[r], drive=(_near_targets(mech, guess[r], f[r]), fd[r], fdd[r]))
@@ -580,6 +589,7 @@ def _newton_sweep(mech, drv, nb, n, signs0, L, progress=None):
         last_ok[:] = False
         last_ok[good] = True
         if not len(good):
+            snap[k] = (base_q, base_qd, base_qdd, base_x, base_rate, np.zeros(nb, dtype=bool))
             continue
         qg = qk[conv]
         dr = (f[good], fd[good], fdd[good])
@@ -599,6 +609,16 @@ def _newton_sweep(mech, drv, nb, n, signs0, L, progress=None):
         # on the requested modes at the next sample (the modes meet here)
         last_ok[good[~well]] = np.all(np.isfinite(prev_q[good[~well]]), axis=1)
         last_ok[good[fresh_sing & (plan is not None)]] = False
+        base_q[upd], base_qd[upd], base_qdd[upd], base_x[upd], base_rate[upd] = (
+            qg[well], v[well], a[well], f[upd], fd[upd])
+        have_base[upd] = True
+        last_good[:, k] = False
+        last_good[good, k] = True
+        if stride > 1:
+            snap[k] = (base_q.copy(), base_qd.copy(), base_qdd.copy(), base_x.copy(), base_rate.copy(),
+                       have_base.copy())
+    if stride > 1:
+        _newton_fill(mech, D, q, qd, qdd, snap, stride, n, nb, start_guess, last_good)
     if progress is not None:
         progress(n, n)
     q, qd, qdd = (a.reshape(nb * n, nq) for a in (q, qd, qdd))
@@ -609,6 +629,47 @@ def _newton_sweep(mech, drv, nb, n, signs0, L, progress=None):
         _, jac = N_.velocities(mech, q[ok], drive=tuple(flat[:, c, ok].T for c in range(3)))
         sing[ok] = N_.singularity_measure(jac)
     return q, qd, qdd, sing, ok
+
+
+def _newton_fill(mech, D, q, qd, qdd, snap, stride, n, nb, start_guess, coarse_ok):
+    """The samples between the continuation samples: predicted from the last well-conditioned
+    continuation sample at or before each (the snapshots), solved by Newton all at once."""
+    nd = D.shape[0]
+    ks = sorted(snap)
+    rows, cols, src = [], [], []
+    for k in ks:
+        for j in range(k + 1, min(k + stride, n)):
+            rows.append(np.arange(nb))
+            cols.append(np.full(nb, j))
+            src.append(np.full(nb, k))
+    if not rows:
+        return
+    rows, cols, src = np.concatenate(rows), np.concatenate(cols), np.concatenate(src)
+    bq = np.stack([snap[k][0] for k in ks]); bqd = np.stack([snap[k][1] for k in ks])
+    bqdd = np.stack([snap[k][2] for k in ks]); bx = np.stack([snap[k][3] for k in ks])
+    br = np.stack([snap[k][4] for k in ks]); bh = np.stack([snap[k][5] for k in ks])
+    pos = np.searchsorted(np.array(ks), src)
+    f, fd, fdd = (D[:, c, rows, cols].T for c in range(3))
+    rate = np.where(np.abs(br[pos, rows]) > 0, br[pos, rows], 1.0)
+    dt = np.max(np.abs((f - bx[pos, rows]) / rate), axis=1, initial=0.0)[:, None]
+    guess = bq[pos, rows] + bqd[pos, rows] * dt + 0.5 * bqdd[pos, rows] * dt * dt
+    # after a failed continuation sample (or none yet): start on the requested modes, as after a gap
+    fresh = ~(bh[pos, rows] & coarse_ok[rows, src])
+    for j in np.nonzero(fresh)[0]:
+        guess[j] = start_guess(int(cols[j]), np.array([rows[j]]))[0]
+    keep = np.all(np.isfinite(guess), axis=1)
+    rows, cols, guess, f, fd, fdd = rows[keep], cols[keep], guess[keep], f[keep], fd[keep], fdd[keep]
+    if not len(rows):
+        return
+    qf, conv, _, _ = N_.newton_positions(mech, guess, drive=(_near_targets(mech, guess, f), fd, fdd))
+    qf[:, 2::3] = guess[:, 2::3] + B.wrap(qf[:, 2::3] - guess[:, 2::3])
+    rows, cols, qf = rows[conv], cols[conv], qf[conv]
+    if not len(rows):
+        return
+    dr = (f[conv], fd[conv], fdd[conv])
+    v, _ = N_.velocities(mech, qf, drive=dr)
+    a = N_.accelerations(mech, qf, v, drive=dr)
+    q[rows, cols], qd[rows, cols], qdd[rows, cols] = qf, v, a
 
 
 def solve_pose(mech: Mechanism, t: float = 0.0, *, method: str = "auto", assembly: dict | None = None):
