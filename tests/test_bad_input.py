@@ -1040,6 +1040,8 @@ add(
     Case("driver-expression-power-tower", ["check", "m.yaml"], 2, (AT_LINE, r"\*\*|exponent|power"), proc=True,
          timeout=30, files={"m.yaml": sub(FOUR_BAR, "motion: {type: constant_speed, speed: 3.141592653589793 rad/s}",
                                           "motion: {type: expression, value: '9**9**9*t'}")}),
+    Case("load-expression-power-tower", ["check", "m.yaml"], 2, (AT_LINE, r"\*\*|exponent|power"), proc=True,
+         timeout=30, files={"m.yaml": TERM1 + "loads:\n  motor: {type: torque, body: crank, expression: '9**9**9*t'}\n"}),
     Case("arm-urdf-closed-loop", ["arm", "m.urdf", "-o", "{out}", "--steps", "5"], 2, (AT_URDF, r"loop|cycle|branch|forearm|column"),
          proc=True, timeout=30, files={"m.urdf": sub(URDF, '<parent link="base"/><child link="column"/>',
                                                      '<parent link="forearm"/><child link="column"/>')}),
