@@ -123,7 +123,7 @@ def track(solve_fixed, drv, signs0, B, n, inputs, length, keyed):
     S = np.broadcast_to(signs0, (B * n, G))  # read-only until a flip
     if G == 0 or not keyed.any() or n < 3:
         return q, qd, qdd, gm, S
-    if np.min(gm[:, keyed], initial=np.inf) >= CANDIDATE_TOL:  # NaN (failed samples) compares False
+    if np.min(np.min(gm, axis=0)[keyed], initial=np.inf) >= CANDIDATE_TOL:  # NaN (failed samples) compares False
         return q, qd, qdd, gm, S  # every sample well away from a change point
     S0, S = S, S.copy()
     rows = np.nonzero(~(np.min(gm.reshape(B, n, G)[..., keyed], axis=(1, 2)) >= CANDIDATE_TOL))[0]

@@ -291,9 +291,10 @@ def _solve(mech, solver, modes, x, xd, xdd, t, progress=None):
         else:
             q, qd, qdd, sing, ok = _newton_sweep(mech, drv, nb, n, signs0, L, progress)
             failed_code = NOT_CONVERGED
-        ok = np.all(np.isfinite(q), axis=1)
-        all_ok = bool(ok.all())
-        if all_ok and not np.min(sing, initial=1.0) < SINGULAR_TOL:
+        ok = np.isfinite(sing)  # NaN exactly where a sample failed
+        smin = np.min(sing, initial=1.0)  # NaN if any failed
+        all_ok = bool(np.isfinite(smin))
+        if all_ok and not smin < SINGULAR_TOL:
             repaired = np.zeros(N, dtype=bool)  # nothing singular: nothing to repair
         else:
             gm_like = np.where(np.isfinite(sing), sing, np.nan)[:, None]
@@ -306,9 +307,14 @@ def _solve(mech, solver, modes, x, xd, xdd, t, progress=None):
             repaired = B.repair_singular(q, qd, qdd, sing, iso, xs, nb, n, polish)
             ok = np.all(np.isfinite(q), axis=1)
             all_ok = bool(ok.all())
-    status[~ok] = failed_code
-    status[ok & (np.where(np.isfinite(sing), sing, 0.0) < SINGULAR_TOL)] = NEAR_SINGULAR
-    status[repaired] = NEAR_SINGULAR
+    if all_ok:
+        if smin < SINGULAR_TOL or repaired.any():
+            status[sing < SINGULAR_TOL] = NEAR_SINGULAR
+            status[repaired] = NEAR_SINGULAR
+    else:
+        status[~ok] = failed_code
+        status[ok & (np.where(ok, sing, 0.0) < SINGULAR_TOL)] = NEAR_SINGULAR
+        status[repaired] = NEAR_SINGULAR
     if repaired.any():
         sing = np.where(repaired, 0.0, sing)
     if not all_ok:
