@@ -518,6 +518,7 @@ def simulate(mech: Mechanism, t_end: float, *, q0=None, qd0=None, t0: float = 0.
     records = []
     status, message = FINISHED, "reached t_end"
     sing = [eqs.singularity(q, t0)]
+    dense_prev = None  # the dense output of the step before; a passage needs two steps
     passages = []
     t_eval = None if t_eval is None else np.asarray(t_eval, dtype=float)
     out_t, out_y = [], []
