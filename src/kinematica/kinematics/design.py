@@ -34,14 +34,125 @@ def _wrap_deg(x):
     return float(np.degrees(float(x) % (2 * math.pi)))
 
 
+def solved_modes(res: KinematicResult) -> np.ndarray:
+    """The mode of every assembly key at every sample, as solved: shape (n, n_keys), int8.
+
+    +1 as sketched, -1 mirrored, read from the result's :attr:`~KinematicResult.modes`; where the
+    result does not know a sample's mode (a failed or singular sample) it is the mode of the nearest
+    sample whose mode is known, and the mode requested for the sweep (:attr:`~KinematicResult.assembly`)
+    for a key whose mode is known nowhere.  Columns follow :attr:`KinematicResult.mode_keys`.
+    """
+    keys = tuple(res.mode_keys)
+    n = res.n_samples
+    requested = np.array([-1 if res.assembly.get(k) == "mirrored" else 1 for k in keys], dtype=np.int8)
+    if res.modes is None or not keys:
+        return np.broadcast_to(requested, (n, len(keys))).copy()
+    modes = np.array(res.modes, dtype=np.int8).reshape(n, len(keys))
+    out = modes.copy()
+    idx = np.arange(n)
+    for c in range(len(keys)):
+        known = np.nonzero(modes[:, c] != 0)[0]
+        if known.size == 0:
+            out[:, c] = requested[c]
+            continue
+        # the nearest sample whose mode is known (ties to the earlier one)
+        j = np.clip(np.searchsorted(known, idx), 1, known.size - 1) if known.size > 1 else np.zeros(n, int)
+        lo = known[j - 1] if known.size > 1 else known[j]
+        hi = known[j]
+        out[:, c] = modes[np.where(idx - lo <= hi - idx, lo, hi), c]
+    return out
+
+
+def solved_branches(res: KinematicResult, desc=None) -> dict:
+    """Which branch of a recognised classic mechanism a sweep was solved on.
+
+    Parameters
+    ----------
+    res : KinematicResult
+    desc : ClassicMechanism, optional
+        :func:`~kinematica.kinematics.classic.recognize` of ``res.mechanism`` (found when omitted).
+
+    Returns
+    -------
+    dict
+        ``branch`` (the name, e.g. "open"/"crossed", "right"/"left"; "mixed" when the sweep passes a
+        change point onto the other branch), ``sketch_branch`` (the sketch's), ``modes`` (assembly key
+        -> "as_sketched" | "mirrored" | "mixed"), ``segments`` (list of ``{"branch", "from", "to"}``,
+        inclusive sample indices of assembled runs, in sweep order) and, where the classic mechanism
+        has a second dyad (crank-shaper, slider-driven slider-crank), ``branches`` for it.
+    """
+    from .classic import recognize
+
+    desc = recognize(res.mechanism) if desc is None else desc
+    keys = tuple(res.mode_keys)
+    M = solved_modes(res)
+    ok = np.asarray(res.status) < NOT_ASSEMBLED
+    akeys = list(desc.assembly_keys)
+    main = akeys[0] if akeys else None
+    word = {1: "as_sketched", -1: "mirrored"}
+    col = {k: M[:, keys.index(k)] for k in akeys if k in keys}
+    modes_out = {}
+    for k in akeys:
+        if k not in col:
+            modes_out[k] = res.assembly.get(k, "as_sketched")
+            continue
+        vals = set(np.unique(col[k][ok]).tolist()) if ok.any() else {int(col[k][0])}
+        modes_out[k] = word[vals.pop()] if len(vals) == 1 else "mixed"
+
+    def name_at(sign):
+        return desc.branch if sign > 0 else desc.assembly_keys[main]
+
+    if main is None:
+        return {"branch": desc.branch, "sketch_branch": desc.branch, "modes": modes_out, "segments": []}
+    main_col = col.get(main)
+    if main_col is None:
+        s0 = -1 if res.assembly.get(main) == "mirrored" else 1
+        main_col = np.full(res.n_samples, s0, dtype=np.int8)
+    segments = []
+    for k in np.nonzero(ok)[0]:
+        b = name_at(int(main_col[k]))
+        if segments and segments[-1]["branch"] == b and segments[-1]["to"] == k - 1:
+            segments[-1]["to"] = int(k)
+        else:
+            segments.append({"branch": b, "from": int(k), "to": int(k)})
+    names = {s["branch"] for s in segments}
+    branch = names.pop() if len(names) == 1 else ("mixed" if names else name_at(int(main_col[0])))
+    out = {"branch": branch, "sketch_branch": desc.branch, "modes": modes_out, "segments": segments}
+    extra = {}
+    for k in akeys[1:]:
+        if desc.kind == "crank_shaper" and k in col:  # the ram's side of the link
+            vals = set(np.unique(col[k][ok]).tolist())
+            extra["ram"] = (desc.branch if 1 in vals else desc.assembly_keys[k]) if len(vals) == 1 else "mixed"
+    if desc.kind == "slider_crank" and desc.driver == "slider" and main in col:
+        extra["crank"] = ({1: desc.branches.get("crank"), -1: desc.assembly_keys[main]}[int(main_col[ok][0])]
+                          if ok.any() and len(set(main_col[ok].tolist())) == 1 else "mixed")
+    if extra:
+        out["branches"] = extra
+    return out
+
+
 def classic_numbers(res: KinematicResult) -> dict | None:
-    """Grashof class, limit positions, stroke and time ratio of a recognised classic mechanism."""
+    """Grashof class, limit positions, stroke and time ratio of a recognised classic mechanism.
+
+    Every number is computed on the branch the sweep was actually solved on (see
+    :func:`solved_branches`): the assembly mode of the result, not the sketch's.
+    """
     desc = recognize(res.mechanism)
     if desc is None:
         return None
     L = desc.lengths
-    out = {"kind": desc.kind, "branch": desc.branch, "lengths": {k: float(v) for k, v in L.items()},
+    sol = solved_branches(res, desc)
+    out = {"kind": desc.kind, "branch": sol["branch"], "sketch_branch": sol["sketch_branch"],
+           "assembly_modes": sol["modes"], "lengths": {k: float(v) for k, v in L.items()},
            "ground_angle_deg": _deg(desc.ground_angle)}
+    if "branches" in sol:
+        out["branches"] = sol["branches"]
+    if len(sol["segments"]) > 1:
+        out["branch_segments"] = [{"branch": s["branch"], "from_index": s["from"], "to_index": s["to"],
+                                   "from_t": float(res.t[s["from"]]), "to_t": float(res.t[s["to"]])}
+                                  for s in sol["segments"]]
+    # the branches whose limit positions apply (one, or each one the sweep ran on)
+    solved = list(dict.fromkeys(s["branch"] for s in sol["segments"])) or [sol["branch"]]
     ga = desc.ground_angle
     if desc.kind == "four_bar":
         cls = classify_four_bar(L["ground"], L["crank"], L["coupler"], L["rocker"])
@@ -54,33 +165,53 @@ def classic_numbers(res: KinematicResult) -> dict | None:
             "crank_limit_kinds": list(cls.input_limit_kinds),
         }
         if cls.kind == "crank-rocker":
-            lim = four_bar_limit_positions(L["ground"], L["crank"], L["coupler"], L["rocker"], ga,
-                                           branch=desc.branch if desc.branch in ("open", "crossed") else "open")
-            out["limit_positions"] = {
-                "crank_deg": [_wrap_deg(a) for a in lim.crank_angles],
-                "rocker_deg": [_wrap_deg(a) for a in lim.rocker_angles],
-                "swing_deg": _deg(lim.swing), "time_ratio": lim.time_ratio, "imbalance_deg": _deg(lim.imbalance),
-            }
+            def fb(branch):
+                lim = four_bar_limit_positions(L["ground"], L["crank"], L["coupler"], L["rocker"], ga,
+                                               branch=branch)
+                return {"branch": branch, "crank_deg": [_wrap_deg(a) for a in lim.crank_angles],
+                        "rocker_deg": [_wrap_deg(a) for a in lim.rocker_angles],
+                        "swing_deg": _deg(lim.swing), "time_ratio": lim.time_ratio,
+                        "imbalance_deg": _deg(lim.imbalance)}
+
+            per = [fb(b) for b in solved if b in ("open", "crossed")]
+            _put_limits(out, per)
     elif desc.kind == "slider_crank":
+        def sc(branch):
+            try:
+                lim = slider_crank_limit_positions(L["crank"], L["rod"], L["offset"], branch=branch)
+            except ValueError as exc:  # the crank cannot turn fully
+                return {"branch": branch, "note": str(exc)}
+            return {"branch": branch, "slider_x": [float(v) for v in lim.x], "stroke": lim.stroke,
+                    "crank_deg": [_wrap_deg(a + ga) for a in lim.crank_angles],
+                    "time_ratio": lim.time_ratio, "imbalance_deg": _deg(lim.imbalance)}
+
+        per = [sc(b) for b in solved if b in ("right", "left")]
+        _put_limits(out, per)
+    elif desc.kind == "crank_shaper":
+        ram = sol.get("branches", {}).get("ram", desc.branch)
         try:
-            lim = slider_crank_limit_positions(L["crank"], L["rod"], L["offset"],
-                                               branch=desc.branch if desc.branch in ("right", "left") else "right")
-        except ValueError as exc:  # the crank cannot turn fully
+            lim = crank_shaper_limit_positions(L["crank"], L["pivot_distance"], L.get("lever"), L.get("link"),
+                                               L.get("ram_height"), ram_branch=ram if ram in ("right", "left")
+                                               else "right")
+        except ValueError as exc:
             out["limit_positions"] = {"note": str(exc)}
         else:
             out["limit_positions"] = {
-                "slider_x": [float(v) for v in lim.x], "stroke": lim.stroke,
-                "crank_deg": [_wrap_deg(a + ga) for a in lim.crank_angles],
-                "time_ratio": lim.time_ratio, "imbalance_deg": _deg(lim.imbalance),
+                "branch": ram,
+                "crank_deg": [_wrap_deg(a) for a in lim.crank_angles], "lever_deg": [_deg(a) for a in lim.lever_angles],
+                "time_ratio": lim.time_ratio, "imbalance_deg": _deg(lim.imbalance), "stroke": lim.stroke,
+                "ram_x": None if lim.ram_x is None else [float(v) for v in lim.ram_x],
             }
-    elif desc.kind == "crank_shaper":
-        lim = crank_shaper_limit_positions(L["crank"], L["pivot_distance"], L.get("lever"), L.get("link"),
-                                           L.get("ram_height"))
-        out["limit_positions"] = {
-            "crank_deg": [_wrap_deg(a) for a in lim.crank_angles], "lever_deg": [_deg(a) for a in lim.lever_angles],
-            "time_ratio": lim.time_ratio, "imbalance_deg": _deg(lim.imbalance), "stroke": lim.stroke,
-        }
     return out
+
+
+def _put_limits(out: dict, per: list) -> None:
+    """``limit_positions`` of the one branch solved; with a change of branch, one entry per branch."""
+    if not per:
+        return
+    out["limit_positions"] = per[0]
+    if len(per) > 1:
+        out["limit_positions_by_branch"] = {p["branch"]: p for p in per}
 
 
 def _inputs_deg(mech, inputs):

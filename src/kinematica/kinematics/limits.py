@@ -316,7 +316,7 @@ def quick_return_time_ratio(crank, pivot_distance) -> float:
 
 
 def crank_shaper_limit_positions(crank=0.1, pivot_distance=0.25, lever=None, link=None,
-                                 ram_height=None) -> QuickReturnLimits:
+                                 ram_height=None, *, ram_branch="right") -> QuickReturnLimits:
     """Limit positions of the catalogue's crank-shaper (:func:`kinematica.model.catalogue.crank_shaper`).
 
     The crank O2A turns about O2 = (0, pivot_distance); its pin slides in the lever
@@ -330,6 +330,8 @@ def crank_shaper_limit_positions(crank=0.1, pivot_distance=0.25, lever=None, lin
         ``|O2A|`` and ``|O2O4|``, m (``crank < pivot_distance``).
     lever, link, ram_height : float, optional
         ``|O4B|``, ``|BC|`` and the ram line's height, m, for the ram's positions and stroke.
+    ram_branch : {"right", "left"}
+        The ram pin C to the right (+x, the catalogue's sketch) or the left of B.
 
     Returns
     -------
@@ -341,6 +343,9 @@ def crank_shaper_limit_positions(crank=0.1, pivot_distance=0.25, lever=None, lin
         When ``crank >= pivot_distance`` (then the lever turns fully: a Whitworth drive).
     """
     a, d = float(crank), float(pivot_distance)
+    if ram_branch not in ("right", "left"):
+        raise ValueError(f"ram_branch must be 'right' or 'left', got {ram_branch!r}")
+    side = 1.0 if ram_branch == "right" else -1.0
     if not (0 < a < d):
         raise ValueError(f"the crank ({a:.6g}) must be shorter than the pivot distance ({d:.6g}) for the lever to rock")
     gam = math.asin(a / d)
@@ -355,7 +360,7 @@ def crank_shaper_limit_positions(crank=0.1, pivot_distance=0.25, lever=None, lin
         def ram(psi):
             psi = np.asarray(psi, dtype=float)
             dy = h - L * np.sin(psi)
-            return L * np.cos(psi) + np.sqrt(l * l - dy * dy)
+            return L * np.cos(psi) + side * np.sqrt(l * l - dy * dy)
 
         ram_x = tuple(float(ram(p)) for p in levers)
         grid = ram(np.linspace(levers[0], levers[1], 2001))
@@ -729,13 +734,22 @@ def find_toggle_positions(result: KinematicResult, *, tol: float = 1e-3, xtol: f
     list of TogglePosition
         In the order of time.
     """
+    from .design import solved_modes
+
     ok = result.status < NOT_ASSEMBLED
     t = result.t
+    M = solved_modes(result)
+    word = {1: "as_sketched", -1: "mirrored"}
+
+    def modes_at(k):  # the modes the sweep was solved on at sample k (not the ones requested at its start)
+        return {**result.assembly, **{key: word[int(v)] for key, v in zip(result.mode_keys, M[k])}}
+
     found = []
     for k in np.nonzero(ok[:-1] != ok[1:])[0]:
-        found.append(toggle_positions(result.mechanism, t[k], t[k + 1], assembly=result.assembly, xtol=xtol))
+        at = k if ok[k] else k + 1  # the assembled end of the bracket
+        found.append(toggle_positions(result.mechanism, t[k], t[k + 1], assembly=modes_at(at), xtol=xtol))
     s = np.where(np.isfinite(result.singularity), result.singularity, np.inf)
     for k in range(1, len(s) - 1):
         if ok[k - 1] and ok[k + 1] and s[k] < tol and s[k] <= s[k - 1] and s[k] <= s[k + 1]:
-            found.append(toggle_positions(result.mechanism, t[k - 1], t[k + 1], assembly=result.assembly, xtol=xtol))
+            found.append(toggle_positions(result.mechanism, t[k - 1], t[k + 1], assembly=modes_at(k - 1), xtol=xtol))
     return sorted(found, key=lambda p: p.t)
