@@ -26,7 +26,7 @@ from rich.console import Console
 from rich.table import Table
 
 from ..budget import format_bytes
-from ..synthesis.sweep import load_sweep, run_sweep
+from ..synthesis.sweep import connect_scheduler, load_sweep, run_sweep
 from .common import emit_json, memory, positive
 from .errors import bad_input, err_console
 from .output import check_output_folder
@@ -67,18 +67,6 @@ def sweep_size(plan, chunk_size: int, workers: int) -> dict:
     return {"designs": plan.n_designs, "chunks": plan.n_chunks(chunk_size), "chunk_size": chunk_size,
             "columns": columns, "result_bytes": result_bytes, "task_bytes": per_task, "lhs_bytes": lhs,
             "front_bytes": front, "estimated_seconds": plan.n_designs / rate, "workers": workers}
-
-
-def _connect(address: str, timeout: float):
-    try:
-        from distributed import Client
-    except ImportError:  # pragma: no cover
-        raise bad_input("running on a Dask cluster needs the 'distributed' package (pip install dask distributed)")
-    try:
-        return Client(address, timeout=timeout, set_as_default=False)
-    except Exception as exc:  # noqa: BLE001 - whatever stops the connection, the address is what to check
-        raise bad_input(f"cannot reach the Dask scheduler at {address!r} within {timeout:g} s "
-                        f"({type(exc).__name__}: {exc}); is it running, and is the address right?") from None
 
 
 def sweep(
@@ -127,7 +115,7 @@ def sweep(
         err_console.print(f"{plan.name}: {where}; ~{format_bytes(size['result_bytes'])} of results; estimated "
                           f"{_duration(size['estimated_seconds'])} on {nw} worker{'s' if nw != 1 else ''}"
                           + (" (plus the cluster's own workers)" if scheduler else ""), highlight=False, markup=False)
-    client = _connect(scheduler, timeout) if scheduler else None
+    client = connect_scheduler(scheduler, timeout) if scheduler else None
     try:
         res = run_sweep(plan, target, workers=workers, scheduler=client, chunk_size=chunk_size,
                         progress=not (quiet or as_json), overwrite=overwrite, timeout=timeout)

@@ -820,14 +820,18 @@ def _write_table(path: Path, table):
     _write_atomic_bytes(path, lambda tmp: pq.write_table(table, tmp, compression="zstd"))
 
 
-def _connect(scheduler: str, timeout: float):
+def connect_scheduler(scheduler: str, timeout: float):
+    """A Dask client of the scheduler at *scheduler*; :class:`SweepError` when it cannot be reached in *timeout* s."""
     try:
         from distributed import Client
     except ImportError:  # pragma: no cover
-        raise SweepError("running on a Dask cluster needs the 'distributed' package (pip install dask distributed)")
+        raise SweepError(
+            "running on a Dask cluster needs the 'distributed' package (pip install dask distributed)"
+        ) from None
     try:
         return Client(scheduler, timeout=timeout, set_as_default=False)
-    except (OSError, TimeoutError, ValueError) as exc:
+    except Exception as exc:  # noqa: BLE001 - whatever stops the connection (an unroutable address ends
+        # in a MemoryError inside the comm layer), the address is what to check
         raise SweepError(f"cannot reach the Dask scheduler at {scheduler!r} within {timeout:g} s "
                          f"({type(exc).__name__}: {exc}); is it running, and is the address right?") from None
 
@@ -962,7 +966,7 @@ def run_sweep(sweep, out, *, workers: int | None = None, scheduler: str | None =
     own_client = False
     if scheduler is not None:
         if isinstance(scheduler, str):
-            client, own_client = _connect(scheduler, timeout), True
+            client, own_client = connect_scheduler(scheduler, timeout), True
         else:
             client = scheduler
     n_chunks = plan.n_chunks(cs)
