@@ -4,8 +4,10 @@
 ``Rotor``, ``Slider``, ``RRR``, ``RRP`` and ``RPR`` groups as flat arrays (kind codes, body
 slots, local vectors as real pairs) and returns an object whose ``.solve(t, signs)`` gives
 the same arrays as ``DyadPlan._solve``: ``q, qd, qdd`` of shape (n, nq), rotations wrapped to
-(-pi, pi], and the singularity measure (n,).  The arithmetic mirrors the NumPy path of
-:mod:`.dyads` operation by operation, so results agree to rounding.
+(-pi, pi], and the singularity measure (n,).  One pass of the kernel over the samples gives the
+positions, velocities, accelerations, each group's singularity measure and the reductions a sweep
+needs (the smallest measure, the number of failed samples), into preallocated outputs; results
+agree with the NumPy path of :mod:`.dyads` to rounding (the tests hold them to 1e-12).
 
 Driver motions stay in Python: each driver's ``motion.evaluate(t)`` is computed before
 the kernel runs.  numba is imported lazily and is optional: without it, or for a plan with a
@@ -212,6 +214,9 @@ if AVAILABLE:
 
     @_jit
     def _kernel(gi, gf, signs, drv, solved, nb, fm, fa, q, qim, qd, qdd, sing, gs):
+        """All groups at every sample, in one pass: q, qd, qdd (n, nq), the groups' measures gs
+        (n, G) and their minimum per sample sing (n,) (NaN where the sample failed), filled in place.
+        Returns (smallest measure over the assembled samples, number of failed samples)."""
         n = q.shape[0]
         ns = nb + 1
         R = np.zeros(ns, dtype=np.complex128)
@@ -221,17 +226,18 @@ if AVAILABLE:
         W = np.zeros(ns)
         AL = np.zeros(ns)
         ng = gi.shape[0]
+        smin_all = 1.0
+        nfail = 0
         for i in range(n):
             smin = 1.0
             for g in range(ng):
                 kind = gi[g, 0]
-                f = gf[g]
                 gs[i, g] = 1.0
                 if kind == 0:  # Rotor
                     dr, kn, b = gi[g, 1], gi[g, 2], gi[g, 3]
-                    sgn, offset = f[4], f[5]
+                    sgn, offset = gf[g, 4], gf[g, 5]
                     wk, ak, Ek = W[kn], AL[kn], EE[kn]
-                    As = _mul(Ek, complex(f[0], f[1]), fm)
+                    As = _mul(Ek, complex(gf[g, 0], gf[g, 1]), fm)
                     p = R[kn] + As
                     v = RD[kn] + complex(0.0, wk) * As
                     a = RDD[kn] + _mul(complex(-wk * wk, ak), As, fm)
@@ -239,7 +245,7 @@ if AVAILABLE:
                     E = _mul(Ek, complex(math.cos(phi), math.sin(phi)), fm)
                     w = wk + sgn * drv[dr, 1, i]
                     al = ak + sgn * drv[dr, 2, i]
-                    As = _mul(E, complex(f[2], f[3]), fm)
+                    As = _mul(E, complex(gf[g, 2], gf[g, 3]), fm)
                     EE[b], W[b], AL[b] = E, w, al
                     R[b] = p - As
                     RD[b] = v - complex(0.0, w) * As
@@ -248,31 +254,31 @@ if AVAILABLE:
                     dr, ki, b = gi[g, 1], gi[g, 2], gi[g, 3]
                     fv, fd, fdd = drv[dr, 0, i], drv[dr, 1, i], drv[dr, 2, i]
                     w, al, E = W[ki], AL[ki], EE[ki]
-                    As = _mul(E, complex(f[0], f[1]), fm)
+                    As = _mul(E, complex(gf[g, 0], gf[g, 1]), fm)
                     p = R[ki] + As
                     v = RD[ki] + complex(0.0, w) * As
                     c2 = complex(-w * w, al)
                     a = RDD[ki] + _mul(c2, As, fm)
-                    u = _mul(E, complex(f[2], f[3]), fm)
+                    u = _mul(E, complex(gf[g, 2], gf[g, 3]), fm)
                     pj = p + fv * u
                     vj = v + fd * u + complex(0.0, fv * w) * u
                     aj = a + fdd * u + complex(0.0, 2.0 * w * fd) * u + _mul(fv * c2, u, fm)
-                    As = _mul(E, complex(f[4], f[5]), fm)
+                    As = _mul(E, complex(gf[g, 4], gf[g, 5]), fm)
                     EE[b], W[b], AL[b] = E, w, al
                     R[b] = pj - As
                     RD[b] = vj - complex(0.0, w) * As
                     RDD[b] = aj - _mul(c2, As, fm)
                 elif kind == 2:  # RRR
                     b1, b2, k1, k2 = gi[g, 1], gi[g, 2], gi[g, 3], gi[g, 4]
-                    L1s, L2s, sq = f[12], f[13], f[14]
+                    L1s, L2s, sq = gf[g, 12], gf[g, 13], gf[g, 14]
                     sign = signs[g, i]
                     w0, a0 = W[k1], AL[k1]
-                    As = _mul(EE[k1], complex(f[2], f[3]), fm)
+                    As = _mul(EE[k1], complex(gf[g, 2], gf[g, 3]), fm)
                     p1 = R[k1] + As
                     v1 = RD[k1] + complex(0.0, w0) * As
                     a1 = RDD[k1] + _mul(complex(-w0 * w0, a0), As, fm)
                     w0, a0 = W[k2], AL[k2]
-                    As = _mul(EE[k2], complex(f[6], f[7]), fm)
+                    As = _mul(EE[k2], complex(gf[g, 6], gf[g, 7]), fm)
                     p2 = R[k2] + As
                     v2 = RD[k2] + complex(0.0, w0) * As
                     a2 = RDD[k2] + _mul(complex(-w0 * w0, a0), As, fm)
@@ -293,14 +299,14 @@ if AVAILABLE:
                     da = a2 - a1 - (w2 * w2) * e2 + (w1 * w1) * e1
                     al1 = (e2.real * da.real + e2.imag * da.imag) / c
                     al2 = (e1.real * da.real + e1.imag * da.imag) / c
-                    E1 = _mul(e1, complex(f[8], f[9]), fm)
-                    E2 = _mul(e2, complex(f[10], f[11]), fm)
-                    As = _mul(E1, complex(f[0], f[1]), fm)
+                    E1 = _mul(e1, complex(gf[g, 8], gf[g, 9]), fm)
+                    E2 = _mul(e2, complex(gf[g, 10], gf[g, 11]), fm)
+                    As = _mul(E1, complex(gf[g, 0], gf[g, 1]), fm)
                     EE[b1], W[b1], AL[b1] = E1, w1, al1
                     R[b1] = p1 - As
                     RD[b1] = v1 - complex(0.0, w1) * As
                     RDD[b1] = a1 - _mul(complex(-w1 * w1, al1), As, fm)
-                    As = _mul(E2, complex(f[4], f[5]), fm)
+                    As = _mul(E2, complex(gf[g, 4], gf[g, 5]), fm)
                     EE[b2], W[b2], AL[b2] = E2, w2, al2
                     R[b2] = p2 - As
                     RD[b2] = v2 - complex(0.0, w2) * As
@@ -311,21 +317,21 @@ if AVAILABLE:
                         smin = mm
                 elif kind == 3:  # RRP
                     rod, sl, k1, k2 = gi[g, 1], gi[g, 2], gi[g, 3], gi[g, 4]
-                    L1s, sq = f[14], f[15]
+                    L1s, sq = gf[g, 14], gf[g, 15]
                     sign = signs[g, i]
                     w0, a0 = W[k1], AL[k1]
-                    As = _mul(EE[k1], complex(f[2], f[3]), fm)
+                    As = _mul(EE[k1], complex(gf[g, 2], gf[g, 3]), fm)
                     p1 = R[k1] + As
                     v1 = RD[k1] + complex(0.0, w0) * As
                     a1 = RDD[k1] + _mul(complex(-w0 * w0, a0), As, fm)
                     wK, alK, EK = W[k2], AL[k2], EE[k2]
                     cK = complex(-wK * wK, alK)
-                    As = _mul(EK, complex(f[4], f[5]), fm)
+                    As = _mul(EK, complex(gf[g, 4], gf[g, 5]), fm)
                     pc = R[k2] + As
                     vc = RD[k2] + complex(0.0, wK) * As
                     ac = RDD[k2] + _mul(cK, As, fm)
-                    u = _mul(EK, complex(f[6], f[7]), fm)
-                    off = _mul(EK, complex(f[8], f[9]), fm)
+                    u = _mul(EK, complex(gf[g, 6], gf[g, 7]), fm)
+                    off = _mul(EK, complex(gf[g, 8], gf[g, 9]), fm)
                     L0 = pc + off
                     vL = vc + complex(0.0, wK) * off
                     aL = ac + _mul(cK, off, fm)
@@ -351,13 +357,13 @@ if AVAILABLE:
                     ra = am - a1
                     w1 = (e1.real * rel.imag - e1.imag * rel.real) / L1s
                     al1 = (e1.real * ra.imag - e1.imag * ra.real) / L1s
-                    E1 = _mul(e1, complex(f[12], f[13]), fm)
-                    As = _mul(E1, complex(f[0], f[1]), fm)
+                    E1 = _mul(e1, complex(gf[g, 12], gf[g, 13]), fm)
+                    As = _mul(E1, complex(gf[g, 0], gf[g, 1]), fm)
                     EE[rod], W[rod], AL[rod] = E1, w1, al1
                     R[rod] = p1 - As
                     RD[rod] = v1 - complex(0.0, w1) * As
                     RDD[rod] = a1 - _mul(complex(-w1 * w1, al1), As, fm)
-                    As = _mul(EK, complex(f[10], f[11]), fm)
+                    As = _mul(EK, complex(gf[g, 10], gf[g, 11]), fm)
                     EE[sl], W[sl], AL[sl] = EK, wK, alK
                     R[sl] = m - As
                     RD[sl] = vm - complex(0.0, wK) * As
@@ -369,15 +375,15 @@ if AVAILABLE:
                 else:  # RPR
                     bg, bs, kg, ks = gi[g, 1], gi[g, 2], gi[g, 3], gi[g, 4]
                     set_g, set_s = gi[g, 5], gi[g, 6]
-                    angh, c = f[10], f[11]
+                    angh, c = gf[g, 10], gf[g, 11]
                     sign = signs[g, i]
                     w0, a0 = W[kg], AL[kg]
-                    As = _mul(EE[kg], complex(f[2], f[3]), fm)
+                    As = _mul(EE[kg], complex(gf[g, 2], gf[g, 3]), fm)
                     gp = R[kg] + As
                     gv = RD[kg] + complex(0.0, w0) * As
                     ga = RDD[kg] + _mul(complex(-w0 * w0, a0), As, fm)
                     w0, a0 = W[ks], AL[ks]
-                    As = _mul(EE[ks], complex(f[6], f[7]), fm)
+                    As = _mul(EE[ks], complex(gf[g, 6], gf[g, 7]), fm)
                     sp = R[ks] + As
                     sv = RD[ks] + complex(0.0, w0) * As
                     sa = RDD[ks] + _mul(complex(-w0 * w0, a0), As, fm)
@@ -390,7 +396,7 @@ if AVAILABLE:
                         cosx = 1.0 if cosx > 0 else -1.0
                     phi = math.atan2(D.imag, D.real) - angh + sign * np.arccos(cosx)
                     E = complex(math.cos(phi), math.sin(phi))
-                    Eh = _mul(E, complex(f[8], f[9]), fm)
+                    Eh = _mul(E, complex(gf[g, 8], gf[g, 9]), fm)
                     den = Eh.real * D.imag - Eh.imag * D.real
                     w = -(Eh.real * Dd.real + Eh.imag * Dd.imag) / den
                     al = (w * w * (Eh.real * D.real + Eh.imag * D.imag)
@@ -398,13 +404,13 @@ if AVAILABLE:
                           - (Eh.real * Ddd.real + Eh.imag * Ddd.imag)) / den
                     cw = complex(-w * w, al)
                     if set_g:
-                        As = _mul(E, complex(f[0], f[1]), fm)
+                        As = _mul(E, complex(gf[g, 0], gf[g, 1]), fm)
                         EE[bg], W[bg], AL[bg] = E, w, al
                         R[bg] = gp - As
                         RD[bg] = gv - complex(0.0, w) * As
                         RDD[bg] = ga - _mul(cw, As, fm)
                     if set_s:
-                        As = _mul(E, complex(f[4], f[5]), fm)
+                        As = _mul(E, complex(gf[g, 4], gf[g, 5]), fm)
                         EE[bs], W[bs], AL[bs] = E, w, al
                         R[bs] = sp - As
                         RD[bs] = sv - complex(0.0, w) * As
@@ -422,7 +428,7 @@ if AVAILABLE:
                 r, E = R[s], EE[s]
                 q[i, 3 * b] = r.real
                 q[i, 3 * b + 1] = r.imag
-                q[i, 3 * b + 2] = E.real  # np.arctan2 makes it the rotation, afterwards
+                q[i, 3 * b + 2] = E.real  # the rotation, by one vectorised arctan2 afterwards
                 qim[i, b] = E.imag
                 rd, rdd = RD[s], RDD[s]
                 qd[i, 3 * b] = rd.real
@@ -433,7 +439,16 @@ if AVAILABLE:
                 qdd[i, 3 * b + 2] = AL[s]
                 if not (math.isfinite(r.real) and math.isfinite(r.imag) and E.real == E.real and E.imag == E.imag):
                     ok = False
-            sing[i] = smin if ok else np.nan
+            if ok:
+                sing[i] = smin
+                if smin < smin_all:
+                    smin_all = smin
+            else:
+                sing[i] = np.nan
+                nfail += 1
+                for g in range(ng):
+                    gs[i, g] = np.nan
+        return smin_all, nfail
 
     @_jit
     def unwrap_rotations(q):
@@ -491,6 +506,8 @@ class CompiledPlan:
         self.driver_rows = np.array([index[n] for n in enc.driver_names], dtype=np.int64)
         self.solved = enc.solved
         self.n_groups = len(plan.groups)
+        self._identity_rows = bool(np.array_equal(self.driver_rows, np.arange(len(plan.mechanism.drivers))))
+        self._full = bool(self.solved.all())
 
     def solve_values(self, drv, signs):
         """The plan at driver values.
@@ -509,27 +526,49 @@ class CompiledPlan:
         measures : ndarray, shape (n, n_groups)
             Each group's singularity measure (1 for driven groups); NaN rows where a sample failed.
         """
-        drv = np.ascontiguousarray(drv[self.driver_rows], dtype=float)
+        return self.solve_all(drv, signs)[:4]
+
+    def solve_all(self, drv, signs):
+        """:meth:`solve_values` and, from the same pass of the kernel, the reductions a sweep needs.
+
+        Returns
+        -------
+        q, qd, qdd, measures
+            As :meth:`solve_values`.
+        singularity : ndarray, shape (n,)
+            Smallest group measure per sample, NaN where the sample failed.
+        smallest : float
+            Smallest measure over the assembled samples (1.0 when none).
+        n_failed : int
+            Samples that failed.
+        """
+        if not self._identity_rows:
+            drv = drv[self.driver_rows]
+        if drv.dtype != np.float64 or not drv.flags.c_contiguous:
+            drv = np.ascontiguousarray(drv, dtype=np.float64)
         n = drv.shape[-1]
-        signs = np.asarray(signs, dtype=float)
+        signs = np.asarray(signs, dtype=np.float64)
         if signs.ndim == 1:
-            signs = np.broadcast_to(signs[:, None], (len(signs), n))
+            if signs.shape != (self.n_groups,):
+                raise ValueError(f"expected signs of shape ({self.n_groups},), got {signs.shape}")
+            signs = np.broadcast_to(signs[:, None], (self.n_groups, n))
         if signs.shape != (self.n_groups, n):
             raise ValueError(f"expected signs of shape ({self.n_groups}, {n}), got {signs.shape}")
-        signs = np.ascontiguousarray(signs)
-        full = bool(self.solved.all())
-        make = np.empty if full else (lambda s: np.full(s, np.nan))
-        q, qd, qdd = make((n, 3 * self.nb)), make((n, 3 * self.nb)), make((n, 3 * self.nb))
+        # a broadcast (stride 0) view is read as it is: no copy of one sign per sample
+        nq = 3 * self.nb
+        if self._full:
+            q, qd, qdd = np.empty((n, nq)), np.empty((n, nq)), np.empty((n, nq))
+        else:
+            q, qd, qdd = np.full((n, nq), np.nan), np.full((n, nq), np.nan), np.full((n, nq), np.nan)
         sing = np.empty(n)
         gs = np.empty((n, self.n_groups))
         qim = np.empty((n, self.nb))
-        _kernel(self.gi, self.gf, signs, drv, self.solved, self.nb, _FUSED_MUL, _FUSED_ABS,
-                q, qim, qd, qdd, sing, gs)
-        # rotations = np.angle(E) as the NumPy path takes it (NumPy's arctan2 loop, not libm's atan2)
+        smin, nfail = _kernel(self.gi, self.gf, signs, drv, self.solved, self.nb, _FUSED_MUL, _FUSED_ABS,
+                              q, qim, qd, qdd, sing, gs)
+        # rotations: one vectorised (SIMD) arctan2 over the kernel's cos/sin, cheaper than atan2 per sample
         phi = q[:, 2::3]
         np.arctan2(qim, phi, out=phi)
-        gs[~np.isfinite(sing)] = np.nan
-        return q, qd, qdd, gs
+        return q, qd, qdd, gs, sing, smin, nfail
 
     def solve(self, t, signs):
         """``q, qd, qdd`` (n, nq), rotations wrapped to (-pi, pi], and the singularity measure (n,)."""
@@ -538,8 +577,7 @@ class CompiledPlan:
         for k, m in zip(self.driver_rows, self.motions):
             f, fd, fdd = m.evaluate(t)
             mech_drv[k, 0], mech_drv[k, 1], mech_drv[k, 2] = f, fd, fdd
-        q, qd, qdd, gs = self.solve_values(mech_drv, signs)
-        sing = np.min(gs, axis=1) if gs.shape[1] else np.ones(len(t))
+        q, qd, qdd, _, sing, _, _ = self.solve_all(mech_drv, signs)
         return q, qd, qdd, sing
 
 

@@ -94,7 +94,7 @@ def isolated_singular(ok, gm):
     return iso
 
 
-def track(solve_fixed, drv, signs0, B, n, inputs, length, keyed):
+def track(solve_fixed, drv, signs0, B, n, inputs, length, keyed, first=None):
     """Solve a batch of sweeps on the branches that are smooth in velocity.
 
     Parameters
@@ -110,6 +110,8 @@ def track(solve_fixed, drv, signs0, B, n, inputs, length, keyed):
         Characteristic length, m.
     keyed : ndarray of bool, shape (G,)
         Groups with two assembly modes.
+    first : tuple, optional
+        ``solve_fixed(drv, signs0)`` when the caller has it already (not solved again).
 
     Returns
     -------
@@ -119,7 +121,7 @@ def track(solve_fixed, drv, signs0, B, n, inputs, length, keyed):
     """
     G = len(signs0)
     signs0 = np.asarray(signs0, float)
-    q, qd, qdd, gm = solve_fixed(drv, signs0)
+    q, qd, qdd, gm = solve_fixed(drv, signs0) if first is None else first
     S = np.broadcast_to(signs0, (B * n, G))  # read-only until a flip
     if G == 0 or not keyed.any() or n < 3:
         return q, qd, qdd, gm, S

@@ -89,6 +89,20 @@ class _Solver:
     def unavailable(self, mech):  # pragma: no cover - interface
         raise NotImplementedError
 
+    def solve_first(self, mech, drv, signs):
+        """``solve_fixed`` and the reductions a sweep decides on: ``q, qd, qdd, measures`` and the
+        smallest measure per sample (NaN where failed), the smallest over the assembled samples, and
+        whether every sample assembled."""
+        q, qd, qdd, gm = self.solve_fixed(mech, drv, signs)
+        if gm.shape[1]:
+            sing = np.min(gm, axis=1)
+        else:
+            sing = np.where(np.all(np.isfinite(q), axis=1), 1.0, np.nan)
+        ok = np.isfinite(sing)
+        all_ok = bool(ok.all())
+        smin = float(np.min(sing if all_ok else sing[ok], initial=1.0))
+        return q, qd, qdd, gm, sing, smin, all_ok
+
 
 class ClosedFormSolver(_Solver):
     """The textbook closed form of a recognised classic mechanism (four-bar, slider-crank,
@@ -133,6 +147,13 @@ class DyadSolver(_Solver):
 
     def solve_fixed(self, mech, drv, signs):
         return dyad_plan(mech).solve_values(drv, signs)
+
+    def solve_first(self, mech, drv, signs):
+        cp = dyad_plan(mech)._compiled()
+        if cp is None:
+            return super().solve_first(mech, drv, signs)
+        q, qd, qdd, gm, sing, smin, n_failed = cp.solve_all(drv, signs)  # one pass, reductions included
+        return q, qd, qdd, gm, sing, smin, n_failed == 0
 
 
 class NewtonSolver(_Solver):
@@ -285,7 +306,14 @@ def _solve(mech, solver, modes, x, xd, xdd, t, progress=None):
     with np.errstate(all="ignore"):
         S = None
         if solver.tracks:
-            q, qd, qdd, gm, S = B.track(lambda d, s: solver.solve_fixed(mech, d, s), drv, signs0, nb, n, x, L, keyed)
+            q, qd, qdd, gm, sing, smin, all_ok = solver.solve_first(mech, drv, signs0)
+            if all_ok and smin >= B.CANDIDATE_TOL:
+                # every sample assembled and well away from a change point or a singular pose: one
+                # mode throughout, nothing to track or repair (the common case, no further reductions)
+                return _result_clean(mech, solver, modes, keys, keyed, signs0, q, qd, qdd, sing,
+                                     x, xd, xdd, t, nb, n)
+            q, qd, qdd, gm, S = B.track(lambda d, s: solver.solve_fixed(mech, d, s), drv, signs0, nb, n, x, L,
+                                        keyed, first=(q, qd, qdd, gm))
             sing = np.min(gm, axis=1) if gm.shape[1] else np.where(np.all(np.isfinite(q), axis=1), 1.0, np.nan)
             failed_code = NOT_ASSEMBLED
         else:
@@ -335,6 +363,24 @@ def _solve(mech, solver, modes, x, xd, xdd, t, progress=None):
     import dataclasses
 
     return dataclasses.replace(res, message=_message(res) if flat else _batch_message(res))
+
+
+def _result_clean(mech, solver, modes, keys, keyed, signs0, q, qd, qdd, sing, x, xd, xdd, t, nb, n):
+    """The KinematicResult of sweeps that assembled everywhere on one mode, away from singular poses."""
+    N = nb * n
+    q3 = q.reshape(nb, n, -1)
+    for b in range(nb):
+        _unwrap(q3[b])
+    mode_keys = tuple(k for k in keys if k is not None)
+    S = np.broadcast_to(np.asarray(signs0, dtype=float), (N, len(keys)))
+    mode_arr, _ = _mode_record(mech, q, keyed, keys, nb, n, None, np.zeros(N, dtype=bool), S, solver.name, True)
+    nd = x.shape[-1]
+    shp = (n,) if nb == 1 else (nb, n)
+    return KinematicResult(
+        mech, t, q.reshape(shp + (-1,)), qd.reshape(shp + (-1,)), qdd.reshape(shp + (-1,)),
+        x.reshape(shp + (nd,)), xd.reshape(shp + (nd,)).copy(), xdd.reshape(shp + (nd,)).copy(),
+        np.zeros(shp, dtype=np.int8), sing.reshape(shp), modes, solver.name, "all samples assembled",
+        mode_keys, mode_arr.reshape(shp + (len(mode_keys),)), ())
 
 
 def _unwrap(q):
