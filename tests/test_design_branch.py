@@ -268,6 +268,8 @@ def test_cli_four_bar_reports_the_solved_branch(capsys, tmp_path, mode):
     assert code == 0
     c = s["design"]["classic"]
     assert c["branch"] == ("open" if mode == "as_sketched" else "crossed")
+    assert s["assembly"] == s["assembly_solved"] == c["assembly_modes"] == {"B": mode}
+    assert s["passages"] == []
     # the table's rocker angle range (the summary's own body ranges) is the limit positions' range
     lo, hi = s["bodies"]["rocker"]["angle_deg"]
     r = sorted(np.array(c["limit_positions"]["rocker_deg"]) % 360)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from .coupler import coupler_curve
-from .design import design_summary
+from .design import design_summary, solved_modes
 from .mobility import mobility
 from .results import NEAR_SINGULAR, NOT_ASSEMBLED, STATUS_NAMES, KinematicResult
 
@@ -15,12 +15,26 @@ def _rng(x):
     return (float(x.min()), float(x.max())) if x.size else (float("nan"), float("nan"))
 
 
+def _solved(res: KinematicResult) -> dict:
+    """The mode of each assembly key over the assembled samples, as solved."""
+    M = solved_modes(res)
+    ok = res.status < NOT_ASSEMBLED
+    word = {1: "as_sketched", -1: "mirrored"}
+    out = {}
+    for c, key in enumerate(res.mode_keys):
+        vals = set(np.unique(M[ok, c] if ok.any() else M[:, c]).tolist())
+        out[key] = word[vals.pop()] if len(vals) == 1 else "mixed"
+    return out
+
+
 def summarize(res: KinematicResult) -> dict:
     """A JSON-ready summary of a sweep (SI units; angles also in degrees).
 
-    Keys: ``mechanism``, ``mobility``, ``method``, ``assembly``, ``samples``,
-    ``assembled``, ``failed_ranges``, ``singular_positions``, ``bodies``,
-    ``points``, ``message``.
+    Keys: ``mechanism``, ``mobility``, ``method``, ``assembly`` (the modes requested),
+    ``assembly_solved`` (the mode each dyad was solved on over the assembled samples:
+    "as_sketched", "mirrored" or "mixed" where the sweep passed a change point), ``passages``,
+    ``samples``, ``assembled``, ``failed_ranges``, ``singular_positions``, ``design`` (every
+    design number, on the branch solved), ``bodies``, ``points``, ``message``.
     """
     mech = res.mechanism
     mob = mobility(mech)
@@ -30,6 +44,10 @@ def summarize(res: KinematicResult) -> dict:
                      "explanation": mob.explanation},
         "method": res.method,
         "assembly": dict(res.assembly),
+        "assembly_solved": _solved(res),
+        "passages": [{"index": int(p.index), "t": float(res.t[p.index]) if 0 <= p.index < res.n_samples else None,
+                      "kind": p.kind, "joint": p.joint, "change": p.change, "modes": dict(p.modes)}
+                     for p in res.passages],
         "samples": int(res.n_samples),
         "assembled": int(np.sum(res.status < NOT_ASSEMBLED)),
         "message": res.message,
