@@ -294,3 +294,18 @@ def test_cli_slider_crank_reports_dead_centres_with_sign(capsys, tmp_path, mode)
     lo, hi = sorted((x_ext, x_fold))
     step = 2 * math.pi * 0.0508 / (STEPS - 1)   # the crank pin's travel per sample bounds the slider's
     assert lo - 1e-12 <= xlo <= lo + step and hi - step <= xhi <= hi + 1e-12
+
+
+@pytest.mark.parametrize("mode", ["as_sketched", "mirrored"])
+def test_crank_shaper_ram_on_the_solved_side(mode):
+    mech = catalogue.crank_shaper()
+    res = solve_sweep(mech, steps=STEPS, assembly={"C": mode})
+    c = summarize(res)["design"]["classic"]
+    assert c["branch"] == ("right" if mode == "as_sketched" else "left")
+    B, _, _ = res.point_at("link", _joint(mech, "B").at)
+    C, _, _ = res.point_at("ram", _joint(mech, "C").at)
+    assert set(np.sign(C[:, 0] - B[:, 0]).tolist()) == {1.0 if mode == "as_sketched" else -1.0}
+    lim = c["limit_positions"]
+    lo, hi = sorted(lim["ram_x"])
+    _check_extremes(C[:, 0], lo, hi)
+    assert lim["stroke"] == pytest.approx(np.ptp(C[:, 0]), rel=1e-4)

@@ -78,8 +78,9 @@ def solved_branches(res: KinematicResult, desc=None) -> dict:
         ``branch`` (the name, e.g. "open"/"crossed", "right"/"left"; "mixed" when the sweep passes a
         change point onto the other branch), ``sketch_branch`` (the sketch's), ``modes`` (assembly key
         -> "as_sketched" | "mirrored" | "mixed"), ``segments`` (list of ``{"branch", "from", "to"}``,
-        inclusive sample indices of assembled runs, in sweep order) and, where the classic mechanism
-        has a second dyad (crank-shaper, slider-driven slider-crank), ``branches`` for it.
+        inclusive sample indices of assembled runs, in sweep order) and, where another dyad switches
+        something else (a slider-driven slider-crank's crank "above"/"below", a crank-shaper's
+        "lever flipped"), ``branches``: ``{its key: its branch}``.
     """
     from .classic import recognize
 
@@ -88,47 +89,51 @@ def solved_branches(res: KinematicResult, desc=None) -> dict:
     M = solved_modes(res)
     ok = np.asarray(res.status) < NOT_ASSEMBLED
     akeys = list(desc.assembly_keys)
-    main = akeys[0] if akeys else None
+    # the key that switches the branch named by desc.branch (open/crossed, right/left, positive/negative)
+    main = next((k for k in akeys if desc.assembly_keys[k] == _OPPOSITE.get(desc.branch)), None)
     word = {1: "as_sketched", -1: "mirrored"}
     col = {k: M[:, keys.index(k)] for k in akeys if k in keys}
+    for k in akeys:
+        if k not in col:  # a key the result does not record: the mode requested
+            col[k] = np.full(res.n_samples, -1 if res.assembly.get(k) == "mirrored" else 1, dtype=np.int8)
+    sel = ok if ok.any() else np.ones(res.n_samples, bool)
     modes_out = {}
     for k in akeys:
-        if k not in col:
-            modes_out[k] = res.assembly.get(k, "as_sketched")
-            continue
-        vals = set(np.unique(col[k][ok]).tolist()) if ok.any() else {int(col[k][0])}
+        vals = set(np.unique(col[k][sel]).tolist())
         modes_out[k] = word[vals.pop()] if len(vals) == 1 else "mixed"
 
-    def name_at(sign):
-        return desc.branch if sign > 0 else desc.assembly_keys[main]
+    def name_at(key, sketch_name, sign):
+        return sketch_name if sign > 0 else desc.assembly_keys[key]
 
-    if main is None:
-        return {"branch": desc.branch, "sketch_branch": desc.branch, "modes": modes_out, "segments": []}
-    main_col = col.get(main)
-    if main_col is None:
-        s0 = -1 if res.assembly.get(main) == "mirrored" else 1
-        main_col = np.full(res.n_samples, s0, dtype=np.int8)
     segments = []
-    for k in np.nonzero(ok)[0]:
-        b = name_at(int(main_col[k]))
-        if segments and segments[-1]["branch"] == b and segments[-1]["to"] == k - 1:
-            segments[-1]["to"] = int(k)
-        else:
-            segments.append({"branch": b, "from": int(k), "to": int(k)})
-    names = {s["branch"] for s in segments}
-    branch = names.pop() if len(names) == 1 else ("mixed" if names else name_at(int(main_col[0])))
+    if main is not None:
+        for k in np.nonzero(ok)[0]:
+            b = name_at(main, desc.branch, int(col[main][k]))
+            if segments and segments[-1]["branch"] == b and segments[-1]["to"] == k - 1:
+                segments[-1]["to"] = int(k)
+            else:
+                segments.append({"branch": b, "from": int(k), "to": int(k)})
+        names = {sg["branch"] for sg in segments}
+        branch = names.pop() if len(names) == 1 else ("mixed" if names else name_at(main, desc.branch, col[main][0]))
+    else:
+        branch = desc.branch
     out = {"branch": branch, "sketch_branch": desc.branch, "modes": modes_out, "segments": segments}
+    # the other dyads' branches: a slider-driven slider-crank's crank (above/below), a crank-shaper's lever
     extra = {}
-    for k in akeys[1:]:
-        if desc.kind == "crank_shaper" and k in col:  # the ram's side of the link
-            vals = set(np.unique(col[k][ok]).tolist())
-            extra["ram"] = (desc.branch if 1 in vals else desc.assembly_keys[k]) if len(vals) == 1 else "mixed"
-    if desc.kind == "slider_crank" and desc.driver == "slider" and main in col:
-        extra["crank"] = ({1: desc.branches.get("crank"), -1: desc.assembly_keys[main]}[int(main_col[ok][0])]
-                          if ok.any() and len(set(main_col[ok].tolist())) == 1 else "mixed")
+    for k in akeys:
+        if k == main:
+            continue
+        mirrored_name = desc.assembly_keys[k]
+        sketch_name = desc.branches.get("crank") if mirrored_name in ("above", "below") else "as sketched"
+        vals = set(np.unique(col[k][sel]).tolist())
+        extra[k] = name_at(k, sketch_name, vals.pop()) if len(vals) == 1 else "mixed"
     if extra:
         out["branches"] = extra
     return out
+
+
+_OPPOSITE = {"open": "crossed", "crossed": "open", "right": "left", "left": "right",
+             "positive": "negative", "negative": "positive"}
 
 
 def classic_numbers(res: KinematicResult) -> dict | None:
@@ -188,7 +193,7 @@ def classic_numbers(res: KinematicResult) -> dict | None:
         per = [sc(b) for b in solved if b in ("right", "left")]
         _put_limits(out, per)
     elif desc.kind == "crank_shaper":
-        ram = sol.get("branches", {}).get("ram", desc.branch)
+        ram = sol["branch"]  # the ram's side of the link (right/left)
         try:
             lim = crank_shaper_limit_positions(L["crank"], L["pivot_distance"], L.get("lever"), L.get("link"),
                                                L.get("ram_height"), ram_branch=ram if ram in ("right", "left")
