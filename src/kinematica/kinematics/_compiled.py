@@ -65,6 +65,7 @@ class _Encoder:
         self.motions = []
         self.driver_names = []
         self.solved = np.zeros(mech.n_bodies, dtype=np.int64)
+        self.n_rotors = 0  # Rotor groups: their cos/sin come vectorised into the kernel
 
     def put(self, k, ints, cplx=(), reals=()):
         self.gi[k, :len(ints)] = ints
@@ -98,7 +99,8 @@ def _encode(plan):
                 known, b, sgn = d.j, d.i, -1.0
             sk = _c(jt.s_i) if jt.i == known else _c(jt.s_j)
             sb = _c(jt.s_j) if jt.j == b else _c(jt.s_i)
-            en.put(k, [code, en.driver(d), _slot(known), _slot(b)], [sk, sb], [sgn, d.offset])
+            en.put(k, [code, en.driver(d), _slot(known), _slot(b), en.n_rotors], [sk, sb], [sgn, d.offset])
+            en.n_rotors += 1
             bodies = [b]
         elif code == SLIDER:
             d, = g.elements
@@ -213,7 +215,7 @@ if AVAILABLE:
         return math.sqrt(_fma(ratio, ratio, 1.0)) * larger
 
     @_jit
-    def _kernel(gi, gf, signs, drv, solved, nb, fm, fa, q, qim, qd, qdd, sing, gs):
+    def _kernel(gi, gf, signs, drv, trig, solved, nb, fm, fa, q, qim, qd, qdd, sing, gs):
         """All groups at every sample, in one pass: q, qd, qdd (n, nq), the groups' measures gs
         (n, G) and their minimum per sample sing (n,) (NaN where the sample failed), filled in place.
         Returns (smallest measure over the assembled samples, number of failed samples)."""
@@ -235,14 +237,14 @@ if AVAILABLE:
                 gs[i, g] = 1.0
                 if kind == 0:  # Rotor
                     dr, kn, b = gi[g, 1], gi[g, 2], gi[g, 3]
-                    sgn, offset = gf[g, 4], gf[g, 5]
+                    sgn = gf[g, 4]
                     wk, ak, Ek = W[kn], AL[kn], EE[kn]
                     As = _mul(Ek, complex(gf[g, 0], gf[g, 1]), fm)
                     p = R[kn] + As
                     v = RD[kn] + complex(0.0, wk) * As
                     a = RDD[kn] + _mul(complex(-wk * wk, ak), As, fm)
-                    phi = sgn * (drv[dr, 0, i] - offset)
-                    E = _mul(Ek, complex(math.cos(phi), math.sin(phi)), fm)
+                    rr = gi[g, 4]  # cos, sin of sgn * (value - offset), computed before the kernel
+                    E = _mul(Ek, complex(trig[rr, 0, i], trig[rr, 1, i]), fm)
                     w = wk + sgn * drv[dr, 1, i]
                     al = ak + sgn * drv[dr, 2, i]
                     As = _mul(E, complex(gf[g, 2], gf[g, 3]), fm)
@@ -470,17 +472,22 @@ if AVAILABLE:
                 m += 1
         if m == 0:
             return
+        # row by row (the rows of q are contiguous), every rotation column at once
+        prev = np.empty(nb)
+        corr = np.zeros(nb)
+        shift = np.empty(nb)
+        i0 = rows[0]
         for b in range(nb):
             col = 3 * b + 2
-            i0 = rows[0]
-            prev = q[i0, col]
-            shift = twopi * np.round(prev / twopi)
-            q[i0, col] = prev - shift
-            corr = 0.0
-            for k in range(1, m):
-                i = rows[k]
+            prev[b] = q[i0, col]
+            shift[b] = twopi * np.round(prev[b] / twopi)
+            q[i0, col] = prev[b] - shift[b]
+        for k in range(1, m):
+            i = rows[k]
+            for b in range(nb):
+                col = 3 * b + 2
                 cur = q[i, col]
-                dd = cur - prev
+                dd = cur - prev[b]
                 if abs(dd) >= np.pi:  # np.unwrap's correction (period 2 pi, discont pi)
                     mod = np.fmod(dd + np.pi, twopi)
                     if mod < 0.0:
@@ -490,9 +497,9 @@ if AVAILABLE:
                     ddmod = mod - np.pi
                     if ddmod == -np.pi and dd > 0:
                         ddmod = np.pi
-                    corr += ddmod - dd
-                q[i, col] = (cur + corr) - shift
-                prev = cur
+                    corr[b] += ddmod - dd
+                q[i, col] = (cur + corr[b]) - shift[b]
+                prev[b] = cur
 
 
 class CompiledPlan:
@@ -508,6 +515,8 @@ class CompiledPlan:
         self.n_groups = len(plan.groups)
         self._identity_rows = bool(np.array_equal(self.driver_rows, np.arange(len(plan.mechanism.drivers))))
         self._full = bool(self.solved.all())
+        self._rotors = [(int(self.gi[g, 1]), float(self.gf[g, 4]), float(self.gf[g, 5]))
+                        for g in range(self.n_groups) if self.gi[g, 0] == ROTOR]
 
     def solve_values(self, drv, signs):
         """The plan at driver values.
@@ -563,7 +572,13 @@ class CompiledPlan:
         sing = np.empty(n)
         gs = np.empty((n, self.n_groups))
         qim = np.empty((n, self.nb))
-        smin, nfail = _kernel(self.gi, self.gf, signs, drv, self.solved, self.nb, _FUSED_MUL, _FUSED_ABS,
+        # the rotors' cos/sin by NumPy's vectorised (SIMD) loops: cheaper than libm per sample
+        trig = np.empty((len(self._rotors), 2, n))
+        for r, (dr, sgn, offset) in enumerate(self._rotors):
+            phi = sgn * (drv[dr, 0] - offset)
+            np.cos(phi, out=trig[r, 0])
+            np.sin(phi, out=trig[r, 1])
+        smin, nfail = _kernel(self.gi, self.gf, signs, drv, trig, self.solved, self.nb, _FUSED_MUL, _FUSED_ABS,
                               q, qim, qd, qdd, sing, gs)
         # rotations: one vectorised (SIMD) arctan2 over the kernel's cos/sin, cheaper than atan2 per sample
         phi = q[:, 2::3]

@@ -372,8 +372,13 @@ def _result_clean(mech, solver, modes, keys, keyed, signs0, q, qd, qdd, sing, x,
     for b in range(nb):
         _unwrap(q3[b])
     mode_keys = tuple(k for k in keys if k is not None)
-    S = np.broadcast_to(np.asarray(signs0, dtype=float), (N, len(keys)))
-    mode_arr, _ = _mode_record(mech, q, keyed, keys, nb, n, None, np.zeros(N, dtype=bool), S, solver.name, True)
+    # one mode throughout: the dyads' signs are orientation signs (as sketched = the sketch's sign),
+    # the closed forms' +1 as sketched / -1 mirrored (as _mode_record reads them)
+    row = np.asarray(signs0, dtype=float)[keyed]
+    if solver.name == "dyads":
+        row = row * _sketch_signs(mech)
+    mode_arr = np.empty((N, len(mode_keys)), dtype=np.int8)
+    mode_arr[:] = row.astype(np.int8)
     nd = x.shape[-1]
     shp = (n,) if nb == 1 else (nb, n)
     return KinematicResult(
@@ -381,6 +386,12 @@ def _result_clean(mech, solver, modes, keys, keyed, signs0, q, qd, qdd, sing, x,
         x.reshape(shp + (nd,)), xd.reshape(shp + (nd,)).copy(), xdd.reshape(shp + (nd,)).copy(),
         np.zeros(shp, dtype=np.int8), sing.reshape(shp), modes, solver.name, "all samples assembled",
         mode_keys, mode_arr.reshape(shp + (len(mode_keys),)), ())
+
+
+def _sketch_signs(mech):
+    """The sketch's assembly sign of each keyed group of the dyad plan (cached per mechanism)."""
+    return _cached(mech, "sketch_signs",
+                   lambda: np.array([g.sign for g in dyad_plan(mech).groups if g.key is not None], dtype=float))
 
 
 def _unwrap(q):
