@@ -35,10 +35,10 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import bench_sweep as BS  # noqa: E402  (the peer builders and timing helpers)
-
-from kinematica.kinematics import solve_sweep  # noqa: E402
 from kinematica.kinematics import closed_form as CF  # noqa: E402
-from kinematica.kinematics.classic import closed_form_sweep, recognize  # noqa: E402
+from kinematica.kinematics import solve_sweep  # noqa: E402
+from kinematica.kinematics.classic import recognize  # noqa: E402
+from kinematica.kinematics.sweep import closed_form_sweep  # noqa: E402
 
 N_FULL, N_QUICK = 1_000_000, 20_000
 PYSLVS_MAX = 20_000

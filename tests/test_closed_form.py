@@ -15,9 +15,10 @@ from hypothesis import strategies as st
 
 from kinematica import load_mechanism
 from kinematica.errors import KinematicaError
-from kinematica.kinematics import solve_sweep
 from kinematica.kinematics import closed_form as CF
-from kinematica.kinematics.classic import closed_form_sweep, recognize
+from kinematica.kinematics import solve_sweep
+from kinematica.kinematics.classic import recognize
+from kinematica.kinematics.sweep import closed_form_sweep
 from kinematica.model.catalogue import CATALOGUE, _finish, four_bar, slider_crank
 from kinematica.model.mechanism import analysis_duration
 

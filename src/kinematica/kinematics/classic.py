@@ -3,8 +3,9 @@
 :func:`recognize` says whether a :class:`~kinematica.model.Mechanism` is, topologically and
 geometrically, a four-bar, an offset slider-crank (crank- or slider-driven), an inverted
 slider-crank or the crank-shaper quick-return, whatever its bodies and joints are called;
-:func:`closed_form_sweep` then fills the same :class:`~.results.KinematicResult` as
-:func:`~.sweep.solve_sweep` from the closed forms of :mod:`.closed_form` (``method="closed_form"``).
+:func:`closed_form_values` solves them at driver values from the closed forms of :mod:`.closed_form`;
+:func:`~.sweep.solve_sweep` (``method="closed_form"``, or :func:`~.sweep.closed_form_sweep`) fills the
+same :class:`~.results.KinematicResult` from it as every method.
 """
 
 from __future__ import annotations
@@ -17,7 +18,9 @@ import numpy as np
 from ..errors import KinematicaError
 from ..model.mechanism import GROUND, AngleDriver, Mechanism, Prismatic, Revolute, TravelDriver
 from . import closed_form as CF
-from .results import NEAR_SINGULAR, NOT_ASSEMBLED, OK, KinematicResult
+from ._cache import cached
+from .branches import SINGULAR_TOL
+from .results import NEAR_SINGULAR, NOT_ASSEMBLED, OK
 
 KINDS = ("four_bar", "slider_crank", "inverted_slider_crank", "crank_shaper")
 
@@ -500,8 +503,6 @@ if CF.COMPILED:
 
 def _four_bar_fast(desc, t, mirrored, mech):
     """q, qd, qdd, sing, status and the driver's (f, fd, fdd) of a four-bar sweep by _four_bar_fill."""
-    from .sweep import SINGULAR_TOL
-
     n = len(t[0])
     L, g = desc.lengths, desc.geometry
     crank, coupler, rocker = g["idx"]
@@ -655,8 +656,6 @@ def closed_form_values(mech: Mechanism, drive, mirrored) -> tuple:
         Rotations from the sketch (not unwrapped); NaN rows where a sample cannot be assembled.
     singularity : ndarray, shape (n,)
     """
-    from .sweep import classic_description
-
     desc = classic_description(mech)
     if desc is None:
         raise KinematicaError(f"{mech.name!r} is not a four-bar, slider-crank, inverted slider-crank or crank-shaper "
@@ -684,22 +683,6 @@ def closed_form_values(mech: Mechanism, drive, mirrored) -> tuple:
     return q, qd, qdd, sing
 
 
-def closed_form_sweep(mech: Mechanism, t=None, assembly: dict | None = None, *,
-                      steps: int | None = None) -> KinematicResult:
-    """Positions, velocities and accelerations of a classic mechanism from its closed form.
-
-    ``solve_sweep(mech, t, method="closed_form", assembly=assembly)``: the same
-    :class:`~.results.KinematicResult` as every method, with the branch policy of
-    :func:`~.sweep.solve_positions`.
-
-    Raises
-    ------
-    KinematicaError
-        When *mech* is not one of the classic mechanisms, or an assembly key is not a dyad's.
-    """
-    from .sweep import solve_sweep
-
-    if recognize(mech) is None:
-        raise KinematicaError(f"{mech.name!r} is not a four-bar, slider-crank, inverted slider-crank or crank-shaper "
-                              "that the closed forms solve; use solve_sweep")
-    return solve_sweep(mech, t, method="closed_form", assembly=assembly, steps=steps)
+def classic_description(mech: Mechanism):
+    """What :func:`recognize` makes of *mech* (cached per mechanism), or None."""
+    return cached(mech, "classic", lambda: recognize(mech))

@@ -29,6 +29,7 @@ import numpy as np
 from ..errors import KinematicaError
 from ..model.mechanism import GROUND, AngleDriver, Mechanism, PinInSlot, Prismatic, Revolute, TravelDriver
 from . import constraints as C
+from ._compiled import compile_plan, unwrap_rotations
 
 #: samples per chunk in DyadPlan.solve
 CHUNK = 4096
@@ -396,7 +397,6 @@ class DyadPlan:
         try:
             return self.__dict__["_compiled_plan"]
         except KeyError:
-            from ._compiled import compile_plan
             cp = compile_plan(self)
             object.__setattr__(self, "_compiled_plan", cp)
             return cp
@@ -502,7 +502,6 @@ def _unwrap_rotations(q):
 
 def _unwrap_compiled(q):
     """_unwrap_rotations by the compiled kernel's exact equivalent of it."""
-    from ._compiled import unwrap_rotations
     unwrap_rotations(q)
 
 

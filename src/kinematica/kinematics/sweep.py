@@ -7,12 +7,17 @@ motions at times and calls it.  Every method follows the one branch policy of :m
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from ..errors import AssemblyError, KinematicaError, MobilityError
 from ..model.mechanism import Mechanism, analysis_duration
+from . import _compiled
 from . import branches as B
 from . import newton as N_
+from ._cache import cached as _cached
+from .classic import classic_description, closed_form_values, recognize
 from .dyads import DyadPlan, _unwrap_rotations, build_plan
 from .mobility import mobility
 from .results import NEAR_SINGULAR, NOT_ASSEMBLED, NOT_CONVERGED, OK, KinematicResult, Passage
@@ -21,28 +26,9 @@ from .results import NEAR_SINGULAR, NOT_ASSEMBLED, NOT_CONVERGED, OK, KinematicR
 SINGULAR_TOL = B.SINGULAR_TOL
 
 
-def _cached(mech: Mechanism, key: str, make):
-    """A value derived from *mech*, cached on the (immutable) instance: no hashing of the model per call."""
-    cache = mech.__dict__.setdefault("_kinematics_cache", {})
-    try:
-        return cache[key]
-    except KeyError:
-        cache[key] = v = make()
-        return v
-
-
 def dyad_plan(mech: Mechanism) -> DyadPlan | None:
     """The closed-form group decomposition of *mech*, or None (cached per mechanism)."""
     return _cached(mech, "plan", lambda: build_plan(mech))
-
-
-def classic_description(mech: Mechanism):
-    """What :func:`~.classic.recognize` makes of *mech* (cached per mechanism), or None."""
-    def make():
-        from .classic import recognize
-
-        return recognize(mech)
-    return _cached(mech, "classic", make)
 
 
 def _sketch_mobility(mech: Mechanism):
@@ -123,8 +109,6 @@ class ClosedFormSolver(_Solver):
         return np.array([-1.0 if modes.get(k) == "mirrored" else 1.0 for k in self.keys(mech)])
 
     def solve_fixed(self, mech, drv, signs):
-        from .classic import closed_form_values
-
         q, qd, qdd, sing = closed_form_values(mech, drv, [s < 0 for s in signs])
         return q, qd, qdd, np.repeat(np.asarray(sing, float)[:, None], len(signs), axis=1)
 
@@ -280,8 +264,6 @@ def _rates(v, x, nd, what):
 
 
 def _reshape(res, shape):
-    import dataclasses
-
     def r(a, tail=()):
         return a.reshape(shape + a.shape[len(a.shape) - len(tail):] if tail else shape)
     return dataclasses.replace(
@@ -360,8 +342,6 @@ def _solve(mech, solver, modes, x, xd, xdd, t, progress=None):
         qdd.reshape(shp + (-1,)), x.reshape(shp + (nd,)), xd.reshape(shp + (nd,)).copy(),
         xdd.reshape(shp + (nd,)).copy(), status.reshape(shp), sing.reshape(shp), modes, solver.name, "",
         mode_keys, mode_arr.reshape(shp + (len(mode_keys),)), tuple(passages))
-    import dataclasses
-
     return dataclasses.replace(res, message=_message(res) if flat else _batch_message(res))
 
 
@@ -396,8 +376,6 @@ def _sketch_signs(mech):
 
 def _unwrap(q):
     """Rotations continuous along one sweep (n, nq), the first in (-pi, pi] (compiled where there)."""
-    from . import _compiled
-
     if _compiled.AVAILABLE:
         _compiled.unwrap_rotations(q)
     else:
@@ -733,6 +711,25 @@ def _newton_fill(mech, D, q, qd, qdd, snap, stride, n, nb, start_guess, coarse_o
     v, _ = N_.velocities(mech, qf, drive=dr)
     a = N_.accelerations(mech, qf, v, drive=dr)
     q[rows, cols], qd[rows, cols], qdd[rows, cols] = qf, v, a
+
+
+def closed_form_sweep(mech: Mechanism, t=None, assembly: dict | None = None, *,
+                      steps: int | None = None) -> KinematicResult:
+    """Positions, velocities and accelerations of a classic mechanism from its closed form.
+
+    ``solve_sweep(mech, t, method="closed_form", assembly=assembly)``: the same
+    :class:`~.results.KinematicResult` as every method, with the branch policy of
+    :func:`solve_positions`.
+
+    Raises
+    ------
+    KinematicaError
+        When *mech* is not one of the classic mechanisms, or an assembly key is not a dyad's.
+    """
+    if recognize(mech) is None:
+        raise KinematicaError(f"{mech.name!r} is not a four-bar, slider-crank, inverted slider-crank or crank-shaper "
+                              "that the closed forms solve; use solve_sweep")
+    return solve_sweep(mech, t, method="closed_form", assembly=assembly, steps=steps)
 
 
 def solve_pose(mech: Mechanism, t: float = 0.0, *, method: str = "auto", assembly: dict | None = None):
