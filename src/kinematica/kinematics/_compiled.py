@@ -472,6 +472,20 @@ if AVAILABLE:
                 m += 1
         if m == 0:
             return
+        _unwrap_rows(q, rows, m)
+
+    @_jit
+    def unwrap_rotations_finite(q):
+        """:func:`unwrap_rotations` of a sweep whose rotations are all finite (no search for the rows)."""
+        n = q.shape[0]
+        if n:
+            _unwrap_rows(q, np.arange(n), n)
+
+    @_jit
+    def _unwrap_rows(q, rows, m):
+        """np.unwrap of each rotation column of q over rows[:m], the first row shifted into (-pi, pi]."""
+        nb = q.shape[1] // 3
+        twopi = 2.0 * np.pi
         # row by row (the rows of q are contiguous), every rotation column at once
         prev = np.empty(nb)
         corr = np.zeros(nb)

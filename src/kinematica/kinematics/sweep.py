@@ -350,7 +350,10 @@ def _result_clean(mech, solver, modes, keys, keyed, signs0, q, qd, qdd, sing, x,
     N = nb * n
     q3 = q.reshape(nb, n, -1)
     for b in range(nb):
-        _unwrap(q3[b])
+        if _compiled.AVAILABLE:
+            _compiled.unwrap_rotations_finite(q3[b])  # every sample assembled
+        else:
+            _unwrap_rotations(q3[b])
     mode_keys = tuple(k for k in keys if k is not None)
     # one mode throughout: the dyads' signs are orientation signs (as sketched = the sketch's sign),
     # the closed forms' +1 as sketched / -1 mirrored (as _mode_record reads them)
