@@ -215,9 +215,10 @@ if AVAILABLE:
         return math.sqrt(_fma(ratio, ratio, 1.0)) * larger
 
     @_jit
-    def _kernel(gi, gf, signs, drv, trig, solved, nb, fm, fa, q, qim, qd, qdd, sing, gs):
+    def _kernel(gi, gf, signs, ps, drv, trig, solved, nb, fm, fa, q, qim, qd, qdd, sing, gs):
         """All groups at every sample, in one pass: q, qd, qdd (n, nq), the groups' measures gs
-        (n, G) and their minimum per sample sing (n,) (NaN where the sample failed), filled in place.
+        (n, G) and their minimum per sample sing (n,) (NaN where the sample failed), filled in place;
+        signs (G, n) per sample (ps = 1) or (G, 1) for all samples (ps = 0).
         Returns (smallest measure over the assembled samples, number of failed samples)."""
         n = q.shape[0]
         ns = nb + 1
@@ -273,7 +274,7 @@ if AVAILABLE:
                 elif kind == 2:  # RRR
                     b1, b2, k1, k2 = gi[g, 1], gi[g, 2], gi[g, 3], gi[g, 4]
                     L1s, L2s, sq = gf[g, 12], gf[g, 13], gf[g, 14]
-                    sign = signs[g, i]
+                    sign = signs[g, i * ps]
                     w0, a0 = W[k1], AL[k1]
                     As = _mul(EE[k1], complex(gf[g, 2], gf[g, 3]), fm)
                     p1 = R[k1] + As
@@ -320,7 +321,7 @@ if AVAILABLE:
                 elif kind == 3:  # RRP
                     rod, sl, k1, k2 = gi[g, 1], gi[g, 2], gi[g, 3], gi[g, 4]
                     L1s, sq = gf[g, 14], gf[g, 15]
-                    sign = signs[g, i]
+                    sign = signs[g, i * ps]
                     w0, a0 = W[k1], AL[k1]
                     As = _mul(EE[k1], complex(gf[g, 2], gf[g, 3]), fm)
                     p1 = R[k1] + As
@@ -378,7 +379,7 @@ if AVAILABLE:
                     bg, bs, kg, ks = gi[g, 1], gi[g, 2], gi[g, 3], gi[g, 4]
                     set_g, set_s = gi[g, 5], gi[g, 6]
                     angh, c = gf[g, 10], gf[g, 11]
-                    sign = signs[g, i]
+                    sign = signs[g, i * ps]
                     w0, a0 = W[kg], AL[kg]
                     As = _mul(EE[kg], complex(gf[g, 2], gf[g, 3]), fm)
                     gp = R[kg] + As
@@ -571,13 +572,17 @@ class CompiledPlan:
             drv = np.ascontiguousarray(drv, dtype=np.float64)
         n = drv.shape[-1]
         signs = np.asarray(signs, dtype=np.float64)
-        if signs.ndim == 1:
+        if signs.ndim == 1:  # one sign per group for all samples: read as (G, 1), no copy per sample
             if signs.shape != (self.n_groups,):
                 raise ValueError(f"expected signs of shape ({self.n_groups},), got {signs.shape}")
-            signs = np.broadcast_to(signs[:, None], (self.n_groups, n))
-        if signs.shape != (self.n_groups, n):
-            raise ValueError(f"expected signs of shape ({self.n_groups}, {n}), got {signs.shape}")
-        # a broadcast (stride 0) view is read as it is: no copy of one sign per sample
+            signs, ps = signs.reshape(self.n_groups, 1), 0
+        else:
+            if signs.shape != (self.n_groups, n):
+                raise ValueError(f"expected signs of shape ({self.n_groups}, {n}), got {signs.shape}")
+            if signs.strides[1] == 0:
+                signs, ps = np.ascontiguousarray(signs[:, :1]), 0
+            else:
+                signs, ps = np.ascontiguousarray(signs), 1
         nq = 3 * self.nb
         if self._full:
             q, qd, qdd = np.empty((n, nq)), np.empty((n, nq)), np.empty((n, nq))
@@ -592,7 +597,7 @@ class CompiledPlan:
             phi = sgn * (drv[dr, 0] - offset)
             np.cos(phi, out=trig[r, 0])
             np.sin(phi, out=trig[r, 1])
-        smin, nfail = _kernel(self.gi, self.gf, signs, drv, trig, self.solved, self.nb, _FUSED_MUL, _FUSED_ABS,
+        smin, nfail = _kernel(self.gi, self.gf, signs, ps, drv, trig, self.solved, self.nb, _FUSED_MUL, _FUSED_ABS,
                               q, qim, qd, qdd, sing, gs)
         # rotations: one vectorised (SIMD) arctan2 over the kernel's cos/sin, cheaper than atan2 per sample
         phi = q[:, 2::3]
