@@ -179,7 +179,13 @@ def _pick(mech, method):
 
 
 def _modes(mech, solver, assembly):
-    """The requested mode of each assembly key, validated."""
+    """The requested mode of each assembly key, validated (a fresh dict: results hold it)."""
+    if not assembly:
+        return dict(_cached(mech, ("modes", solver.name), lambda: _modes_of(mech, solver, None)))
+    return _modes_of(mech, solver, assembly)
+
+
+def _modes_of(mech, solver, assembly):
     assembly = {**mech.spec.analysis.assembly, **(assembly or {})} if mech.spec is not None else dict(assembly or {})
     for k, v in assembly.items():
         if v not in ("as_sketched", "mirrored"):
@@ -280,9 +286,8 @@ def _solve(mech, solver, modes, x, xd, xdd, t, progress=None):
     drv[:, 0] = x.reshape(N, nd).T
     drv[:, 1] = xd.reshape(N, nd).T
     drv[:, 2] = xdd.reshape(N, nd).T
-    keys = solver.keys(mech)
-    keyed = np.array([k is not None for k in keys], dtype=bool)
-    signs0 = solver.signs(mech, modes)
+    keys, keyed, signs0, mode_row = _cached(mech, ("setup", solver.name, tuple(modes.items())),
+                                            lambda: _setup(mech, solver, modes))
     L = mech.characteristic_length
     status = np.full(N, OK, dtype=np.int8)
     with np.errstate(all="ignore"):
@@ -292,7 +297,7 @@ def _solve(mech, solver, modes, x, xd, xdd, t, progress=None):
             if all_ok and smin >= B.CANDIDATE_TOL:
                 # every sample assembled and well away from a change point or a singular pose: one
                 # mode throughout, nothing to track or repair (the common case, no further reductions)
-                return _result_clean(mech, solver, modes, keys, keyed, signs0, q, qd, qdd, sing,
+                return _result_clean(mech, solver, modes, keys, mode_row, q, qd, qdd, sing,
                                      x, xd, xdd, t, nb, n)
             q, qd, qdd, gm, S = B.track(lambda d, s: solver.solve_fixed(mech, d, s), drv, signs0, nb, n, x, L,
                                         keyed, first=(q, qd, qdd, gm))
@@ -345,7 +350,21 @@ def _solve(mech, solver, modes, x, xd, xdd, t, progress=None):
     return dataclasses.replace(res, message=_message(res) if flat else _batch_message(res))
 
 
-def _result_clean(mech, solver, modes, keys, keyed, signs0, q, qd, qdd, sing, x, xd, xdd, t, nb, n):
+def _setup(mech, solver, modes):
+    """Per mechanism, solver and requested modes (cached): the assembly key of each group, which have
+    two modes, their starting signs, and the mode record of a sweep that stays on them."""
+    keys = solver.keys(mech)
+    keyed = np.array([k is not None for k in keys], dtype=bool)
+    signs0 = np.asarray(solver.signs(mech, modes), dtype=float)
+    # the dyads' signs are orientation signs (as sketched = the sketch's sign), the closed forms'
+    # +1 as sketched / -1 mirrored (as _mode_record reads them)
+    row = signs0[keyed]
+    if solver.name == "dyads":
+        row = row * np.array([g.sign for g in dyad_plan(mech).groups if g.key is not None], dtype=float)
+    return keys, keyed, signs0, row.astype(np.int8)
+
+
+def _result_clean(mech, solver, modes, keys, mode_row, q, qd, qdd, sing, x, xd, xdd, t, nb, n):
     """The KinematicResult of sweeps that assembled everywhere on one mode, away from singular poses."""
     N = nb * n
     q3 = q.reshape(nb, n, -1)
@@ -355,13 +374,8 @@ def _result_clean(mech, solver, modes, keys, keyed, signs0, q, qd, qdd, sing, x,
         else:
             _unwrap_rotations(q3[b])
     mode_keys = tuple(k for k in keys if k is not None)
-    # one mode throughout: the dyads' signs are orientation signs (as sketched = the sketch's sign),
-    # the closed forms' +1 as sketched / -1 mirrored (as _mode_record reads them)
-    row = np.asarray(signs0, dtype=float)[keyed]
-    if solver.name == "dyads":
-        row = row * _sketch_signs(mech)
     mode_arr = np.empty((N, len(mode_keys)), dtype=np.int8)
-    mode_arr[:] = row.astype(np.int8)
+    mode_arr[:] = mode_row
     nd = x.shape[-1]
     shp = (n,) if nb == 1 else (nb, n)
     return KinematicResult(
@@ -369,12 +383,6 @@ def _result_clean(mech, solver, modes, keys, keyed, signs0, q, qd, qdd, sing, x,
         x.reshape(shp + (nd,)), xd.reshape(shp + (nd,)).copy(), xdd.reshape(shp + (nd,)).copy(),
         np.zeros(shp, dtype=np.int8), sing.reshape(shp), modes, solver.name, "all samples assembled",
         mode_keys, mode_arr.reshape(shp + (len(mode_keys),)), ())
-
-
-def _sketch_signs(mech):
-    """The sketch's assembly sign of each keyed group of the dyad plan (cached per mechanism)."""
-    return _cached(mech, "sketch_signs",
-                   lambda: np.array([g.sign for g in dyad_plan(mech).groups if g.key is not None], dtype=float))
 
 
 def _unwrap(q):
