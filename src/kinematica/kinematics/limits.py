@@ -33,7 +33,7 @@ import numpy as np
 from ..errors import KinematicaError
 from ..model.mechanism import GROUND, Mechanism
 from .grashof import classify_four_bar
-from .results import NOT_ASSEMBLED, KinematicResult, point_kinematics
+from .results import NOT_ASSEMBLED, KinematicResult, point_kinematics, solved_modes
 
 TWO_PI = 2 * math.pi
 
@@ -734,8 +734,6 @@ def find_toggle_positions(result: KinematicResult, *, tol: float = 1e-3, xtol: f
     list of TogglePosition
         In the order of time.
     """
-    from .design import solved_modes
-
     ok = result.status < NOT_ASSEMBLED
     t = result.t
     M = solved_modes(result)

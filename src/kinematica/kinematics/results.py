@@ -217,3 +217,32 @@ def point_kinematics(q, qd, qdd, body, local):
     v = xd[..., :2] + w * perp(As)
     a = xdd[..., :2] + al * perp(As) - w * w * As
     return p, v, a
+
+
+def solved_modes(res: KinematicResult) -> np.ndarray:
+    """The mode of every assembly key at every sample, as solved: shape (n, n_keys), int8.
+
+    +1 as sketched, -1 mirrored, read from the result's :attr:`~KinematicResult.modes`; where the
+    result does not know a sample's mode (a failed or singular sample) it is the mode of the nearest
+    sample whose mode is known, and the mode requested for the sweep (:attr:`~KinematicResult.assembly`)
+    for a key whose mode is known nowhere.  Columns follow :attr:`KinematicResult.mode_keys`.
+    """
+    keys = tuple(res.mode_keys)
+    n = res.n_samples
+    requested = np.array([-1 if res.assembly.get(k) == "mirrored" else 1 for k in keys], dtype=np.int8)
+    if res.modes is None or not keys:
+        return np.broadcast_to(requested, (n, len(keys))).copy()
+    modes = np.array(res.modes, dtype=np.int8).reshape(n, len(keys))
+    out = modes.copy()
+    idx = np.arange(n)
+    for c in range(len(keys)):
+        known = np.nonzero(modes[:, c] != 0)[0]
+        if known.size == 0:
+            out[:, c] = requested[c]
+            continue
+        # the nearest sample whose mode is known (ties to the earlier one)
+        j = np.clip(np.searchsorted(known, idx), 1, known.size - 1) if known.size > 1 else np.zeros(n, int)
+        lo = known[j - 1] if known.size > 1 else known[j]
+        hi = known[j]
+        out[:, c] = modes[np.where(idx - lo <= hi - idx, lo, hi), c]
+    return out

@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 from .coupler import coupler_curve
-from .design import design_summary, solved_modes
+from .design import design_summary
+from .results import solved_modes
 from .mobility import mobility
 from .results import NEAR_SINGULAR, NOT_ASSEMBLED, STATUS_NAMES, KinematicResult
 
