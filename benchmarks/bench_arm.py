@@ -19,12 +19,10 @@ import argparse
 import json
 import os
 import platform
-import sys
 import time
 from pathlib import Path
 
 import numpy as np
-
 
 from kinematica.spatial import horn_chain, inverse_dynamics  # noqa: E402
 
@@ -57,8 +55,15 @@ def main(argv=None):
     rows = []
 
     def row(solver, seconds=None, dev=None, status="ok", note=""):
-        rows.append({"solver": solver, "status": status, "note": note,
-                     "ns_per_state": None if seconds is None else seconds / N * 1e9, "max_dev": dev})
+        rows.append(
+            {
+                "solver": solver,
+                "status": status,
+                "note": note,
+                "ns_per_state": None if seconds is None else seconds / N * 1e9,
+                "max_dev": dev,
+            }
+        )
 
     row("kinematica inverse_dynamics", _best(lambda: inverse_dynamics(chain, q, qd, qdd), args.repeat), 0.0)
     try:
@@ -76,7 +81,7 @@ def main(argv=None):
 
         out = np.array([pin.rnea(model, data, q[k], qd[k], qdd[k]).copy() for k in range(min(N, 2000))])
         t = _best(per_state, max(1, args.repeat // 2)) * N / M
-        row("pinocchio rnea (per state, Python loop)", t, float(np.abs(out - ref[:len(out)]).max()))
+        row("pinocchio rnea (per state, Python loop)", t, float(np.abs(out - ref[: len(out)]).max()))
         if hasattr(pin, "rneaInParallel"):
             threads = os.cpu_count() or 1
             Q, V, A = (np.asfortranarray(x.T) for x in (q, qd, qdd))
@@ -89,8 +94,11 @@ def main(argv=None):
 
             try:
                 par()
-                row(f"pinocchio rneaInParallel ({threads} threads)", _best(par, args.repeat),
-                    float(np.abs(res.T - ref).max()))
+                row(
+                    f"pinocchio rneaInParallel ({threads} threads)",
+                    _best(par, args.repeat),
+                    float(np.abs(res.T - ref).max()),
+                )
             except Exception as exc:  # noqa: BLE001 - signature differs between versions
                 row("pinocchio rneaInParallel", status="failed", note=str(exc)[:80])
         else:
@@ -103,15 +111,20 @@ def main(argv=None):
         robot = to_rtb(chain)
         g = np.array(chain.gravity)
         out = np.asarray(robot.rne(q, qd, qdd, gravity=g))
-        row("roboticstoolbox DHRobot.rne (batch)", _best(lambda: robot.rne(q, qd, qdd, gravity=g),
-                                                          max(1, args.repeat // 2)), float(np.abs(out - ref).max()))
+        row(
+            "roboticstoolbox DHRobot.rne (batch)",
+            _best(lambda: robot.rne(q, qd, qdd, gravity=g), max(1, args.repeat // 2)),
+            float(np.abs(out - ref).max()),
+        )
     except ImportError:
         row("roboticstoolbox", status="not installed", note="pip install roboticstoolbox-python")
     base = rows[0]["ns_per_state"]
     for r in rows:
         r["ratio"] = None if r["ns_per_state"] is None else r["ns_per_state"] / base
-    print(f"inverse dynamics of {chain.name}, {N} states; {platform.processor() or platform.machine()}, "
-          f"{os.cpu_count()} CPUs; goal <= {GOAL_NS:g} ns/state")
+    print(
+        f"inverse dynamics of {chain.name}, {N} states; {platform.processor() or platform.machine()}, "
+        f"{os.cpu_count()} CPUs; goal <= {GOAL_NS:g} ns/state"
+    )
     print(f"{'solver':45s} {'ns/state':>10s} {'ratio':>8s} {'max |dtau| N m':>15s}  status")
     for r in rows:
         ns = "" if r["ns_per_state"] is None else f"{r['ns_per_state']:10.1f}"

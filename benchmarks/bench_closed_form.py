@@ -74,8 +74,18 @@ def run(n, repeat):
     rows = []
 
     def row(name, outputs, ns=None, dev=None, status="ok", note="", nn=n):
-        rows.append({"solver": name, "outputs": outputs, "n": nn, "ns_per_config": ns, "ratio": None,
-                     "max_dev": dev, "status": status, "note": note})
+        rows.append(
+            {
+                "solver": name,
+                "outputs": outputs,
+                "n": nn,
+                "ns_per_config": ns,
+                "ratio": None,
+                "max_dev": dev,
+                "status": status,
+                "note": note,
+            }
+        )
 
     ref = solve_sweep(mech, t, method="dyads")  # the general solver, not the closed form
     Bref = BS.kin_positions(mech, ref.q, ["B"])[:, 0]
@@ -84,13 +94,19 @@ def run(n, repeat):
     bare = lambda: bare_numpy(theta, a, b, c, d)  # noqa: E731
     bare()
     ns, (_, th4) = BS.best_ns(bare, repeat)
-    row("(a) bare NumPy Freudenstein", "theta3, theta4; open", ns / n,
-        float(np.max(np.abs(CF.wrap(th4 - th4_ref)))), note="rad")
+    row(
+        "(a) bare NumPy Freudenstein",
+        "theta3, theta4; open",
+        ns / n,
+        float(np.max(np.abs(CF.wrap(th4 - th4_ref)))),
+        note="rad",
+    )
 
     for name, kw, outs in (
-            ("(b) closed_form.four_bar compiled", {}, "all, both branches"),
-            ("(b) closed_form.four_bar compiled", {"coupler_point": (cpd, cpa)}, "all + C, both branches"),
-            ("    closed_form.four_bar numpy", {"engine": "numpy"}, "all, both branches")):
+        ("(b) closed_form.four_bar compiled", {}, "all, both branches"),
+        ("(b) closed_form.four_bar compiled", {"coupler_point": (cpd, cpa)}, "all + C, both branches"),
+        ("    closed_form.four_bar numpy", {"engine": "numpy"}, "all, both branches"),
+    ):
         fn = lambda kw=kw: CF.four_bar(d, a, b, c, theta, w2, 0.0, branch="both", **kw)  # noqa: E731
         op, _ = fn()
         ns, _ = BS.best_ns(fn, repeat)
@@ -98,8 +114,13 @@ def run(n, repeat):
 
     closed_form_sweep(mech, t)
     ns, res = BS.best_ns(lambda: closed_form_sweep(mech, t), repeat)
-    row("closed_form_sweep", "KinematicResult", ns / n,
-        BS.max_dev(BS.kin_positions(mech, res.q, ["B"])[:, 0], Bref), note="m")
+    row(
+        "closed_form_sweep",
+        "KinematicResult",
+        ns / n,
+        BS.max_dev(BS.kin_positions(mech, res.q, ["B"])[:, 0], Bref),
+        note="m",
+    )
 
     ns, _ = BS.best_ns(lambda: solve_sweep(mech, t, method="dyads"), repeat)
     row("(c) solve_sweep (general)", "pos+vel+acc, one branch", ns / n, note=f"method={ref.method}")
@@ -136,8 +157,14 @@ def run(n, repeat):
             out = np.array(sweep())
             dev = BS.max_dev(out[:, joints.index("B")], Bref[:m])
             ns, _ = BS.best_ns(sweep, repeat)
-            row("pyslvs expr_solving", "pos, one branch", ns / m, dev, nn=m,
-                note=f"m; pyslvs {pyslvs.__version__}; Python loop")
+            row(
+                "pyslvs expr_solving",
+                "pos, one branch",
+                ns / m,
+                dev,
+                nn=m,
+                note=f"m; pyslvs {pyslvs.__version__}; Python loop",
+            )
         except Exception as exc:
             row("pyslvs expr_solving", "pos", status="failed", note=f"{type(exc).__name__}: {exc}")
 
@@ -156,12 +183,23 @@ def table(rows) -> str:
             body.append((r["solver"], r["outputs"], "", r["status"], "", "", r["note"]))
             continue
         dev = "(reference)" if r["max_dev"] is None else f"{r['max_dev']:.1e}"
-        body.append((r["solver"], r["outputs"], f"{r['n']:,}", f"{r['ns_per_config']:,.1f}", f"{r['ratio']:.2f}",
-                     dev, r["note"]))
+        body.append(
+            (
+                r["solver"],
+                r["outputs"],
+                f"{r['n']:,}",
+                f"{r['ns_per_config']:,.1f}",
+                f"{r['ratio']:.2f}",
+                dev,
+                r["note"],
+            )
+        )
     w = [max(len(str(x[i])) for x in [head] + body) for i in range(len(head))]
     right = {2, 3, 4, 5}
-    fmt = lambda cells: "  ".join(str(x).rjust(w[i]) if i in right else str(x).ljust(w[i])  # noqa: E731
-                                  for i, x in enumerate(cells)).rstrip()
+    fmt = lambda cells: "  ".join(
+        str(x).rjust(w[i]) if i in right else str(x).ljust(w[i])  # noqa: E731
+        for i, x in enumerate(cells)
+    ).rstrip()
     return "\n".join([fmt(head), fmt(["-" * x for x in w])] + [fmt(x) for x in body])
 
 
@@ -176,16 +214,20 @@ def main(argv=None):
     if n < 2 or repeat < 1:
         ap.error("--n must be at least 2 and --repeat at least 1")
     v = BS.versions()
-    print(f"kinematica four-bar closed-form benchmark on {BS.cpu_name()} ({os.cpu_count()} CPUs), "
-          f"python {v['python']}, numpy {v['numpy']}, numba {v['numba']}")
+    print(
+        f"kinematica four-bar closed-form benchmark on {BS.cpu_name()} ({os.cpu_count()} CPUs), "
+        f"python {v['python']}, numpy {v['numpy']}, numba {v['numba']}"
+    )
     print("  " + ", ".join(f"{k} {v[k] or 'not installed'}" for k in ("pylinkage", "pyslvs")))
     print(f"  best of {repeat} calls, ns per configuration (one crank angle); x bare: over row (a)")
     rows = run(n, repeat)
     print()
     print(table(rows))
     b = next(r for r in rows if r["solver"].startswith("(b)"))
-    print(f"\n  goal: all outputs, both branches within {GOAL}x of (a): {b['ratio']:.2f}x -> "
-          f"{'met' if b['ratio'] <= GOAL else 'NOT met'}")
+    print(
+        f"\n  goal: all outputs, both branches within {GOAL}x of (a): {b['ratio']:.2f}x -> "
+        f"{'met' if b['ratio'] <= GOAL else 'NOT met'}"
+    )
     return rows
 
 

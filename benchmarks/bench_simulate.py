@@ -69,6 +69,7 @@ def timed(fn, repeat=1):
 
 # ============================================================== a neutral description of the model
 
+
 def describe(mech, efforts):
     """Bodies (global cg in the sketch, mass, inertia), pins, torques, springs of a revolute-only
     Mechanism in the sketch; ``efforts``: driver name -> constant torque (dropped drivers)."""
@@ -87,10 +88,21 @@ def describe(mech, efforts):
         if isinstance(ld, BodyTorque) and ld.function is None:
             torques.append((ld.body, float(ld.value)))
         elif isinstance(ld, SpringDamper):
+
             def glob(b, loc):
                 return np.array(loc, float) if b == GROUND else bodies[b]["origin"] + np.array(loc, float)
-            springs.append({"a": ld.body_a, "pa": glob(ld.body_a, ld.local_a), "b": ld.body_b,
-                                "pb": glob(ld.body_b, ld.local_b), "k": ld.stiffness, "c": ld.damping, "l0": ld.free_length})
+
+            springs.append(
+                {
+                    "a": ld.body_a,
+                    "pa": glob(ld.body_a, ld.local_a),
+                    "b": ld.body_b,
+                    "pb": glob(ld.body_b, ld.local_b),
+                    "k": ld.stiffness,
+                    "c": ld.damping,
+                    "l0": ld.free_length,
+                }
+            )
         else:
             raise ValueError(f"peers: load {ld.name} ({type(ld).__name__})")
     for d in mech.drivers:
@@ -106,6 +118,7 @@ def describe(mech, efforts):
 
 # ============================================================== Exudyn
 
+
 def exudyn_run(model, t_end, h, spectral_radius=1.0):
     """Returns the rotations of the bodies from the sketch at t_end (rad) and the wall time of the solve."""
     import exudyn as exu
@@ -116,16 +129,20 @@ def exudyn_run(model, t_end, h, spectral_radius=1.0):
     og = mbs.AddObject(ii.ObjectGround(referencePosition=[0, 0, 0]))
     nodes, objs = [], []
     for b in model["bodies"]:
-        n = mbs.AddNode(ii.NodeRigidBody2D(referenceCoordinates=[b["cg"][0], b["cg"][1], 0.0],
-                                           initialVelocities=[0.0, 0.0, 0.0]))
+        n = mbs.AddNode(
+            ii.NodeRigidBody2D(referenceCoordinates=[b["cg"][0], b["cg"][1], 0.0], initialVelocities=[0.0, 0.0, 0.0])
+        )
         o = mbs.AddObject(ii.ObjectRigidBody2D(nodeNumber=n, physicsMass=b["m"], physicsInertia=b["J"]))
-        nodes.append(n); objs.append(o)
+        nodes.append(n)
+        objs.append(o)
 
     def marker(body, p):
         if body == GROUND:
             return mbs.AddMarker(ii.MarkerBodyPosition(bodyNumber=og, localPosition=[p[0], p[1], 0.0]))
         c = model["bodies"][body]["cg"]
-        return mbs.AddMarker(ii.MarkerBodyPosition(bodyNumber=objs[body], localPosition=[p[0] - c[0], p[1] - c[1], 0.0]))
+        return mbs.AddMarker(
+            ii.MarkerBodyPosition(bodyNumber=objs[body], localPosition=[p[0] - c[0], p[1] - c[1], 0.0])
+        )
 
     for p in model["pins"]:
         mbs.AddObject(ii.ObjectJointRevolute2D(markerNumbers=[marker(p["i"], p["at"]), marker(p["j"], p["at"])]))
@@ -138,8 +155,14 @@ def exudyn_run(model, t_end, h, spectral_radius=1.0):
         mk = mbs.AddMarker(ii.MarkerBodyRigid(bodyNumber=objs[body]))
         mbs.AddLoad(ii.LoadTorqueVector(markerNumber=mk, loadVector=[0.0, 0.0, u]))
     for s in model["springs"]:
-        mbs.AddObject(ii.ObjectConnectorSpringDamper(markerNumbers=[marker(s["a"], s["pa"]), marker(s["b"], s["pb"])],
-                                                     stiffness=s["k"], damping=s["c"], referenceLength=s["l0"]))
+        mbs.AddObject(
+            ii.ObjectConnectorSpringDamper(
+                markerNumbers=[marker(s["a"], s["pa"]), marker(s["b"], s["pb"])],
+                stiffness=s["k"],
+                damping=s["c"],
+                referenceLength=s["l0"],
+            )
+        )
     mbs.Assemble()
     ss = exu.SimulationSettings()
     ss.timeIntegration.endTime = t_end
@@ -155,6 +178,7 @@ def exudyn_run(model, t_end, h, spectral_radius=1.0):
 
 
 # ============================================================== MuJoCo
+
 
 def _f(x):
     return repr(float(x))
@@ -180,7 +204,8 @@ def mujoco_xml(model, h, solref, solimp):
                     other = p["j"] if p["i"] == parent else p["i"]
                     if other in seen:
                         continue
-                    used.add(k); seen.add(other)
+                    used.add(k)
+                    seen.add(other)
                     tree_pin[other] = (parent, p["at"])
                     children.setdefault(parent, []).append(other)
                     nxt.append(other)
@@ -198,9 +223,11 @@ def mujoco_xml(model, h, solref, solimp):
         c = B["cg"] - at
         J = B["J"]
         pad = "  " * depth
-        s = (f'{pad}<body name="b{b}" pos="{_f(rel[0])} {_f(rel[1])} 0">\n'
-             f'{pad}  <joint name="j{b}" type="hinge" axis="0 0 1"/>\n'
-             f'{pad}  <inertial pos="{_f(c[0])} {_f(c[1])} 0" mass="{_f(B["m"])}" diaginertia="{_f(J / 2)} {_f(J / 2)} {_f(J)}"/>\n')
+        s = (
+            f'{pad}<body name="b{b}" pos="{_f(rel[0])} {_f(rel[1])} 0">\n'
+            f'{pad}  <joint name="j{b}" type="hinge" axis="0 0 1"/>\n'
+            f'{pad}  <inertial pos="{_f(c[0])} {_f(c[1])} 0" mass="{_f(B["m"])}" diaginertia="{_f(J / 2)} {_f(J / 2)} {_f(J)}"/>\n'
+        )
         for sp in model["springs"]:
             for end in ("a", "b"):
                 if sp[end] == b:
@@ -225,19 +252,26 @@ def mujoco_xml(model, h, solref, solimp):
             i, j = j, i
         anchor = p["at"] - frame[i]
         b2 = "world" if j == GROUND else f"b{j}"
-        eq += (f'    <connect body1="b{i}" body2="{b2}" anchor="{_f(anchor[0])} {_f(anchor[1])} 0" '
-               f'solref="{solref}" solimp="{solimp}"/>\n')
+        eq += (
+            f'    <connect body1="b{i}" body2="{b2}" anchor="{_f(anchor[0])} {_f(anchor[1])} 0" '
+            f'solref="{solref}" solimp="{solimp}"/>\n'
+        )
     tendons = ""
     for sp in model["springs"]:
-        tendons += (f'    <spatial stiffness="{_f(sp["k"])}" damping="{_f(sp["c"])}" springlength="{_f(sp["l0"])}">'
-                    f'<site site="s{id(sp)}a"/><site site="s{id(sp)}b"/></spatial>\n')
+        tendons += (
+            f'    <spatial stiffness="{_f(sp["k"])}" damping="{_f(sp["c"])}" springlength="{_f(sp["l0"])}">'
+            f'<site site="s{id(sp)}a"/><site site="s{id(sp)}b"/></spatial>\n'
+        )
     gx, gy = model["gravity"]
-    return (f'<mujoco>\n  <compiler angle="radian"/>\n'
-            f'  <option timestep="{_f(h)}" gravity="{_f(gx)} {_f(gy)} 0" integrator="RK4" tolerance="1e-12" iterations="100">\n'
-            f'    <flag contact="disable" refsafe="disable"/>\n  </option>\n'
-            f'  <worldbody>\n{world}  </worldbody>\n'
-            f'  <equality>\n{eq}  </equality>\n' + (f"  <tendon>\n{tendons}  </tendon>\n" if tendons else "")
-            + "</mujoco>\n"), tree_pin
+    return (
+        f'<mujoco>\n  <compiler angle="radian"/>\n'
+        f'  <option timestep="{_f(h)}" gravity="{_f(gx)} {_f(gy)} 0" integrator="RK4" tolerance="1e-12" iterations="100">\n'
+        f'    <flag contact="disable" refsafe="disable"/>\n  </option>\n'
+        f"  <worldbody>\n{world}  </worldbody>\n"
+        f"  <equality>\n{eq}  </equality>\n"
+        + (f"  <tendon>\n{tendons}  </tendon>\n" if tendons else "")
+        + "</mujoco>\n"
+    ), tree_pin
 
 
 def mujoco_run(model, t_end, h, solref="0.00002 1", solimp="0.9999 0.9999 0.0001 0.5 2"):
@@ -254,15 +288,18 @@ def mujoco_run(model, t_end, h, solref="0.00002 1", solimp="0.9999 0.9999 0.0001
     def run():
         for _ in range(n):
             mujoco.mj_step(m, d)
+
     wall, _ = timed(run)
     q = {b: float(d.qpos[m.joint(f"j{b}").qposadr[0]]) for b in range(nb)}
 
     def rot(b):
         return 0.0 if b == GROUND else q[b] + rot(tree_pin[b][0])
+
     return wall, np.array([rot(b) for b in range(nb)])
 
 
 # ============================================================== main
+
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
@@ -271,7 +308,6 @@ def main(argv=None):
     quick = args.quick
 
     import make_andrews as MA
-    from test_simulate import seeds_four_bar
 
     from kinematica import compile_mechanism, load_mechanism
     from kinematica.dynamics.sim_fast import (
@@ -282,6 +318,7 @@ def main(argv=None):
     )
     from kinematica.dynamics.simulate import simulate, simulate_one_dof
     from kinematica.model import spec_from_data
+    from test_simulate import seeds_four_bar
 
     rows = []
 
@@ -297,31 +334,34 @@ def main(argv=None):
     P = "four-bar 2 s"
     row(P, "reference: kinematica simulate_one_dof rtol=1e-12", w, 0.0, f"theta(2 s) = {ref:.12f} rad")
     simulate_four_bar_fast(fb, 0.01, effort=1.0)  # compile (cached on disk)
-    for rtol in ((1e-10,) if quick else (1e-8, 1e-10, 1e-12)):
-        w, r = timed(lambda rtol=rtol: simulate_four_bar_fast(fb, 2.0, effort=1.0, rtol=rtol, atol=rtol * 1e-2), repeat=5)
+    for rtol in (1e-10,) if quick else (1e-8, 1e-10, 1e-12):
+        w, r = timed(
+            lambda rtol=rtol: simulate_four_bar_fast(fb, 2.0, effort=1.0, rtol=rtol, atol=rtol * 1e-2), repeat=5
+        )
         row(P, f"kinematica sim_fast (numba DOP853) rtol={rtol:g}", w, abs(r.theta[-1] - ref))
     wt, tab = timed(lambda: tabulate(fb))
     row(P, "kinematica sim_fast tabulate (Fourier, once)", wt, float("nan"), f"{tab.n_samples} samples")
     simulate_tabulated(fb, 0.01, effort=1.0, table=tab)
-    for rtol in ((1e-10,) if quick else (1e-8, 1e-10, 1e-12)):
-        w, r = timed(lambda rtol=rtol: simulate_tabulated(fb, 2.0, effort=1.0, table=tab, rtol=rtol, atol=rtol * 1e-2),
-                     repeat=5)
+    for rtol in (1e-10,) if quick else (1e-8, 1e-10, 1e-12):
+        w, r = timed(
+            lambda rtol=rtol: simulate_tabulated(fb, 2.0, effort=1.0, table=tab, rtol=rtol, atol=rtol * 1e-2), repeat=5
+        )
         row(P, f"kinematica sim_fast tabulated rtol={rtol:g}", w, abs(r.theta[-1] - ref), f"+ tabulate: {w + wt:.4f} s")
-    for rtol in ((1e-10,) if quick else (1e-8, 1e-10)):
+    for rtol in (1e-10,) if quick else (1e-8, 1e-10):
         w, r = timed(lambda rtol=rtol: simulate_one_dof(fb, 2.0, effort=1.0, rtol=rtol, atol=rtol * 1e-2))
         row(P, f"kinematica simulate_one_dof rtol={rtol:g}", w, abs(r.theta[-1] - ref))
-    for rtol in ((1e-8,) if quick else (1e-8, 1e-10)):
+    for rtol in (1e-8,) if quick else (1e-8, 1e-10):
         w, r = timed(lambda rtol=rtol: simulate(fb, 2.0, efforts={"crank": 1.0}, rtol=rtol, atol=rtol * 1e-2))
         row(P, f"kinematica simulate rtol={rtol:g}", w, abs(r.body_state("crank")["angle"][-1] - ref))
     model = describe(fb, {"crank": 1.0})
     try:
-        for h in ((1e-3,) if quick else (1e-3, 1e-4)):
+        for h in (1e-3,) if quick else (1e-3, 1e-4):
             w, phi = exudyn_run(model, 2.0, h)
             row(P, f"Exudyn GeneralizedAlpha h={h:g}", w, abs(th_sketch + phi[crank] - ref))
     except Exception as exc:  # noqa: BLE001
         row(P, "Exudyn", float("nan"), float("nan"), f"failed: {exc}")
     try:
-        for h in ((1e-4,) if quick else (1e-4, 1e-5)):
+        for h in (1e-4,) if quick else (1e-4, 1e-5):
             w, phi = mujoco_run(model, 2.0, h, solref=f"{4 * h!r} 1")
             row(P, f"MuJoCo RK4 h={h:g} connect solref={4 * h:g}", w, abs(th_sketch + phi[crank] - ref))
     except Exception as exc:  # noqa: BLE001
@@ -335,37 +375,45 @@ def main(argv=None):
         q = np.zeros(an.nq)
         q[2::3] = phi
         return float(np.max(np.abs(MA.angles(q, an) - aref) / np.abs(aref)))
+
     P = "Andrews 0.03 s"
-    for rtol in ((1e-7,) if quick else (1e-7, 1e-9)):
+    for rtol in (1e-7,) if quick else (1e-7, 1e-9):
         w, r = timed(lambda rtol=rtol: simulate(an, 0.03, rtol=rtol, atol=1e-13))
         row(P, f"kinematica simulate rtol={rtol:g}", w, aerr(r.q[-1, 2::3]))
     # the minimal-coordinate paths need the coordinate: a driver at O (beta), its effort 0
     spec = an.spec.model_dump(mode="json")
-    spec["drivers"] = {"beta": {"type": "angle", "joint": "O",
-                                "motion": {"type": "constant_speed", "speed": "1 rad/s"}}}
+    spec["drivers"] = {
+        "beta": {"type": "angle", "joint": "O", "motion": {"type": "constant_speed", "speed": "1 rad/s"}}
+    }
     md = compile_mechanism(spec_from_data(spec))
 
     def one_dof_err(theta):
         return aerr(pose(md, theta)[2::3])
-    for rtol in ((1e-9,) if quick else (1e-9, 1e-11)):
+
+    for rtol in (1e-9,) if quick else (1e-9, 1e-11):
         w, r = timed(lambda rtol=rtol: simulate_one_dof(md, 0.03, rtol=rtol, atol=1e-13))
         row(P, f"kinematica simulate_one_dof rtol={rtol:g}", w, one_dof_err(r.theta[-1]), "driver beta added")
     wt, tab = timed(lambda: tabulate(md))
     row(P, "kinematica sim_fast tabulate (Fourier, once)", wt, float("nan"), f"{tab.n_samples} samples")
     simulate_tabulated(md, 0.001, table=tab)
-    for rtol in ((1e-10,) if quick else (1e-8, 1e-10, 1e-12)):
+    for rtol in (1e-10,) if quick else (1e-8, 1e-10, 1e-12):
         w, r = timed(lambda rtol=rtol: simulate_tabulated(md, 0.03, table=tab, rtol=rtol, atol=rtol * 1e-2), repeat=5)
-        row(P, f"kinematica sim_fast tabulated rtol={rtol:g}", w, one_dof_err(r.theta[-1]),
-            f"+ tabulate: {w + wt:.4f} s")
+        row(
+            P,
+            f"kinematica sim_fast tabulated rtol={rtol:g}",
+            w,
+            one_dof_err(r.theta[-1]),
+            f"+ tabulate: {w + wt:.4f} s",
+        )
     amodel = describe(an, {})
     try:
-        for h in ((1e-5,) if quick else (1e-5, 1e-6)):
+        for h in (1e-5,) if quick else (1e-5, 1e-6):
             w, phi = exudyn_run(amodel, 0.03, h)
             row(P, f"Exudyn GeneralizedAlpha h={h:g}", w, aerr(phi))
     except Exception as exc:  # noqa: BLE001
         row(P, "Exudyn", float("nan"), float("nan"), f"failed: {exc}")
     try:
-        for h in ((1e-6,) if quick else (1e-6, 1e-7)):
+        for h in (1e-6,) if quick else (1e-6, 1e-7):
             w, phi = mujoco_run(amodel, 0.03, h, solref=f"{4 * h!r} 1")
             row(P, f"MuJoCo RK4 h={h:g} connect solref={4 * h:g}", w, aerr(phi))
     except Exception as exc:  # noqa: BLE001
@@ -374,8 +422,8 @@ def main(argv=None):
     # ------------------------------------------------ table
     import exudyn
     import mujoco
-    print(f"kinematica vs Exudyn {exudyn.__version__} / MuJoCo {mujoco.__version__}"
-          + (" (--quick)" if quick else ""))
+
+    print(f"kinematica vs Exudyn {exudyn.__version__} / MuJoCo {mujoco.__version__}" + (" (--quick)" if quick else ""))
     print("error: four-bar |crank angle - reference| at 2 s (rad); Andrews max relative error of the 7 angles")
     print("ratio: wall time / wall time of the fastest kinematica row of the problem")
     print(f"{'problem':15s} {'solver':52s} {'wall [s]':>9s} {'ratio':>8s} {'error':>9s}  note")

@@ -53,11 +53,11 @@ HINTS = {
 
 # ----------------------------------------------------------------------------- mechanisms
 
+
 def fourbar_mech():
     """Crank-rocker: ground 3, crank 1, coupler 3, rocker 2.5 (m); coupler point C 1.5 m from A,
     28.65 deg (0.5 rad) off the line AB.  Sketched at crank angle 0."""
-    return four_bar(ground=3.0, crank=1.0, coupler=3.0, rocker=2.5, theta=0.0,
-                    coupler_point=(1.5, 0.5))
+    return four_bar(ground=3.0, crank=1.0, coupler=3.0, rocker=2.5, theta=0.0, coupler_point=(1.5, 0.5))
 
 
 #: name, kinematica builder, (crank pivot, crank pin), joints compared, sweep size, --quick size
@@ -89,11 +89,11 @@ def crank_angles(mech, crank, n):
 def kin_positions(mech, q, names):
     """Positions (n, len(names), 2) of named points from body coordinates q."""
     z = np.zeros_like(q)
-    return np.stack([point_kinematics(q, z, z, mech.point(k).body, mech.point(k).local)[0]
-                     for k in names], axis=1)
+    return np.stack([point_kinematics(q, z, z, mech.point(k).body, mech.point(k).local)[0] for k in names], axis=1)
 
 
 # ----------------------------------------------------------------------------- pylinkage
+
 
 def _dist(p, q):
     return math.hypot(q[0] - p[0], q[1] - p[1])
@@ -111,12 +111,12 @@ def pylinkage_linkage(case, P, n):
     def crank(pivot, pin):
         a0 = math.atan2(P[pin][1] - P[pivot][1], P[pin][0] - P[pivot][0])
         # step_fast rotates first, then records: start one step early
-        return Crank(G[pivot], radius=_dist(P[pivot], P[pin]), angular_velocity=TAU / n,
-                     initial_angle=a0 - TAU / n, name=pin)
+        return Crank(
+            G[pivot], radius=_dist(P[pivot], P[pin]), angular_velocity=TAU / n, initial_angle=a0 - TAU / n, name=pin
+        )
 
     def rrr(name, a, b, pa, pb):  # pinned to a and b; branch hint: the sketch position
-        return RRRDyad(a, b, _dist(P[pa], P[name]), _dist(P[pb], P[name]), x=P[name][0], y=P[name][1],
-                       name=name)
+        return RRRDyad(a, b, _dist(P[pa], P[name]), _dist(P[pb], P[name]), x=P[name][0], y=P[name][1], name=name)
 
     def fixed(name, a, b, pa, pb):  # rigidly on the link through pa, pb
         return FixedDyad(a, b, _dist(P[pa], P[name]), _angle(P[pa], P[pb], P[name]), name=name)
@@ -133,15 +133,16 @@ def pylinkage_linkage(case, P, n):
         M = crank("O", "M")
         B = rrr("B", M.output, G["Q"], "M", "Q")
         C = rrr("C", M.output, G["Q"], "M", "Q")
-        D = fixed("D", B, G["Q"], "B", "Q")       # triangle Q-B-D
+        D = fixed("D", B, G["Q"], "B", "Q")  # triangle Q-B-D
         E = rrr("E", D, C, "D", "C")
-        F = fixed("F", C, E, "C", "E")            # foot link C-E-F
+        F = fixed("F", C, E, "C", "E")  # foot link C-E-F
         moving = [M, B, C, D, E, F]
     comps = list(G.values()) + moving
     return Linkage(comps, name=case), [c.name for c in comps]
 
 
 # ----------------------------------------------------------------------------- pyslvs
+
 
 def pyslvs_model(mech, crank):
     """pyslvs' expression of the same sketch (revolute joints only): (vpoints, exprs, input pair, joint names).
@@ -154,14 +155,14 @@ def pyslvs_model(mech, crank):
     links = {"ground": "ground"} | {b.name: f"L{b.index + 1}" for b in mech.bodies}  # pyslvs: [A-Za-z0-9]
     members = {k: j.links for k, j in spec.joints.items()} | {k: [p.body] for k, p in spec.points.items()}
     names = list(members)
-    text = ", ".join(f"J[R, P[{P[k][0]!r}, {P[k][1]!r}], L[{', '.join(links[b] for b in members[k])}]]"
-                     for k in names)
+    text = ", ".join(f"J[R, P[{P[k][0]!r}, {P[k][1]!r}], L[{', '.join(links[b] for b in members[k])}]]" for k in names)
     vpoints = parse_vpoints(f"M[{text}]")
     pair = (names.index(crank[0]), names.index(crank[1]))
     return vpoints, t_config(vpoints, (pair,)), pair, names
 
 
 # ----------------------------------------------------------------------------- timing
+
 
 def best_ns(fn, repeat):
     """Best wall time of fn() over `repeat` calls (ns), with the garbage collector off; and fn's last result."""
@@ -192,8 +193,17 @@ def bench_case(case, build, crank, names, n, n_newton, repeat):
     rows = []
 
     def row(solver, outputs, nn, ns=None, dev=None, status="ok", note=""):
-        r = {"case": case, "solver": solver, "outputs": outputs, "n": nn, "ns_per_config": ns,
-             "ratio": None, "max_dev_m": dev, "status": status, "note": note}
+        r = {
+            "case": case,
+            "solver": solver,
+            "outputs": outputs,
+            "n": nn,
+            "ns_per_config": ns,
+            "ratio": None,
+            "max_dev_m": dev,
+            "status": status,
+            "note": note,
+        }
         rows.append(r)
         return r
 
@@ -267,6 +277,7 @@ def bench_case(case, build, crank, names, n, n_newton, repeat):
 
 # ----------------------------------------------------------------------------- output
 
+
 def cpu_name() -> str:
     try:
         with open("/proc/cpuinfo") as f:
@@ -279,8 +290,11 @@ def cpu_name() -> str:
 
 
 def versions():
-    out = {"python": platform.python_version(), "kinematica": getattr(kinematica, "__version__", "?"),
-           "numpy": np.__version__}
+    out = {
+        "python": platform.python_version(),
+        "kinematica": getattr(kinematica, "__version__", "?"),
+        "numpy": np.__version__,
+    }
     for mod in ("pylinkage", "numba", "pyslvs"):
         try:
             out[mod] = getattr(__import__(mod), "__version__", "?")
@@ -297,12 +311,24 @@ def table(rows) -> str:
             body.append((r["case"], r["solver"], r["outputs"], "", r["status"], "", "", r["note"]))
             continue
         dev = "(reference)" if r["max_dev_m"] is None else f"{r['max_dev_m']:.1e}"
-        body.append((r["case"], r["solver"], r["outputs"], f"{r['n']:,}", f"{r['ns_per_config']:,.0f}",
-                     f"{r['ratio']:.2f}", dev, r["note"]))
+        body.append(
+            (
+                r["case"],
+                r["solver"],
+                r["outputs"],
+                f"{r['n']:,}",
+                f"{r['ns_per_config']:,.0f}",
+                f"{r['ratio']:.2f}",
+                dev,
+                r["note"],
+            )
+        )
     w = [max(len(str(x[i])) for x in [head] + body) for i in range(len(head))]
     right = {3, 4, 5, 6}
-    fmt = lambda cells: "  ".join(str(c).rjust(w[i]) if i in right else str(c).ljust(w[i])  # noqa: E731
-                                  for i, c in enumerate(cells)).rstrip()
+    fmt = lambda cells: "  ".join(
+        str(c).rjust(w[i]) if i in right else str(c).ljust(w[i])  # noqa: E731
+        for i, c in enumerate(cells)
+    ).rstrip()
     lines = [fmt(head), fmt(["-" * x for x in w])]
     prev = None
     for r, cells in zip(rows, body):
@@ -315,8 +341,9 @@ def table(rows) -> str:
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--repeat", type=int, default=None,
-                    help="timed calls per solver, best kept (default 5; 2 with --quick)")
+    ap.add_argument(
+        "--repeat", type=int, default=None, help="timed calls per solver, best kept (default 5; 2 with --quick)"
+    )
     ap.add_argument("--quick", action="store_true", help="small sweeps, for CI smoke runs")
     ap.add_argument("--json", metavar="PATH", help="also write the table as JSON")
     args = ap.parse_args(argv)
@@ -333,16 +360,34 @@ def main(argv=None):
     print("  max dev: largest |position difference| of the compared joints from kinematica solve_sweep, m")
     rows = []
     for case, build, crank, names, n, n_quick in CASES:
-        rows += bench_case(case, build, crank, names, n_quick if args.quick else n,
-                           (NEWTON_N_QUICK if args.quick else NEWTON_N) if case == "four-bar" else 0, repeat)
+        rows += bench_case(
+            case,
+            build,
+            crank,
+            names,
+            n_quick if args.quick else n,
+            (NEWTON_N_QUICK if args.quick else NEWTON_N) if case == "four-bar" else 0,
+            repeat,
+        )
     print()
     print(table(rows))
     if args.json:
         with open(args.json, "w") as f:
-            finite = [{k: (None if isinstance(x, float) and not math.isfinite(x) else x) for k, x in r.items()}
-                      for r in rows]  # strict JSON: an unassembled pose's inf deviation becomes null
-            json.dump({"cpu": cpu_name(), "platform": platform.platform(), "versions": v, "repeat": repeat,
-                       "quick": args.quick, "rows": finite}, f, indent=2)
+            finite = [
+                {k: (None if isinstance(x, float) and not math.isfinite(x) else x) for k, x in r.items()} for r in rows
+            ]  # strict JSON: an unassembled pose's inf deviation becomes null
+            json.dump(
+                {
+                    "cpu": cpu_name(),
+                    "platform": platform.platform(),
+                    "versions": v,
+                    "repeat": repeat,
+                    "quick": args.quick,
+                    "rows": finite,
+                },
+                f,
+                indent=2,
+            )
     return rows
 
 

@@ -30,18 +30,46 @@ def sweep_data(n, chunk_size):
     return {
         "name": f"bench {n} four-bars",
         "units": {"length": "mm", "angle": "deg"},
-        "mechanism": {"type": "four_bar", "ground": 100, "crank": 25, "coupler": 90, "rocker": 70,
-                      "coupler_distance": 40, "coupler_angle": 30, "speed": "120 rpm",
-                      "linear_density": "1.5 kg/m", "gravity": "9.81 m/s^2"},
-        "parameters": {"crank": {"min": 10, "max": 40}, "coupler": {"min": 50, "max": 150},
-                       "rocker": {"min": 30, "max": 130}, "coupler_distance": {"min": 0, "max": 80},
-                       "coupler_angle": {"min": -90, "max": 90}, "ground": {"nominal": 100, "tolerance": 0.05}},
+        "mechanism": {
+            "type": "four_bar",
+            "ground": 100,
+            "crank": 25,
+            "coupler": 90,
+            "rocker": 70,
+            "coupler_distance": 40,
+            "coupler_angle": 30,
+            "speed": "120 rpm",
+            "linear_density": "1.5 kg/m",
+            "gravity": "9.81 m/s^2",
+        },
+        "parameters": {
+            "crank": {"min": 10, "max": 40},
+            "coupler": {"min": 50, "max": 150},
+            "rocker": {"min": 30, "max": 130},
+            "coupler_distance": {"min": 0, "max": 80},
+            "coupler_angle": {"min": -90, "max": 90},
+            "ground": {"nominal": 100, "tolerance": 0.05},
+        },
         "sampling": {"method": "lhs", "samples": n, "seed": 2024},
         "angles": 72,
-        "metrics": ["grashof", "linkage_kind", "crank_turns_fully", "rocker_swing", "time_ratio", "assembled_fraction",
-                    "transmission_min", "transmission_max", "coupler_travel_x", "coupler_travel_y",
-                    "coupler_path_length", "peak_rocker_velocity", "peak_input_torque", "peak_joint_force",
-                    "peak_shaking_force", "peak_shaking_moment"],
+        "metrics": [
+            "grashof",
+            "linkage_kind",
+            "crank_turns_fully",
+            "rocker_swing",
+            "time_ratio",
+            "assembled_fraction",
+            "transmission_min",
+            "transmission_max",
+            "coupler_travel_x",
+            "coupler_travel_y",
+            "coupler_path_length",
+            "peak_rocker_velocity",
+            "peak_input_torque",
+            "peak_joint_force",
+            "peak_shaking_force",
+            "peak_shaking_moment",
+        ],
         "filters": [{"metric": "grashof", "in": ["GCRR"]}, {"metric": "transmission_min", "min": "40 deg"}],
         "pareto": {"minimize": ["peak_input_torque", "peak_shaking_force"], "maximize": ["rocker_swing"]},
         "chunk_size": chunk_size,
@@ -75,8 +103,10 @@ def main():
     shutil.rmtree(root, ignore_errors=True)
     root.mkdir(parents=True)
     n, m = plan.n_designs, plan.angles
-    print(f"{n:,} four-bar designs x {m} crank angles, chunks of {args.chunk_size:,} ({plan.n_chunks(args.chunk_size)} "
-          f"tasks), {os.cpu_count()} CPUs")
+    print(
+        f"{n:,} four-bar designs x {m} crank angles, chunks of {args.chunk_size:,} ({plan.n_chunks(args.chunk_size)} "
+        f"tasks), {os.cpu_count()} CPUs"
+    )
     # warm the numba cache in this process (compile time is not sweep time)
     run_sweep(plan_from_data(sweep_data(2000, 1000), "warm"), root / "warm", workers=1)
 
@@ -87,8 +117,10 @@ def main():
         res = run_sweep(plan, out, **kw)
         dt = time.perf_counter() - t
         rows.append((label, dt, n / dt, res))
-        print(f"  {label:34s} {dt:7.2f} s  {n / dt:12,.0f} designs/s  {n * m / dt / 1e6:7.2f} M design-angles/s"
-              f"  front {res.front.num_rows}, passing {res.passing:,}")
+        print(
+            f"  {label:34s} {dt:7.2f} s  {n / dt:12,.0f} designs/s  {n * m / dt / 1e6:7.2f} M design-angles/s"
+            f"  front {res.front.num_rows}, passing {res.passing:,}"
+        )
         return res, dt
 
     _, t1 = timed("1 core (this process)", root / "serial", workers=1)
@@ -115,8 +147,10 @@ def main():
     kept = len(list((out / "chunks").glob("part-*.parquet")))
     t = time.perf_counter()
     res = run_sweep(plan, out, workers=2)
-    print(f"  interrupted after {kept} chunks; resume computed {res.computed_chunks}, kept {res.resumed_chunks} "
-          f"in {time.perf_counter() - t:.2f} s")
+    print(
+        f"  interrupted after {kept} chunks; resume computed {res.computed_chunks}, kept {res.resumed_chunks} "
+        f"in {time.perf_counter() - t:.2f} s"
+    )
     print(f"    resumed == uninterrupted (byte-identical): {digest(out) == ref}")
 
     if not args.no_dask:
@@ -124,8 +158,12 @@ def main():
 
         times = {}
         for nw in (1, 2):
-            with LocalCluster(n_workers=nw, threads_per_worker=1, processes=True, host="127.0.0.1",
-                              dashboard_address=None) as cluster, Client(cluster) as client:
+            with (
+                LocalCluster(
+                    n_workers=nw, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
+                ) as cluster,
+                Client(cluster) as client,
+            ):
                 client.run(lambda: __import__("kinematica.synthesis.sweep"))  # import (and numba cache) on the workers
                 _, times[nw] = timed(f"Dask LocalCluster, {nw} worker(s)", root / f"dask{nw}", scheduler=client)
                 print(f"    Dask {nw} worker(s) == 1 core (byte-identical): {digest(root / f'dask{nw}') == ref}")

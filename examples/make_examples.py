@@ -18,27 +18,71 @@ HERE = Path(__file__).resolve().parent
 
 #: file name -> (builder, keyword arguments, header comment)
 EXAMPLES = {
-    "four_bar.yaml": (cat.four_bar, dict(
-        ground=f"{math.hypot(11, 2)!r} in", ground_angle=math.atan2(2, 11), crank="3 in",
-        coupler="8 in", rocker="7 in", theta="30 deg", coupler_point=("5 in", math.atan2(3, 4)),
-        speed="3.141592653589793 rad/s", unit="in", name="Term Example 1 four-bar"),
-        "Williams, 'Term Example 1': crank-rocker, O4 at (11, 2) in, C 5 in from A at 36.87 deg"),
-    "four_bar_crossed.yaml": (cat.four_bar, dict(
-        ground=f"{math.hypot(11, 2)!r} in", ground_angle=math.atan2(2, 11), crank="3 in",
-        coupler="8 in", rocker="7 in", theta="30 deg", coupler_point=("5 in", math.atan2(3, 4)),
-        speed="3.141592653589793 rad/s", branch="crossed", unit="in", name="Term Example 1 four-bar, crossed"),
-        "the same four-bar on its crossed branch"),
-    "slider_crank.yaml": (cat.slider_crank, dict(
-        crank="4 in", rod="8 in", offset="3 in", theta="30 deg", speed="1.5707963267948966 rad/s", unit="in",
-        name="Term Example 2 offset slider-crank"),
-        "Williams, 'Term Example 2': crank 4 in, rod 8 in, slider line 3 in above O2"),
-    "matlab_four_bar.yaml": (cat.four_bar, dict(
-        ground="180 mm", crank="80 mm", coupler="260 mm", rocker="180 mm", theta="90 deg",
-        speed="6.283185307179586 rad/s", unit="mm", name="multibody-chapter MATLAB four-bar"),
-        "the four-bar of the Cartesian multibody chapter's MATLAB code (crank from 90 deg at 2 pi rad/s)"),
-    "double_rocker.yaml": (cat.four_bar, dict(
-        ground=10, crank=6, coupler=8, rocker=7, theta=0.0, unit="m", name="Grashof example 1 double-rocker"),
-        "a non-Grashof linkage driven past its limits: the analysis reports where it cannot assemble"),
+    "four_bar.yaml": (
+        cat.four_bar,
+        dict(
+            ground=f"{math.hypot(11, 2)!r} in",
+            ground_angle=math.atan2(2, 11),
+            crank="3 in",
+            coupler="8 in",
+            rocker="7 in",
+            theta="30 deg",
+            coupler_point=("5 in", math.atan2(3, 4)),
+            speed="3.141592653589793 rad/s",
+            unit="in",
+            name="Term Example 1 four-bar",
+        ),
+        "Williams, 'Term Example 1': crank-rocker, O4 at (11, 2) in, C 5 in from A at 36.87 deg",
+    ),
+    "four_bar_crossed.yaml": (
+        cat.four_bar,
+        dict(
+            ground=f"{math.hypot(11, 2)!r} in",
+            ground_angle=math.atan2(2, 11),
+            crank="3 in",
+            coupler="8 in",
+            rocker="7 in",
+            theta="30 deg",
+            coupler_point=("5 in", math.atan2(3, 4)),
+            speed="3.141592653589793 rad/s",
+            branch="crossed",
+            unit="in",
+            name="Term Example 1 four-bar, crossed",
+        ),
+        "the same four-bar on its crossed branch",
+    ),
+    "slider_crank.yaml": (
+        cat.slider_crank,
+        dict(
+            crank="4 in",
+            rod="8 in",
+            offset="3 in",
+            theta="30 deg",
+            speed="1.5707963267948966 rad/s",
+            unit="in",
+            name="Term Example 2 offset slider-crank",
+        ),
+        "Williams, 'Term Example 2': crank 4 in, rod 8 in, slider line 3 in above O2",
+    ),
+    "matlab_four_bar.yaml": (
+        cat.four_bar,
+        dict(
+            ground="180 mm",
+            crank="80 mm",
+            coupler="260 mm",
+            rocker="180 mm",
+            theta="90 deg",
+            speed="6.283185307179586 rad/s",
+            unit="mm",
+            name="multibody-chapter MATLAB four-bar",
+        ),
+        "the four-bar of the Cartesian multibody chapter's MATLAB code (crank from 90 deg at 2 pi rad/s)",
+    ),
+    "double_rocker.yaml": (
+        cat.four_bar,
+        dict(ground=10, crank=6, coupler=8, rocker=7, theta=0.0, unit="m", name="Grashof example 1 double-rocker"),
+        "a non-Grashof linkage driven past its limits: the analysis reports where it cannot assemble",
+    ),
     "inverted_slider_crank.yaml": (cat.inverted_slider_crank, {}, "inverted slider-crank"),
     "crank_shaper.yaml": (cat.crank_shaper, {}, "crank-shaper (slotted lever) quick-return"),
     "scotch_yoke.yaml": (cat.scotch_yoke, {}, "Scotch yoke"),

@@ -57,18 +57,21 @@ def test_every_method_gives_the_same_continuous_answer(solved, name):
         np.testing.assert_allclose(r.qd, ref.qd, atol=1e-8)
         np.testing.assert_allclose(r.qdd, ref.qdd, atol=1e-7)
         # the passages are reported, the same for every method
-        assert [(p.index, p.joint, p.change) for p in r.passages] == \
-            [(p.index, p.joint, p.change) for p in ref.passages]
+        assert [(p.index, p.joint, p.change) for p in r.passages] == [
+            (p.index, p.joint, p.change) for p in ref.passages
+        ]
 
 
 def test_parallelogram_stays_a_parallelogram(solved):
     for meth in METHODS:
         r = solved[("parallelogram", meth)]
         crank, rocker, coupler = (_angles(r, b) for b in ("crank", "rocker", "coupler"))
-        np.testing.assert_allclose(rocker - rocker[0], crank - crank[0], atol=1e-5)   # rocker turns with the crank
-        np.testing.assert_allclose(coupler, coupler[0], atol=1e-5)                   # the coupler translates
+        np.testing.assert_allclose(rocker - rocker[0], crank - crank[0], atol=1e-5)  # rocker turns with the crank
+        np.testing.assert_allclose(coupler, coupler[0], atol=1e-5)  # the coupler translates
         np.testing.assert_allclose(r.body_state("rocker")["omega"], 1.0, atol=1e-8)
-        np.testing.assert_allclose(r.body_state("rocker")["alpha"], 0.0, atol=1e-7)  # no 1e9 rad/s² beside a change point
+        np.testing.assert_allclose(
+            r.body_state("rocker")["alpha"], 0.0, atol=1e-7
+        )  # no 1e9 rad/s² beside a change point
         # two change points per turn (crank along the ground), each reported
         cp = [p for p in r.passages if p.kind == "change point"]
         assert len(cp) == 2 * TURNS - 1 and all(p.joint == "B" for p in cp)
@@ -97,7 +100,7 @@ def test_finite_differences_next_to_change_points(solved, name, meth):
     q = r.q.copy()
     q[:, 2::3] = np.unwrap(q[:, 2::3], axis=0)
     fd1 = (q[2:] - q[:-2]) / (2 * h)
-    fd2 = (q[2:] - 2 * q[1:-1] + q[:-2]) / h ** 2
+    fd2 = (q[2:] - 2 * q[1:-1] + q[:-2]) / h**2
     k = np.arange(1, len(TH) - 1)
     # next to the singular samples (but not at them: there qd is the smooth limit, checked above)
     sing = np.nonzero(r.status == NEAR_SINGULAR)[0]
@@ -131,8 +134,7 @@ def test_double_rocker_driven_past_its_limits():
         assert np.array_equal(r.status >= NOT_ASSEMBLED, ref.status >= NOT_ASSEMBLED), meth
         ok = r.status < NOT_ASSEMBLED
         np.testing.assert_allclose(r.q[ok], ref.q[ok], atol=1e-6)
-        assert [(p.index, p.modes) for p in r.passages if p.kind == "resumed"] == \
-            [(p.index, p.modes) for p in res_ref]
+        assert [(p.index, p.modes) for p in r.passages if p.kind == "resumed"] == [(p.index, p.modes) for p in res_ref]
         assert "resumed" in r.message
 
 

@@ -15,8 +15,18 @@ EX = Path(__file__).resolve().parents[1] / "examples" / "cams"
 def test_cam_command_writes_everything(tmp_path, name):
     out = tmp_path / "out"
     assert main(["cam", str(EX / f"{name}.yaml"), "-o", str(out), "-q"]) == 0
-    for f in ("svaj.csv", "svaj.png", "svaj_time.png", "profile.png", "pressure_curvature.png", "profile.csv",
-              "profile.dxf", "profile.svg", "profile_data.csv", "summary.json"):
+    for f in (
+        "svaj.csv",
+        "svaj.png",
+        "svaj_time.png",
+        "profile.png",
+        "pressure_curvature.png",
+        "profile.csv",
+        "profile.dxf",
+        "profile.svg",
+        "profile_data.csv",
+        "summary.json",
+    ):
         assert (out / f).is_file(), f
     s = json.loads((out / "summary.json").read_text())
     assert len(s["junctions"]) == len(s["segments"])
@@ -41,27 +51,39 @@ def _cam(tmp_path, segments, follower="{type: roller, base_radius: 2, roller_rad
 
 
 def test_bad_cam_files_name_the_line_and_segment(tmp_path, capsys):
-    p = _cam(tmp_path, "  - {name: rise, law: cycloidal, rise: 1, duration: 90}\n"
-                       "  - {name: fall, law: cycloidal, fall: 1, duration: 90}\n")
+    p = _cam(
+        tmp_path,
+        "  - {name: rise, law: cycloidal, rise: 1, duration: 90}\n"
+        "  - {name: fall, law: cycloidal, fall: 1, duration: 90}\n",
+    )
     assert main(["cam", str(p), "-o", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err
     assert "c.yaml:4: segments: the segments cover 180°" in err and "'fall'" in err
-    p = _cam(tmp_path, "  - {name: rise, law: cycloid, rise: 1, duration: 180}\n"
-                       "  - {name: fall, law: cycloidal, fall: 1, duration: 180}\n")
+    p = _cam(
+        tmp_path,
+        "  - {name: rise, law: cycloid, rise: 1, duration: 180}\n"
+        "  - {name: fall, law: cycloidal, fall: 1, duration: 180}\n",
+    )
     assert main(["cam", str(p), "-o", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err
     assert "c.yaml:5: segments.0.law: 'rise': unknown motion law 'cycloid'" in err
-    p = _cam(tmp_path, "  - {name: rise, law: cycloidal, rise: 1, duration: 180}\n"
-                       "  - {name: fall, law: cycloidal, fall: 1, duration: 180, colour: red}\n")
+    p = _cam(
+        tmp_path,
+        "  - {name: rise, law: cycloidal, rise: 1, duration: 180}\n"
+        "  - {name: fall, law: cycloidal, fall: 1, duration: 180, colour: red}\n",
+    )
     assert main(["cam", str(p), "-o", str(tmp_path / "o")]) == 2
     assert "c.yaml:6: segments.1.colour: unknown field 'colour'" in capsys.readouterr().err
 
 
 def test_undercutting_roller_is_reported_with_its_cam_angle(tmp_path, capsys):
-    p = _cam(tmp_path, "  - {name: jump, law: cycloidal, rise: 2, duration: 30}\n"
-                       "  - {name: rest, law: dwell, duration: 150}\n"
-                       "  - {name: back, law: cycloidal, fall: 2, duration: 180}\n",
-             follower="{type: roller, base_radius: 1, roller_radius: 0.8}")
+    p = _cam(
+        tmp_path,
+        "  - {name: jump, law: cycloidal, rise: 2, duration: 30}\n"
+        "  - {name: rest, law: dwell, duration: 150}\n"
+        "  - {name: back, law: cycloidal, fall: 2, duration: 180}\n",
+        follower="{type: roller, base_radius: 1, roller_radius: 0.8}",
+    )
     out = tmp_path / "o"
     assert main(["cam", str(p), "-o", str(out)]) == 2
     err = capsys.readouterr().err
@@ -71,7 +93,9 @@ def test_undercutting_roller_is_reported_with_its_cam_angle(tmp_path, capsys):
 
 def test_geneva_command(tmp_path, capsys):
     out = tmp_path / "g"
-    assert main(["geneva", "--slots", "4", "--crank-radius", "50 mm", "--speed", "60 rpm", "-o", str(out), "--json"]) == 0
+    assert (
+        main(["geneva", "--slots", "4", "--crank-radius", "50 mm", "--speed", "60 rpm", "-o", str(out), "--json"]) == 0
+    )
     s = json.loads(capsys.readouterr().out)
     assert s["peak_velocity_ratio"] == pytest.approx(2.41421356)
     assert s["peak_acceleration_ratio"] == pytest.approx(5.407, abs=1e-3)

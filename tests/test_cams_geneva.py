@@ -10,10 +10,10 @@ from kinematica.cams import CamError, geneva_geometry, geneva_motion, geneva_pea
 
 def _closed_form(n):
     lam = math.sin(math.pi / n)
-    k = (1 + lam ** 2) / (4 * lam)
+    k = (1 + lam**2) / (4 * lam)
     c = -k + math.sqrt(k * k + 2)
     s = math.sqrt(1 - c * c)
-    return lam / (1 - lam), lam * (1 - lam ** 2) * s / (1 - 2 * lam * c + lam ** 2) ** 2, math.acos(c)
+    return lam / (1 - lam), lam * (1 - lam**2) * s / (1 - 2 * lam * c + lam**2) ** 2, math.acos(c)
 
 
 def test_four_slots():
@@ -39,7 +39,7 @@ def test_peaks_match_closed_form_and_the_sampled_motion(n):
     th = np.linspace(-np.pi, np.pi, 200001)
     m = geneva_motion(g, th, w)
     assert np.max(m.wheel_velocity) / w == pytest.approx(v, rel=1e-9)
-    assert np.max(np.abs(m.wheel_acceleration)) / w ** 2 == pytest.approx(a, rel=1e-6)
+    assert np.max(np.abs(m.wheel_acceleration)) / w**2 == pytest.approx(a, rel=1e-6)
     # the wheel turns one step per index and the rates are the derivatives of the angle (crank at speed w)
     assert m.wheel_angle.max() - m.wheel_angle.min() == pytest.approx(2 * np.pi / n, rel=1e-12)
     eng = m.engaged

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from kinematica.cams import CamError, SegmentDef, get_law, motion_program
+from kinematica.cams import CamError, SegmentDef, motion_program
 from kinematica.cams.laws import LAWS, polynomial_from_conditions
 
 u = sp.Symbol("u")
@@ -30,18 +30,27 @@ R = sp.Rational
 SYMPY_LAWS = {
     "dwell": [(0, 1, sp.Integer(0))],
     "uniform_velocity": [(0, 1, u)],
-    "parabolic": [(0, R(1, 2), 2 * u ** 2), (R(1, 2), 1, 1 - 2 * (1 - u) ** 2)],
+    "parabolic": [(0, R(1, 2), 2 * u**2), (R(1, 2), 1, 1 - 2 * (1 - u) ** 2)],
     "simple_harmonic": [(0, 1, (1 - sp.cos(pi * u)) / 2)],
     "cycloidal": [(0, 1, u - sp.sin(2 * pi * u) / (2 * pi))],
-    "polynomial_345": [(0, 1, 10 * u ** 3 - 15 * u ** 4 + 6 * u ** 5)],
-    "polynomial_4567": [(0, 1, 35 * u ** 4 - 84 * u ** 5 + 70 * u ** 6 - 20 * u ** 7)],
-    "modified_trapezoid": _from_accel([
-        (0, R(1, 8), A * sp.sin(4 * pi * u)), (R(1, 8), R(3, 8), A),
-        (R(3, 8), R(5, 8), A * sp.cos(4 * pi * (u - R(3, 8)))), (R(5, 8), R(7, 8), -A),
-        (R(7, 8), 1, -A * sp.sin(4 * pi * (1 - u)))]),
-    "modified_sine": _from_accel([
-        (0, R(1, 8), A * sp.sin(4 * pi * u)), (R(1, 8), R(7, 8), A * sp.cos(R(4, 3) * pi * (u - R(1, 8)))),
-        (R(7, 8), 1, -A * sp.sin(4 * pi * (1 - u)))]),
+    "polynomial_345": [(0, 1, 10 * u**3 - 15 * u**4 + 6 * u**5)],
+    "polynomial_4567": [(0, 1, 35 * u**4 - 84 * u**5 + 70 * u**6 - 20 * u**7)],
+    "modified_trapezoid": _from_accel(
+        [
+            (0, R(1, 8), A * sp.sin(4 * pi * u)),
+            (R(1, 8), R(3, 8), A),
+            (R(3, 8), R(5, 8), A * sp.cos(4 * pi * (u - R(3, 8)))),
+            (R(5, 8), R(7, 8), -A),
+            (R(7, 8), 1, -A * sp.sin(4 * pi * (1 - u))),
+        ]
+    ),
+    "modified_sine": _from_accel(
+        [
+            (0, R(1, 8), A * sp.sin(4 * pi * u)),
+            (R(1, 8), R(7, 8), A * sp.cos(R(4, 3) * pi * (u - R(1, 8)))),
+            (R(7, 8), 1, -A * sp.sin(4 * pi * (1 - u))),
+        ]
+    ),
 }
 
 #: textbook peak coefficients (Norton, Design of Machinery, table 8-3), unit rise over unit duration
@@ -49,8 +58,8 @@ PEAKS = {
     "dwell": (0, 0, 0),
     "uniform_velocity": (1, 0, 0),
     "parabolic": (2, 4, 0),
-    "simple_harmonic": (math.pi / 2, math.pi ** 2 / 2, math.pi ** 3 / 2),
-    "cycloidal": (2, 2 * math.pi, 4 * math.pi ** 2),
+    "simple_harmonic": (math.pi / 2, math.pi**2 / 2, math.pi**3 / 2),
+    "cycloidal": (2, 2 * math.pi, 4 * math.pi**2),
     "polynomial_345": (1.875, 10 / math.sqrt(3), 60),
     "polynomial_4567": (2.1875, 7.5132, 52.5),
     "modified_trapezoid": (2.0, 4.8881, 61.426),
@@ -101,8 +110,14 @@ def test_peak_coefficients(name):
 @pytest.mark.parametrize("law, v, a, j", [("cycloidal", 8.0, 100.53, 2527.0), ("polynomial_345", 7.5, 92.38, 3840.0)])
 def test_one_inch_rise_over_90_degrees_at_2pi(law, v, a, j):
     inch = 0.0254
-    prog = motion_program([SegmentDef(law, math.pi / 2, inch, "rise"), SegmentDef("dwell", math.pi / 2, name="top"),
-                           SegmentDef(law, math.pi / 2, -inch, "fall"), SegmentDef("dwell", math.pi / 2, name="low")])
+    prog = motion_program(
+        [
+            SegmentDef(law, math.pi / 2, inch, "rise"),
+            SegmentDef("dwell", math.pi / 2, name="top"),
+            SegmentDef(law, math.pi / 2, -inch, "fall"),
+            SegmentDef("dwell", math.pi / 2, name="low"),
+        ]
+    )
     pk = prog.peaks(2 * math.pi)
     assert pk["velocity"]["value"] / inch == pytest.approx(v, rel=1e-4)
     assert pk["acceleration"]["value"] / inch == pytest.approx(a, rel=1e-4)
@@ -115,8 +130,13 @@ def test_one_inch_rise_over_90_degrees_at_2pi(law, v, a, j):
 
 
 def test_program_finite_differences_across_the_revolution():
-    prog = motion_program([SegmentDef("modified_sine", 1.0, 0.02, "up"), SegmentDef("dwell", 2.0, name="hold"),
-                           SegmentDef("polynomial_4567", 2 * math.pi - 3.0, -0.02, "down")])
+    prog = motion_program(
+        [
+            SegmentDef("modified_sine", 1.0, 0.02, "up"),
+            SegmentDef("dwell", 2.0, name="hold"),
+            SegmentDef("polynomial_4567", 2 * math.pi - 3.0, -0.02, "down"),
+        ]
+    )
     th = np.array([0.3, 0.7, 1.5, 2.5, 3.3, 4.0, 5.5])
     h = 1e-6
     y, yp, ym = prog.evaluate(th), prog.evaluate(th + h), prog.evaluate(th - h)
@@ -125,15 +145,20 @@ def test_program_finite_differences_across_the_revolution():
 
 
 def test_continuity_report_and_acceleration_jump_warning():
-    prog = motion_program([SegmentDef("cycloidal", math.pi / 2, 0.01, "rise"), SegmentDef("dwell", math.pi / 2, name="top"),
-                           SegmentDef("simple_harmonic", math.pi / 2, -0.01, "fall"),
-                           SegmentDef("dwell", math.pi / 2, name="bottom")])
+    prog = motion_program(
+        [
+            SegmentDef("cycloidal", math.pi / 2, 0.01, "rise"),
+            SegmentDef("dwell", math.pi / 2, name="top"),
+            SegmentDef("simple_harmonic", math.pi / 2, -0.01, "fall"),
+            SegmentDef("dwell", math.pi / 2, name="bottom"),
+        ]
+    )
     js = prog.continuity()
     assert len(js) == 4
     by = {(j.before, j.after): j for j in js}
     assert by[("bottom", "rise")].discontinuous == ("J",)
     assert by[("top", "fall")].discontinuous == ("A", "J") or "A" in by[("top", "fall")].discontinuous
-    shm_a = 0.01 * (math.pi ** 2 / 2) / (math.pi / 2) ** 2
+    shm_a = 0.01 * (math.pi**2 / 2) / (math.pi / 2) ** 2
     assert by[("top", "fall")].jumps["A"] == pytest.approx(-shm_a)
     assert any("'top' → 'fall'" in w and "acceleration jumps" in w for w in prog.warnings)
     assert any("'fall' → 'bottom'" in w for w in prog.warnings)
@@ -142,15 +167,25 @@ def test_continuity_report_and_acceleration_jump_warning():
 
 def test_segments_must_cover_360_degrees():
     with pytest.raises(CamError, match=r"cover 350°.*short of 360° by 10°.*'fall'"):
-        motion_program([SegmentDef("cycloidal", math.radians(90), 0.01, "rise"),
-                        SegmentDef("dwell", math.radians(170), name="dwell"),
-                        SegmentDef("cycloidal", math.radians(90), -0.01, "fall")])
+        motion_program(
+            [
+                SegmentDef("cycloidal", math.radians(90), 0.01, "rise"),
+                SegmentDef("dwell", math.radians(170), name="dwell"),
+                SegmentDef("cycloidal", math.radians(90), -0.01, "fall"),
+            ]
+        )
     with pytest.raises(CamError, match=r"segment 3 \('fall'\) runs past 360°"):
-        motion_program([SegmentDef("cycloidal", math.radians(90), 0.01, "rise"),
-                        SegmentDef("dwell", math.radians(190), name="dwell"),
-                        SegmentDef("cycloidal", math.radians(90), -0.01, "fall")])
+        motion_program(
+            [
+                SegmentDef("cycloidal", math.radians(90), 0.01, "rise"),
+                SegmentDef("dwell", math.radians(190), name="dwell"),
+                SegmentDef("cycloidal", math.radians(90), -0.01, "fall"),
+            ]
+        )
     with pytest.raises(CamError, match="does not return to its start.*'fall'"):
-        motion_program([SegmentDef("cycloidal", math.pi, 0.01, "rise"), SegmentDef("cycloidal", math.pi, -0.005, "fall")])
+        motion_program(
+            [SegmentDef("cycloidal", math.pi, 0.01, "rise"), SegmentDef("cycloidal", math.pi, -0.005, "fall")]
+        )
     with pytest.raises(CamError, match="unknown motion law 'cycloid'"):
         motion_program([SegmentDef("cycloid", 2 * math.pi, 0.0, "x")])
 
@@ -169,10 +204,22 @@ def test_polynomial_segment_meets_its_boundary_conditions():
             assert P.deriv(d)(beta) == pytest.approx(end[key], abs=1e-12)
     # stitched: matches the uniform-velocity stroke that follows in S, V, A
     v = 0.25e-3 / math.radians(1)
-    prog = motion_program([
-        SegmentDef("polynomial", math.radians(60), name="up", start={"s": 0, "v": 0, "a": 0}, end={"s": 0.01, "v": v, "a": 0}),
-        SegmentDef("uniform_velocity", math.radians(60), v * math.radians(60), "stroke"),
-        SegmentDef("polynomial", math.radians(60), name="down", start={"v": v, "a": 0}, end={"s": 0.035, "v": 0, "a": 0}),
-        SegmentDef("cycloidal", math.radians(120), -0.035, "return"), SegmentDef("dwell", math.radians(60), name="low")])
+    prog = motion_program(
+        [
+            SegmentDef(
+                "polynomial",
+                math.radians(60),
+                name="up",
+                start={"s": 0, "v": 0, "a": 0},
+                end={"s": 0.01, "v": v, "a": 0},
+            ),
+            SegmentDef("uniform_velocity", math.radians(60), v * math.radians(60), "stroke"),
+            SegmentDef(
+                "polynomial", math.radians(60), name="down", start={"v": v, "a": 0}, end={"s": 0.035, "v": 0, "a": 0}
+            ),
+            SegmentDef("cycloidal", math.radians(120), -0.035, "return"),
+            SegmentDef("dwell", math.radians(60), name="low"),
+        ]
+    )
     for j in prog.continuity():
         assert not set(j.discontinuous) & {"S", "V", "A"}, j.describe

@@ -28,21 +28,38 @@ def test_analyze_writes_table_summary_and_plots(tmp_path, capsys):
     code, stdout, err = run(["analyze", EX / "four_bar.yaml", "-o", out], capsys)
     assert code == 0, err
     names = {p.name for p in out.iterdir()}
-    assert {"results.csv", "results.parquet", "summary.json", "summary.txt", "angles.png",
-            "angular_velocities.png", "angular_accelerations.png", "paths.png"} <= names
+    assert {
+        "results.csv",
+        "results.parquet",
+        "summary.json",
+        "summary.txt",
+        "angles.png",
+        "angular_velocities.png",
+        "angular_accelerations.png",
+        "paths.png",
+    } <= names
     with open(out / "results.csv") as fh:
         rows = list(csv.reader(fh))
     header = rows[0]
     assert len(rows) == 362
-    for col in ("t [s]", "coupler.angle [rad]", "rocker.omega [rad/s]", "coupler.alpha [rad/s^2]",
-                "C.x [m]", "C.vy [m/s]", "C.ax [m/s^2]", "status"):
+    for col in (
+        "t [s]",
+        "coupler.angle [rad]",
+        "rocker.omega [rad/s]",
+        "coupler.alpha [rad/s^2]",
+        "C.x [m]",
+        "C.vy [m/s]",
+        "C.ax [m/s^2]",
+        "status",
+    ):
         assert col in header
     import pyarrow.parquet as pq
 
     table = pq.read_table(out / "results.parquet")
     assert table.num_rows == 361
-    np.testing.assert_allclose(table.column("C.x [m]").to_numpy(),
-                               [float(r[header.index("C.x [m]")]) for r in rows[1:]], rtol=1e-15)
+    np.testing.assert_allclose(
+        table.column("C.x [m]").to_numpy(), [float(r[header.index("C.x [m]")]) for r in rows[1:]], rtol=1e-15
+    )
     for png in out.glob("*.png"):
         assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 10_000
     summary = json.loads((out / "summary.json").read_text())
@@ -51,8 +68,7 @@ def test_analyze_writes_table_summary_and_plots(tmp_path, capsys):
 
 
 def test_json_summary_on_stdout(tmp_path, capsys):
-    code, stdout, _ = run(["analyze", EX / "slider_crank.yaml", "-o", tmp_path / "o", "--json", "--no-plots"],
-                          capsys)
+    code, stdout, _ = run(["analyze", EX / "slider_crank.yaml", "-o", tmp_path / "o", "--json", "--no-plots"], capsys)
     assert code == 0
     s = json.loads(stdout)
     assert s["bodies"]["slider"]["x"][1] == pytest.approx(0.2951213, abs=2e-5)
@@ -75,8 +91,11 @@ def test_double_rocker_reports_the_failing_input_range(tmp_path, capsys):
 
 def _bad_file(tmp_path):
     p = tmp_path / "bad.yaml"
-    p.write_text((EX / "four_bar.yaml").read_text().replace("type: revolute\n    links: [coupler, rocker]",
-                                                             "type: revolut\n    links: [coupler, rocker]"))
+    p.write_text(
+        (EX / "four_bar.yaml")
+        .read_text()
+        .replace("type: revolute\n    links: [coupler, rocker]", "type: revolut\n    links: [coupler, rocker]")
+    )
     return p
 
 
@@ -111,8 +130,7 @@ def test_nothing_assembles_exits_3_and_writes_nothing(tmp_path, capsys):
     p.write_text(text.replace("speed: 6.283185307179586 rad/s}", "speed: 0, start: 180}"))
     code, _, err = run(["analyze", p, "-o", tmp_path / "o2", "--steps", "5"], capsys)
     assert code == 2 and "duration" in err  # a motionless input needs an explicit duration
-    p.write_text(text.replace("speed: 6.283185307179586 rad/s}", "speed: 0, start: 180}")
-                 + "analysis: {duration: 1}\n")
+    p.write_text(text.replace("speed: 6.283185307179586 rad/s}", "speed: 0, start: 180}") + "analysis: {duration: 1}\n")
     code, _, err = run(["analyze", p, "-o", tmp_path / "o3", "--steps", "5"], capsys)
     assert code == 3 and "nothing could be assembled" in err
     assert not (tmp_path / "o3").exists()
@@ -143,8 +161,9 @@ def test_check_schema_catalogue(tmp_path, capsys):
 def test_console_script_runs_without_traceback(tmp_path):
     exe = shutil.which("kinematica") or None
     cmd = [exe] if exe else [sys.executable, "-m", "kinematica.cli"]
-    r = subprocess.run(cmd + ["analyze", str(_bad_file(tmp_path)), "-o", str(tmp_path / "o")],
-                       capture_output=True, text=True)
+    r = subprocess.run(
+        cmd + ["analyze", str(_bad_file(tmp_path)), "-o", str(tmp_path / "o")], capture_output=True, text=True
+    )
     assert r.returncode == 2 and "Traceback" not in r.stderr and "revolut" in r.stderr
 
 
@@ -172,17 +191,24 @@ def test_design_numbers_in_the_summary(tmp_path, capsys):
     code, out, _ = run(["analyze", EX / "four_bar.yaml", "-o", tmp_path / "f", "--no-plots"], capsys)
     assert "crank-rocker (GCRR)" in out and "transmission angle at B" in out
     s = json.loads((tmp_path / "f" / "summary.json").read_text())
-    assert s["design"]["transmission_angles"]["B"]["min_deg"] < 67.9 < s["design"]["transmission_angles"]["B"]["max_deg"]
+    assert (
+        s["design"]["transmission_angles"]["B"]["min_deg"] < 67.9 < s["design"]["transmission_angles"]["B"]["max_deg"]
+    )
     assert len(s["design"]["instant_centres"]["centres"]) == 6
 
 
 def test_analyze_adds_forces_when_masses_are_given(tmp_path, capsys):
-    text = (EX / "slider_crank.yaml").read_text().replace(
-        "bodies: {crank: null, rod: null, slider: null}",
-        "bodies:\n  crank: {mass: 0.1 kg, inertia: 1e-4 kg*m^2}\n  rod: {mass: 0.2 kg, inertia: 4e-4 kg*m^2}\n"
-        "  slider: {mass: 0.3 kg, inertia: 1e-5 kg*m^2}\ngravity: [0, -9.81 m/s^2]\n"
-        "loads:\n  gas: {type: force, body: slider, at: B, value: [-5 N, 0 N]}\n"
-        "  rub: {type: friction, joint: slide, coefficient: 0.2}")
+    text = (
+        (EX / "slider_crank.yaml")
+        .read_text()
+        .replace(
+            "bodies: {crank: null, rod: null, slider: null}",
+            "bodies:\n  crank: {mass: 0.1 kg, inertia: 1e-4 kg*m^2}\n  rod: {mass: 0.2 kg, inertia: 4e-4 kg*m^2}\n"
+            "  slider: {mass: 0.3 kg, inertia: 1e-5 kg*m^2}\ngravity: [0, -9.81 m/s^2]\n"
+            "loads:\n  gas: {type: force, body: slider, at: B, value: [-5 N, 0 N]}\n"
+            "  rub: {type: friction, joint: slide, coefficient: 0.2}",
+        )
+    )
     p = tmp_path / "sc.yaml"
     p.write_text(text)
     out = tmp_path / "o"

@@ -34,7 +34,7 @@ def _compare(res, ref, newton=False):
     ok = (res.status <= 1) & (ref.status <= 1)
     if newton and (ref.status >= 2).any():
         # past a range that cannot assemble Newton may come back on either branch: compare up to it
-        ok[int(np.argmax(ref.status >= 2)):] = False
+        ok[int(np.argmax(ref.status >= 2)) :] = False
     dq = res.q[ok] - ref.q[ok]
     # rotations as angles: whole turns apart are the same pose (Newton's may drift by turns after a
     # failed range, and a first sample at exactly +-pi may be wrapped either way)
@@ -88,16 +88,22 @@ def test_any_names_and_placement():
     ref = four_bar(ground=3.0, crank=1.0, coupler=3.5, rocker=2.5, ground_angle="25 deg", theta="70 deg")
     sh = np.array([0.7, -0.4])
     at = {j.name: list(np.array(j.at) + sh) for j in ref.joints}
-    m = _finish({
-        "name": "renamed",
-        "bodies": {"out": None, "input": None, "floating": None},
-        "joints": {"q4": {"type": "revolute", "links": ["out", "ground"], "at": at["O4"]},
-                   "qb": {"type": "revolute", "links": ["out", "floating"], "at": at["B"]},
-                   "qa": {"type": "revolute", "links": ["floating", "input"], "at": at["A"]},
-                   "q2": {"type": "revolute", "links": ["input", "ground"], "at": at["O2"]}},
-        "drivers": {"motor": {"type": "angle", "joint": "q2",
-                              "motion": {"type": "constant_speed", "speed": "-3 rad/s"}}},
-    }, "m")
+    m = _finish(
+        {
+            "name": "renamed",
+            "bodies": {"out": None, "input": None, "floating": None},
+            "joints": {
+                "q4": {"type": "revolute", "links": ["out", "ground"], "at": at["O4"]},
+                "qb": {"type": "revolute", "links": ["out", "floating"], "at": at["B"]},
+                "qa": {"type": "revolute", "links": ["floating", "input"], "at": at["A"]},
+                "q2": {"type": "revolute", "links": ["input", "ground"], "at": at["O2"]},
+            },
+            "drivers": {
+                "motor": {"type": "angle", "joint": "q2", "motion": {"type": "constant_speed", "speed": "-3 rad/s"}}
+            },
+        },
+        "m",
+    )
     d = recognize(m)
     assert d.kind == "four_bar" and d.bodies == {"crank": "input", "coupler": "floating", "rocker": "out"}
     t = np.linspace(0, 2.2, 97)
@@ -121,8 +127,9 @@ def test_slider_driven_slider_crank():
     """The engine: the slider's travel drives the crank (slider_crank_inverse inside the sweep)."""
     base = slider_crank(crank=1.0, rod=3.0, offset=0.4, theta="50 deg")
     data = base.spec.model_dump(mode="json", exclude_none=True)
-    data["drivers"] = {"piston": {"type": "travel", "joint": "slide",
-                                  "motion": {"type": "constant_speed", "speed": "-0.5 m/s"}}}
+    data["drivers"] = {
+        "piston": {"type": "travel", "joint": "slide", "motion": {"type": "constant_speed", "speed": "-0.5 m/s"}}
+    }
     m = _finish(data, "m")
     d = recognize(m)
     assert d.kind == "slider_crank" and d.driver == "slider" and d.branches["crank"] == "above"
@@ -135,21 +142,34 @@ def test_slider_driven_slider_crank():
 
 # ----------------------------------------------------------------------------- hypothesis
 
+
 def _times(m, n=73):
     return np.linspace(0.0, analysis_duration(m), n)
 
 
 @settings(max_examples=15, deadline=None)
-@given(s=st.floats(0.2, 1.0), rest=st.lists(st.floats(1.2, 4.0), min_size=3, max_size=3),
-       ga=st.floats(-180, 180), th=st.floats(-180, 180), crossed=st.booleans(),
-       cp=st.tuples(st.floats(0.1, 2.0), st.floats(-90, 90)))
+@given(
+    s=st.floats(0.2, 1.0),
+    rest=st.lists(st.floats(1.2, 4.0), min_size=3, max_size=3),
+    ga=st.floats(-180, 180),
+    th=st.floats(-180, 180),
+    crossed=st.booleans(),
+    cp=st.tuples(st.floats(0.1, 2.0), st.floats(-90, 90)),
+)
 def test_random_crank_rockers(s, rest, ga, th, crossed, cp):
     p, q, l = sorted(rest)
     if s + l > p + q - 0.15:  # a crank-rocker, kept away from the change point s + l = p + q
         return
-    m = four_bar(ground=p, crank=s, coupler=l, rocker=q, ground_angle=math.radians(ga), theta=math.radians(th),
-                 coupler_point=(cp[0], math.radians(cp[1])),
-                 branch="crossed" if crossed else "open")
+    m = four_bar(
+        ground=p,
+        crank=s,
+        coupler=l,
+        rocker=q,
+        ground_angle=math.radians(ga),
+        theta=math.radians(th),
+        coupler_point=(cp[0], math.radians(cp[1])),
+        branch="crossed" if crossed else "open",
+    )
     assert recognize(m).branch == ("crossed" if crossed else "open")
     t = _times(m)
     for asm in (None, {"B": "mirrored"}):
@@ -160,8 +180,9 @@ def test_random_crank_rockers(s, rest, ga, th, crossed, cp):
 
 
 @settings(max_examples=15, deadline=None)
-@given(a=st.floats(0.2, 1.0), b=st.floats(1.5, 4.0), e=st.floats(-0.4, 0.4), th=st.floats(-180, 180),
-       left=st.booleans())
+@given(
+    a=st.floats(0.2, 1.0), b=st.floats(1.5, 4.0), e=st.floats(-0.4, 0.4), th=st.floats(-180, 180), left=st.booleans()
+)
 def test_random_slider_cranks(a, b, e, th, left):
     m = slider_crank(crank=a, rod=b, offset=e, theta=math.radians(th), branch="left" if left else "right")
     t = _times(m)
@@ -171,8 +192,15 @@ def test_random_slider_cranks(a, b, e, th, left):
 
 
 @settings(max_examples=40, deadline=None)
-@given(a=st.floats(0.2, 1.0), b=st.floats(1.5, 4.0), e=st.floats(-0.4, 0.4), th=st.floats(-3.1, 3.1),
-       w=st.floats(-5, 5), al=st.floats(-20, 20), left=st.booleans())
+@given(
+    a=st.floats(0.2, 1.0),
+    b=st.floats(1.5, 4.0),
+    e=st.floats(-0.4, 0.4),
+    th=st.floats(-3.1, 3.1),
+    w=st.floats(-5, 5),
+    al=st.floats(-20, 20),
+    left=st.booleans(),
+)
 def test_slider_crank_inverse_round_trips(a, b, e, th, w, al, left):
     f = CF.slider_crank(a, b, e, th, w, al, branch="left" if left else "right")
     A, B = f.A, f.B
@@ -189,10 +217,10 @@ def test_slider_crank_inverse_round_trips(a, b, e, th, w, al, left):
 
 # ----------------------------------------------------------------------------- term examples
 
+
 def test_term_example_1_four_bar():
     d, ga = math.hypot(11, 2) * IN, math.atan2(2, 11)
-    op, cr = CF.four_bar(d, 3 * IN, 8 * IN, 7 * IN, math.radians(30), branch="both", ground_angle=ga,
-                         engine="numpy")
+    op, cr = CF.four_bar(d, 3 * IN, 8 * IN, 7 * IN, math.radians(30), branch="both", ground_angle=ga, engine="numpy")
     assert math.degrees(float(op.theta3)) == pytest.approx(53.8, abs=0.05)
     assert math.degrees(float(op.theta4)) == pytest.approx(121.7, abs=0.05)
     assert math.degrees(float(cr.theta3)) == pytest.approx(-47.0, abs=0.05)
@@ -221,6 +249,7 @@ def test_term_example_2_slider_crank():
 
 
 # ----------------------------------------------------------------------------- closed forms themselves
+
 
 def test_compiled_four_bar_matches_numpy():
     rng = np.random.default_rng(7)
@@ -269,7 +298,7 @@ def test_inverted_slider_crank_kinematics():
     n4 = np.stack((-e4[:, 1], e4[:, 0]), -1)
     assert np.allclose(np.array([2.0, 0.0]) + s.s[:, None] * e4, s.A, atol=1e-14)
     aA = 1.0 * (al * np.stack((-np.sin(th), np.cos(th)), -1) - w * w * np.stack((np.cos(th), np.sin(th)), -1))
-    rebuilt = ((s.sddot - s.s * s.omega4 ** 2)[:, None] * e4 + (s.s * s.alpha4)[:, None] * n4 + s.coriolis)
+    rebuilt = (s.sddot - s.s * s.omega4**2)[:, None] * e4 + (s.s * s.alpha4)[:, None] * n4 + s.coriolis
     assert np.allclose(rebuilt, aA, atol=1e-12)
     assert np.allclose(s.coriolis, (2 * s.omega4 * s.sdot)[:, None] * n4)
 
@@ -290,6 +319,7 @@ def test_crank_shaper_closed_form_matches_the_catalogue_sweep():
 
 
 # ----------------------------------------------------------------------------- benchmark smoke
+
 
 def test_benchmark_quick_run(capsys):
     path = ROOT / "benchmarks" / "bench_closed_form.py"

@@ -18,34 +18,50 @@ COMPILED_KINDS = {"Rotor", "Slider", "RRR", "RRP", "RPR"}
 def slotted_lever():
     """A crank whose pin runs in the slot of a pivoted lever: RPR in its one-body form."""
     A = (0.1 * math.cos(1.0), 0.25 + 0.1 * math.sin(1.0))
-    return _finish({
-        "name": "slotted lever",
-        "bodies": {"crank": None, "lever": None},
-        "joints": {
-            "O2": {"type": "revolute", "links": ["ground", "crank"], "at": [0.0, 0.25]},
-            "O4": {"type": "revolute", "links": ["ground", "lever"], "at": [0.0, 0.0]},
-            "pin": {"type": "pin_in_slot", "links": ["lever", "crank"], "at": list(A),
-                    "axis": math.degrees(math.atan2(A[1], A[0]))},
+    return _finish(
+        {
+            "name": "slotted lever",
+            "bodies": {"crank": None, "lever": None},
+            "joints": {
+                "O2": {"type": "revolute", "links": ["ground", "crank"], "at": [0.0, 0.25]},
+                "O4": {"type": "revolute", "links": ["ground", "lever"], "at": [0.0, 0.0]},
+                "pin": {
+                    "type": "pin_in_slot",
+                    "links": ["lever", "crank"],
+                    "at": list(A),
+                    "axis": math.degrees(math.atan2(A[1], A[0])),
+                },
+            },
+            "drivers": {
+                "crank": {"type": "angle", "joint": "O2", "motion": {"type": "constant_speed", "speed": 2 * math.pi}}
+            },
         },
-        "drivers": {"crank": {"type": "angle", "joint": "O2",
-                              "motion": {"type": "constant_speed", "speed": 2 * math.pi}}},
-    }, "m")
+        "m",
+    )
 
 
 def slider_driven():
     """A four-bar driven by the travel of a slider: a Slider group, then RRR (it fails to assemble late)."""
-    return _finish({
-        "name": "slider-driven four-bar",
-        "bodies": {"slider": None, "coupler": None, "rocker": None},
-        "joints": {
-            "guide": {"type": "prismatic", "links": ["ground", "slider"], "at": [0.0, 0.0], "axis": 0.0},
-            "A": {"type": "revolute", "links": ["slider", "coupler"], "at": [0.0, 0.0]},
-            "B": {"type": "revolute", "links": ["coupler", "rocker"], "at": [0.8, 0.9]},
-            "O4": {"type": "revolute", "links": ["ground", "rocker"], "at": [1.5, 0.2]},
+    return _finish(
+        {
+            "name": "slider-driven four-bar",
+            "bodies": {"slider": None, "coupler": None, "rocker": None},
+            "joints": {
+                "guide": {"type": "prismatic", "links": ["ground", "slider"], "at": [0.0, 0.0], "axis": 0.0},
+                "A": {"type": "revolute", "links": ["slider", "coupler"], "at": [0.0, 0.0]},
+                "B": {"type": "revolute", "links": ["coupler", "rocker"], "at": [0.8, 0.9]},
+                "O4": {"type": "revolute", "links": ["ground", "rocker"], "at": [1.5, 0.2]},
+            },
+            "drivers": {
+                "push": {
+                    "type": "travel",
+                    "joint": "guide",
+                    "motion": {"type": "constant_acceleration", "speed": -0.3, "acceleration": -1.5},
+                }
+            },
         },
-        "drivers": {"push": {"type": "travel", "joint": "guide",
-                             "motion": {"type": "constant_acceleration", "speed": -0.3, "acceleration": -1.5}}},
-    }, "m")
+        "m",
+    )
 
 
 BUILDERS = {**CATALOGUE, "slotted_lever": slotted_lever, "slider_driven": slider_driven}

@@ -59,6 +59,7 @@ def _check_extremes(values, lo_exact, hi_exact):
 
 # ---------------------------------------------------------------------------------------- four-bar
 
+
 def _four_bar_geometry(res):
     """Rocker angle O4 -> B (deg) and the side of B from the directed line A -> O4 (+1 open) per sample."""
     mech = res.mechanism
@@ -130,19 +131,25 @@ def test_four_bar_modes_give_mirror_branches():
     ca, cb = a["design"]["classic"], b["design"]["classic"]
     assert ca["branch"] == cb["branch"] == "crossed"
     for key in ("crank_deg", "rocker_deg"):
-        np.testing.assert_allclose(_wrapd(np.subtract(ca["limit_positions"][key], cb["limit_positions"][key])), 0,
-                                   atol=1e-9)
+        np.testing.assert_allclose(
+            _wrapd(np.subtract(ca["limit_positions"][key], cb["limit_positions"][key])), 0, atol=1e-9
+        )
     s = summarize(solve_sweep(load_mechanism(EX / "four_bar.yaml"), steps=STEPS))["design"]["classic"]
     assert s["branch"] == "open"
     # the two branches' limits are mirror images in the ground line, not the same numbers
     ga = s["ground_angle_deg"]
-    np.testing.assert_allclose(_wrapd(2 * ga - np.array(s["limit_positions"]["rocker_deg"])
-                                      - np.array(ca["limit_positions"]["rocker_deg"])), 0, atol=1e-9)
-    assert np.all(np.abs(_wrapd(np.subtract(s["limit_positions"]["rocker_deg"],
-                                            ca["limit_positions"]["rocker_deg"]))) > 30)
+    np.testing.assert_allclose(
+        _wrapd(2 * ga - np.array(s["limit_positions"]["rocker_deg"]) - np.array(ca["limit_positions"]["rocker_deg"])),
+        0,
+        atol=1e-9,
+    )
+    assert np.all(
+        np.abs(_wrapd(np.subtract(s["limit_positions"]["rocker_deg"], ca["limit_positions"]["rocker_deg"]))) > 30
+    )
 
 
 # ------------------------------------------------------------------------------------ slider-crank
+
 
 def _slider_geometry(res):
     """Slider travel along the guide from O2's foot (m) and the side of B from A along the guide."""
@@ -206,10 +213,11 @@ def test_newton_gives_the_same_design_numbers(mode):
 
 # ------------------------------------------------------------------------------ modes, branches
 
+
 def test_solved_modes_fill_unknown_samples_from_the_nearest_known():
     res = solve_sweep(load_mechanism(EX / "four_bar.yaml"), steps=37, assembly={"B": "mirrored"})
     modes = np.array(res.modes, copy=True)
-    modes[:5] = 0   # as if the first samples had failed
+    modes[:5] = 0  # as if the first samples had failed
     modes[20] = 0
     from dataclasses import replace
 
@@ -255,9 +263,22 @@ def test_assembly_limits_of_a_double_rocker_are_its_grashof_limits(mode):
 
 # ------------------------------------------------------------------------------------------- CLI
 
+
 def _cli_json(capsys, tmp_path, file, *extra):
-    code = main(["analyze", str(file), "-o", str(tmp_path / "o"), "--json", "--no-plots", "--no-report",
-                 "--steps", str(STEPS), *extra])
+    code = main(
+        [
+            "analyze",
+            str(file),
+            "-o",
+            str(tmp_path / "o"),
+            "--json",
+            "--no-plots",
+            "--no-report",
+            "--steps",
+            str(STEPS),
+            *extra,
+        ]
+    )
     out = capsys.readouterr().out
     return code, json.loads(out)
 
@@ -292,7 +313,7 @@ def test_cli_slider_crank_reports_dead_centres_with_sign(capsys, tmp_path, mode)
     assert x_fold == pytest.approx(sign * math.sqrt(7) * 0.0254, rel=1e-12)
     xlo, xhi = s["bodies"]["slider"]["x"]
     lo, hi = sorted((x_ext, x_fold))
-    step = 2 * math.pi * 0.0508 / (STEPS - 1)   # the crank pin's travel per sample bounds the slider's
+    step = 2 * math.pi * 0.0508 / (STEPS - 1)  # the crank pin's travel per sample bounds the slider's
     assert lo - 1e-12 <= xlo <= lo + step and hi - step <= xhi <= hi + 1e-12
 
 

@@ -43,7 +43,7 @@ def test_sweep_returns_the_assembled_part_with_status(method):
     assert np.all(res.status[outside] <= NEAR_SINGULAR)
     assert np.all(np.isnan(res.q[inside])) and np.all(np.isfinite(res.q[outside]))
     assert not res.success and "cannot be assembled" in res.message
-    (a, b, _), = res.failed_ranges()
+    ((a, b, _),) = res.failed_ranges()
     assert theta[a] == pytest.approx(lim, abs=1.0) and theta[b] == pytest.approx(360 - lim, abs=1.0)
 
 
@@ -54,12 +54,23 @@ def _toggle_four_bar():
     O4 = (10.0, 0.0)
     B = tuple(a + 8 / 15 * (o - a) for a, o in zip(A, O4))
     R = lambda a, b, p: {"type": "revolute", "links": [a, b], "at": list(p)}  # noqa: E731
-    return compile_mechanism(spec_from_data({
-        "name": "toggle", "bodies": {"crank": None, "coupler": None, "rocker": None},
-        "joints": {"O2": R("ground", "crank", (0, 0)), "O4": R("ground", "rocker", O4),
-                   "A": R("crank", "coupler", A), "B": R("coupler", "rocker", B)},
-        "drivers": {"crank": {"type": "angle", "joint": "O2", "motion": {"type": "constant_speed", "speed": 1}}},
-    }))
+    return compile_mechanism(
+        spec_from_data(
+            {
+                "name": "toggle",
+                "bodies": {"crank": None, "coupler": None, "rocker": None},
+                "joints": {
+                    "O2": R("ground", "crank", (0, 0)),
+                    "O4": R("ground", "rocker", O4),
+                    "A": R("crank", "coupler", A),
+                    "B": R("coupler", "rocker", B),
+                },
+                "drivers": {
+                    "crank": {"type": "angle", "joint": "O2", "motion": {"type": "constant_speed", "speed": 1}}
+                },
+            }
+        )
+    )
 
 
 @pytest.mark.parametrize("method", ["dyads", "newton"])

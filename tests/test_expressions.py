@@ -23,7 +23,7 @@ HOSTILE = [
     ("__import__('os').system('touch PWNED')", "attribute access (.system) is not allowed"),
     ("__import__('os')", "function '__import__' is not known"),
     ("eval('1')", "function 'eval' is not known"),
-    ("exec('open(\"PWNED\", \"w\")')", "function 'exec' is not known"),
+    ('exec(\'open("PWNED", "w")\')', "function 'exec' is not known"),
     ("open('PWNED', 'w')", "function 'open' is not known"),
     ("t.__class__", "attribute access (.__class__) is not allowed"),
     ("().__class__.__bases__[0].__subclasses__()", "attribute access"),
@@ -122,30 +122,56 @@ loads:
 # --------------------------------------------------------------------------- exact values and derivatives
 CLOSED_FORMS = [
     # text, f, f', f''
-    ("0.5 + 2*pi*t + 0.1*sin(4*pi*t)", lambda t: 0.5 + 2 * np.pi * t + 0.1 * np.sin(4 * np.pi * t),
-     lambda t: 2 * np.pi + 0.4 * np.pi * np.cos(4 * np.pi * t),
-     lambda t: -1.6 * np.pi ** 2 * np.sin(4 * np.pi * t)),
-    ("3*t**2 - t**3/2", lambda t: 3 * t ** 2 - t ** 3 / 2, lambda t: 6 * t - 1.5 * t ** 2, lambda t: 6 - 3 * t),
-    ("exp(-t)*cos(2*t)", lambda t: np.exp(-t) * np.cos(2 * t),
-     lambda t: -np.exp(-t) * (np.cos(2 * t) + 2 * np.sin(2 * t)),
-     lambda t: np.exp(-t) * (-3 * np.cos(2 * t) + 4 * np.sin(2 * t))),
-    ("log(1 + t) + ln(2) + log10(e)", lambda t: np.log1p(t) + np.log(2) + np.log10(np.e),
-     lambda t: 1 / (1 + t), lambda t: -1 / (1 + t) ** 2),
-    ("sqrt(1 + t**2)", lambda t: np.sqrt(1 + t * t), lambda t: t / np.sqrt(1 + t * t),
-     lambda t: (1 + t * t) ** -1.5),
-    ("atan(t) + asin(t/2) + acos(t/3)", lambda t: np.arctan(t) + np.arcsin(t / 2) + np.arccos(t / 3),
-     lambda t: 1 / (1 + t * t) + 1 / np.sqrt(4 - t * t) - 1 / np.sqrt(9 - t * t),
-     lambda t: -2 * t / (1 + t * t) ** 2 + t / (4 - t * t) ** 1.5 - t / (9 - t * t) ** 1.5),
-    ("sinh(t) + cosh(2*t) + tanh(t)", lambda t: np.sinh(t) + np.cosh(2 * t) + np.tanh(t),
-     lambda t: np.cosh(t) + 2 * np.sinh(2 * t) + 1 / np.cosh(t) ** 2,
-     lambda t: np.sinh(t) + 4 * np.cosh(2 * t) - 2 * np.tanh(t) / np.cosh(t) ** 2),
-    ("atan2(sin(t), 2 + cos(t))", lambda t: np.arctan2(np.sin(t), 2 + np.cos(t)),
-     lambda t: (2 * np.cos(t) + 1) / (5 + 4 * np.cos(t)),
-     lambda t: -6 * np.sin(t) / (5 + 4 * np.cos(t)) ** 2),
-    ("abs(t - 0.5)*t", lambda t: np.abs(t - 0.5) * t, lambda t: np.sign(t - 0.5) * (2 * t - 0.5),
-     lambda t: 2 * np.sign(t - 0.5)),
-    ("-tan(t/2) + 2**t", lambda t: -np.tan(t / 2) + 2 ** t, lambda t: -0.5 / np.cos(t / 2) ** 2 + np.log(2) * 2 ** t,
-     lambda t: -0.5 * np.tan(t / 2) / np.cos(t / 2) ** 2 + np.log(2) ** 2 * 2 ** t),
+    (
+        "0.5 + 2*pi*t + 0.1*sin(4*pi*t)",
+        lambda t: 0.5 + 2 * np.pi * t + 0.1 * np.sin(4 * np.pi * t),
+        lambda t: 2 * np.pi + 0.4 * np.pi * np.cos(4 * np.pi * t),
+        lambda t: -1.6 * np.pi**2 * np.sin(4 * np.pi * t),
+    ),
+    ("3*t**2 - t**3/2", lambda t: 3 * t**2 - t**3 / 2, lambda t: 6 * t - 1.5 * t**2, lambda t: 6 - 3 * t),
+    (
+        "exp(-t)*cos(2*t)",
+        lambda t: np.exp(-t) * np.cos(2 * t),
+        lambda t: -np.exp(-t) * (np.cos(2 * t) + 2 * np.sin(2 * t)),
+        lambda t: np.exp(-t) * (-3 * np.cos(2 * t) + 4 * np.sin(2 * t)),
+    ),
+    (
+        "log(1 + t) + ln(2) + log10(e)",
+        lambda t: np.log1p(t) + np.log(2) + np.log10(np.e),
+        lambda t: 1 / (1 + t),
+        lambda t: -1 / (1 + t) ** 2,
+    ),
+    ("sqrt(1 + t**2)", lambda t: np.sqrt(1 + t * t), lambda t: t / np.sqrt(1 + t * t), lambda t: (1 + t * t) ** -1.5),
+    (
+        "atan(t) + asin(t/2) + acos(t/3)",
+        lambda t: np.arctan(t) + np.arcsin(t / 2) + np.arccos(t / 3),
+        lambda t: 1 / (1 + t * t) + 1 / np.sqrt(4 - t * t) - 1 / np.sqrt(9 - t * t),
+        lambda t: -2 * t / (1 + t * t) ** 2 + t / (4 - t * t) ** 1.5 - t / (9 - t * t) ** 1.5,
+    ),
+    (
+        "sinh(t) + cosh(2*t) + tanh(t)",
+        lambda t: np.sinh(t) + np.cosh(2 * t) + np.tanh(t),
+        lambda t: np.cosh(t) + 2 * np.sinh(2 * t) + 1 / np.cosh(t) ** 2,
+        lambda t: np.sinh(t) + 4 * np.cosh(2 * t) - 2 * np.tanh(t) / np.cosh(t) ** 2,
+    ),
+    (
+        "atan2(sin(t), 2 + cos(t))",
+        lambda t: np.arctan2(np.sin(t), 2 + np.cos(t)),
+        lambda t: (2 * np.cos(t) + 1) / (5 + 4 * np.cos(t)),
+        lambda t: -6 * np.sin(t) / (5 + 4 * np.cos(t)) ** 2,
+    ),
+    (
+        "abs(t - 0.5)*t",
+        lambda t: np.abs(t - 0.5) * t,
+        lambda t: np.sign(t - 0.5) * (2 * t - 0.5),
+        lambda t: 2 * np.sign(t - 0.5),
+    ),
+    (
+        "-tan(t/2) + 2**t",
+        lambda t: -np.tan(t / 2) + 2**t,
+        lambda t: -0.5 / np.cos(t / 2) ** 2 + np.log(2) * 2**t,
+        lambda t: -0.5 * np.tan(t / 2) / np.cos(t / 2) ** 2 + np.log(2) ** 2 * 2**t,
+    ),
 ]
 
 
@@ -183,25 +209,45 @@ def test_derivatives_stay_cheap_for_long_products():
 def test_sympy_tree_is_built_from_the_checked_tree():
     t = sympy.Symbol("t", real=True)
     e = parse_expression("0.5 + 2*pi*t - sin(4*t)/3 + e**t + log10(t)")
-    assert sympy.simplify(e.sympy() - (sympy.Rational(1, 2) + 2 * sympy.pi * t - sympy.sin(4 * t) / 3
-                                       + sympy.exp(t) + sympy.log(t) / sympy.log(10))) == 0
+    assert (
+        sympy.simplify(
+            e.sympy()
+            - (
+                sympy.Rational(1, 2)
+                + 2 * sympy.pi * t
+                - sympy.sin(4 * t) / 3
+                + sympy.exp(t)
+                + sympy.log(t) / sympy.log(10)
+            )
+        )
+        == 0
+    )
 
 
 def test_exponent_bounds_allow_ordinary_powers():
     e = parse_expression("t**100 + (t**2)**-3 + 2**-100 + 9**9")
-    assert float(e(1.0)) == pytest.approx(2 + 2.0 ** -100 + 9 ** 9, rel=1e-15)
+    assert float(e(1.0)) == pytest.approx(2 + 2.0**-100 + 9**9, rel=1e-15)
 
 
 # --------------------------------------------------------------------------- hypothesis: random trees
 def _leaf():
-    return st.one_of(st.just(("t", lambda t: t)),
-                     st.floats(0.1, 5.0, allow_nan=False).map(lambda c: (repr(c), lambda t, c=c: np.full_like(t, c))),
-                     st.just(("pi", lambda t: np.full_like(t, np.pi))))
+    return st.one_of(
+        st.just(("t", lambda t: t)),
+        st.floats(0.1, 5.0, allow_nan=False).map(lambda c: (repr(c), lambda t, c=c: np.full_like(t, c))),
+        st.just(("pi", lambda t: np.full_like(t, np.pi))),
+    )
 
 
 def _node(children):
-    unary = st.sampled_from([("sin", np.sin), ("cos", np.cos), ("atan", np.arctan), ("tanh", np.tanh),
-                             ("exp", lambda v: np.exp(np.clip(v, -30, 30)))])
+    unary = st.sampled_from(
+        [
+            ("sin", np.sin),
+            ("cos", np.cos),
+            ("atan", np.arctan),
+            ("tanh", np.tanh),
+            ("exp", lambda v: np.exp(np.clip(v, -30, 30))),
+        ]
+    )
     binary = st.sampled_from([("+", np.add), ("-", np.subtract), ("*", np.multiply)])
 
     def un(pair):
@@ -214,9 +260,12 @@ def _node(children):
         (op, fn), (ta, fa), (tb, fb) = triple
         return (f"({ta} {op} {tb})", lambda t: fn(fa(t), fb(t)))
 
-    return st.one_of(st.tuples(unary, children).map(un), st.tuples(binary, children, children).map(bi),
-                     st.tuples(children).map(lambda p: (f"-({p[0][0]})", lambda t: -p[0][1](t))),
-                     st.tuples(children).map(lambda p: (f"({p[0][0]})**2", lambda t: p[0][1](t) ** 2)))
+    return st.one_of(
+        st.tuples(unary, children).map(un),
+        st.tuples(binary, children, children).map(bi),
+        st.tuples(children).map(lambda p: (f"-({p[0][0]})", lambda t: -p[0][1](t))),
+        st.tuples(children).map(lambda p: (f"({p[0][0]})**2", lambda t: p[0][1](t) ** 2)),
+    )
 
 
 TREES = st.recursive(_leaf(), _node, max_leaves=12)

@@ -100,9 +100,11 @@ def test_duplicate_keys_are_an_error(tmp_path):
 
 
 def test_every_problem_is_reported_at_once_with_lines(tmp_path):
-    text = (GOOD.replace("at: [300, 0]}", "at: [300 kg, 0]}")             # wrong dimension, line 6
-                .replace("links: [coupler, rocker]", "links: [coupler, rockr]")  # unknown link, line 8
-                .replace("speed: 60 rpm", "sped: 60 rpm"))                 # unknown field, line 10
+    text = (
+        GOOD.replace("at: [300, 0]}", "at: [300 kg, 0]}")  # wrong dimension, line 6
+        .replace("links: [coupler, rocker]", "links: [coupler, rockr]")  # unknown link, line 8
+        .replace("speed: 60 rpm", "sped: 60 rpm")
+    )  # unknown field, line 10
     p = _write(tmp_path, text)
     with pytest.raises(MechanismFileError) as e:
         load_mechanism(p)
@@ -120,8 +122,11 @@ def test_every_problem_is_reported_at_once_with_lines(tmp_path):
 
 
 def test_model_errors_from_the_api_name_the_field():
-    data = {"name": "x", "bodies": {"crank": None, "float": None},
-            "joints": {"O": {"type": "revolute", "links": ["ground", "crank"], "at": [0, 0]}}}
+    data = {
+        "name": "x",
+        "bodies": {"crank": None, "float": None},
+        "joints": {"O": {"type": "revolute", "links": ["ground", "crank"], "at": [0, 0]}},
+    }
     with pytest.raises(Exception) as e:
         compile_mechanism(spec_from_data(data))
     assert "bodies.float: is not connected by any joint" in str(e.value)

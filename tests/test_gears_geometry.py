@@ -8,9 +8,22 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from kinematica.errors import KinematicaError
-from kinematica.gears import (ISO_53_A, BasicRack, GearGeometryError, GearPair, InterferenceError, InvoluteGear,
-                              involute, inverse_involute, max_gear_teeth, min_pinion_teeth, nearest_standard_module,
-                              spur_pair, standard_diametral_pitches, standard_modules)
+from kinematica.gears import (
+    ISO_53_A,
+    BasicRack,
+    GearGeometryError,
+    GearPair,
+    InterferenceError,
+    InvoluteGear,
+    inverse_involute,
+    involute,
+    max_gear_teeth,
+    min_pinion_teeth,
+    nearest_standard_module,
+    spur_pair,
+    standard_diametral_pitches,
+    standard_modules,
+)
 
 MM = 1e-3
 
@@ -50,11 +63,12 @@ def test_min_teeth_against_a_rack():
     # the 17 / 18 / 14 rules at 20° from one model: the limit, the integer, the practical 5/6 limit
     r = BasicRack.sharp(20)
     assert int(r.limit_teeth()) == 17 and r.min_teeth_no_undercut(practical=True) == 14
-    assert ISO_53_A.min_teeth_no_undercut() == 18            # the ISO cutter's straight flank ends at 1 module
+    assert ISO_53_A.min_teeth_no_undercut() == 18  # the ISO cutter's straight flank ends at 1 module
     assert BasicRack.stub().min_teeth_no_undercut() == 14
     # a shift moves the limit: 12 teeth need x >= 1 - 12 sin^2(20)/2
     assert ISO_53_A.min_shift_no_undercut(12) == pytest.approx(
-        ISO_53_A.generating_height - 6 * math.sin(math.radians(20)) ** 2)
+        ISO_53_A.generating_height - 6 * math.sin(math.radians(20)) ** 2
+    )
     assert r.min_shift_no_undercut(12) == pytest.approx(1 - 6 * math.sin(math.radians(20)) ** 2)
     assert InvoluteGear(17, MM).undercut() and not InvoluteGear(18, MM).undercut()
 
@@ -87,7 +101,7 @@ def _contact_by_intersection(p):
     n = np.array([c, math.sqrt(1 - c * c)])
     T1 = rb1 * n
     T2 = O2 - rb2 * n
-    d = (T2 - T1) / np.linalg.norm(T2 - T1)                      # direction of the line, T1 -> T2
+    d = (T2 - T1) / np.linalg.norm(T2 - T1)  # direction of the line, T1 -> T2
 
     def hits(O, r):
         # points T1 + s d on the circle |X - O| = r
@@ -106,8 +120,14 @@ def _contact_by_intersection(p):
 
 
 @settings(max_examples=60, deadline=None)
-@given(z1=st.integers(18, 60), z2=st.integers(18, 150), pa=st.sampled_from([14.5, 20.0, 22.5, 25.0]),
-       x1=st.floats(0.0, 0.5), x2=st.floats(-0.3, 0.5), m=st.sampled_from([1.0, 2.5, 4.0]))
+@given(
+    z1=st.integers(18, 60),
+    z2=st.integers(18, 150),
+    pa=st.sampled_from([14.5, 20.0, 22.5, 25.0]),
+    x1=st.floats(0.0, 0.5),
+    x2=st.floats(-0.3, 0.5),
+    m=st.sampled_from([1.0, 2.5, 4.0]),
+)
 def test_contact_ratio_matches_line_of_action(z1, z2, pa, x1, x2, m):
     rack = BasicRack(math.radians(pa), root_radius=0.25)
     try:
@@ -115,7 +135,7 @@ def test_contact_ratio_matches_line_of_action(z1, z2, pa, x1, x2, m):
     except GearGeometryError:
         return
     if p.line_of_action()["start"] < 0 or p.line_of_action()["end"] > p.line_of_action()["T1T2"]:
-        return                                                     # interference: the formula no longer applies
+        return  # interference: the formula no longer applies
     assert p.contact_ratio == pytest.approx(_contact_by_intersection(p), rel=1e-9)
 
 
@@ -140,7 +160,9 @@ def test_thickness_at_radius_and_circles():
     assert g.base_pitch == pytest.approx(2 * math.pi * g.base_radius / 20)
     assert (g.tip_radius, g.root_radius) == pytest.approx((22 * MM, 17.5 * MM))
     # the involute closes to a point where thickness 0
-    rp = g.base_radius / math.cos(inverse_involute(g.tooth_thickness / (2 * g.pitch_radius) + involute(g.pressure_angle)))
+    rp = g.base_radius / math.cos(
+        inverse_involute(g.tooth_thickness / (2 * g.pitch_radius) + involute(g.pressure_angle))
+    )
     assert g.thickness_at(rp) == pytest.approx(0.0, abs=1e-15)
     d = InvoluteGear.from_diametral_pitch(24, 8)
     assert d.pitch_radius == pytest.approx(1.5 * 0.0254) and d.diametral_pitch == pytest.approx(8)

@@ -15,8 +15,9 @@ from kinematica.kinematics.mobility import mobility
 RPM = 2 * math.pi / 60
 
 
-@pytest.mark.parametrize("build", [lambda: planetary_train(), lambda: planetary_train(fixed="sun"),
-                                   lambda: geared_five_bar()])
+@pytest.mark.parametrize(
+    "build", [lambda: planetary_train(), lambda: planetary_train(fixed="sun"), lambda: geared_five_bar()]
+)
 def test_jacobian_and_gamma_by_finite_differences(build):
     mech = build()
     rng = np.random.default_rng(3)
@@ -24,8 +25,13 @@ def test_jacobian_and_gamma_by_finite_differences(build):
     qd = rng.normal(size=mech.nq)
     _, J, _, g = C.evaluate(mech, q, 0.0, qd, need_gamma=True)
     h = 1e-6
-    Jfd = np.stack([(C.evaluate(mech, q + h * e, 0.0)[0] - C.evaluate(mech, q - h * e, 0.0)[0]) / (2 * h)
-                    for e in np.eye(mech.nq)], axis=1)
+    Jfd = np.stack(
+        [
+            (C.evaluate(mech, q + h * e, 0.0)[0] - C.evaluate(mech, q - h * e, 0.0)[0]) / (2 * h)
+            for e in np.eye(mech.nq)
+        ],
+        axis=1,
+    )
     assert np.allclose(J, Jfd, atol=1e-7 * max(1.0, np.abs(J).max()))
 
     def jqd(qq):
@@ -38,13 +44,13 @@ def test_jacobian_and_gamma_by_finite_differences(build):
 def test_planetary_by_the_planar_solver_agrees_with_willis():
     mech = planetary_train(32, 20, 72, module="2 mm", arm_speed="18 rpm")
     assert mobility(mech).numerical == 1 and mobility(mech).gruebler == 1
-    t = np.linspace(0.0, 5.0, 101)                               # 1.5 arm turns: the line of centres goes round
+    t = np.linspace(0.0, 5.0, 101)  # 1.5 arm turns: the line of centres goes round
     res = solve_sweep(mech, t, method="newton")
     assert np.all(res.status == 0)
     w = PlanetaryTrain(32, 20, 72).speeds(ring=0.0, arm=18.0)
     assert np.allclose(res.body_state("arm")["omega"] / RPM, 18.0)
-    assert np.allclose(res.body_state("sun")["omega"] / RPM, w["sun"])         # 58.5 rpm, with the arm
-    assert np.allclose(res.body_state("planet")["omega"] / RPM, w["planet"])   # -46.8 rpm, against it
+    assert np.allclose(res.body_state("sun")["omega"] / RPM, w["sun"])  # 58.5 rpm, with the arm
+    assert np.allclose(res.body_state("planet")["omega"] / RPM, w["planet"])  # -46.8 rpm, against it
     assert np.allclose(res.body_state("sun")["alpha"], 0.0, atol=1e-9)
     # positions too: the sun has turned 58.5/18 times as far as the arm
     arm = res.body_state("arm")["angle"] - res.body_state("arm")["angle"][0]

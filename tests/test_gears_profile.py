@@ -7,7 +7,7 @@ import pytest
 from scipy.optimize import brentq
 
 from kinematica.gears import BasicRack, InvoluteGear, spur_pair
-from kinematica.gears.profile import (flank_point, generate_flank, plot_mesh, tooth_outline, write_dxf, write_svg)
+from kinematica.gears.profile import flank_point, generate_flank, plot_mesh, tooth_outline, write_dxf, write_svg
 
 MM = 1e-3
 
@@ -24,8 +24,9 @@ def _ideal_involute(gear, n=2000):
     return np.stack((c * x + s * y, s * x - c * y), axis=-1)
 
 
-@pytest.mark.parametrize("z, x, pa", [(20, 0.0, 20), (12, 0.6, 20), (40, -0.3, 20), (24, 0.2, 25), (30, 0.0, 14.5),
-                                      (60, 0.5, 20)])
+@pytest.mark.parametrize(
+    "z, x, pa", [(20, 0.0, 20), (12, 0.6, 20), (40, -0.3, 20), (24, 0.2, 25), (30, 0.0, 14.5), (60, 0.5, 20)]
+)
 def test_generated_flank_is_the_ideal_involute(z, x, pa):
     g = InvoluteGear(z, 3 * MM, BasicRack(math.radians(pa), root_radius=0.3 if pa < 25 else 0.25), x)
     fl = generate_flank(g, n_involute=200)
@@ -34,13 +35,14 @@ def test_generated_flank_is_the_ideal_involute(z, x, pa):
     # involutes of one base circle are parallel: the normal distance is rb * (angle difference)
     t = np.sqrt(np.maximum((r / g.base_radius) ** 2 - 1, 0))
     ideal_th = (g.tooth_thickness / (2 * g.pitch_radius) + math.tan(g.pressure_angle) - g.pressure_angle) - (
-        t - np.arctan(t))
+        t - np.arctan(t)
+    )
     assert np.max(g.base_radius * np.abs(th - ideal_th)) <= 1e-9 * g.module
     # and against the parametric curve: every point lies on it (nearest point by dense sampling + refinement)
     ref = _ideal_involute(g)
     rr = np.hypot(ref[:, 0], ref[:, 1])
     ref_th = np.interp(r, rr, np.arctan2(ref[:, 1], ref[:, 0]))
-    assert np.max(np.abs(th - ref_th)) < 1e-5                     # interpolation of the sampled curve
+    assert np.max(np.abs(th - ref_th)) < 1e-5  # interpolation of the sampled curve
     assert r.max() == pytest.approx(g.tip_radius)
     # the fillet reaches the root circle and joins the involute (not undercut)
     rf = np.hypot(*fl.fillet.T)
@@ -53,7 +55,7 @@ def test_base_pitch_is_the_spacing_along_the_line_of_action():
     g = InvoluteGear(25, 2 * MM)
     fl = generate_flank(g)
     rb = g.base_radius
-    n = np.array([math.cos(0.3), math.sin(0.3)])                 # a line tangent to the base circle: n.X = rb
+    n = np.array([math.cos(0.3), math.sin(0.3)])  # a line tangent to the base circle: n.X = rb
 
     def crossing(k):
         rot = 2 * math.pi * k / g.teeth
@@ -63,7 +65,7 @@ def test_base_pitch_is_the_spacing_along_the_line_of_action():
             p = flank_point(g, u)[0]
             return n @ np.array([c * p[0] - s * p[1], s * p[0] + c * p[1]]) - rb
 
-        us = np.linspace(fl.u_involute.min(), fl.u_involute.max(), 401)   # the generated involute only
+        us = np.linspace(fl.u_involute.min(), fl.u_involute.max(), 401)  # the generated involute only
         vals = np.array([f(u) for u in us])
         # the flank points that lie on the line, within the tooth between base and tip
         roots = []

@@ -1,34 +1,48 @@
 """Gear trains: signs, idlers, compound and reverted trains, planetary by Willis and by the table, design."""
 
-import math
-
 import numpy as np
 import pytest
 
 from kinematica.errors import KinematicaError
 from kinematica.gears import PlanetaryAssemblyError, TrainError
 from kinematica.gears.design import design, design_compound, design_planetary, design_simple
-from kinematica.gears.trains import (GearTrain, Mesh, PlanetaryTrain, TrainGear, bicycle_ratios, compound_train,
-                                     reverted_centre_distance, simple_train, willis)
+from kinematica.gears.trains import (
+    GearTrain,
+    Mesh,
+    PlanetaryTrain,
+    TrainGear,
+    bicycle_ratios,
+    compound_train,
+    reverted_centre_distance,
+    simple_train,
+    willis,
+)
 
 
 def test_idlers_change_direction_only():
     assert simple_train(20, 40).ratio == pytest.approx(-0.5)
-    assert simple_train(20, 50, 35, 40).ratio == pytest.approx(-0.5)       # odd number of meshes: reversed
+    assert simple_train(20, 50, 35, 40).ratio == pytest.approx(-0.5)  # odd number of meshes: reversed
     assert simple_train(20, 50, 40).ratio == pytest.approx(+0.5)
 
 
 def test_compound_internal_and_belt():
     t = compound_train((18, 54), (15, 60, "internal"))
     assert t.ratio == pytest.approx(-18 / 54 * 15 / 60)
-    g = [TrainGear("p1", 100, "m"), TrainGear("p2", 250, "s1"), TrainGear("a", 20, "s1"), TrainGear("b", 80, "s2"),
-         TrainGear("c", 16, "s1"), TrainGear("d", 16, "s3")]
+    g = [
+        TrainGear("p1", 100, "m"),
+        TrainGear("p2", 250, "s1"),
+        TrainGear("a", 20, "s1"),
+        TrainGear("b", 80, "s2"),
+        TrainGear("c", 16, "s1"),
+        TrainGear("d", 16, "s3"),
+    ]
     tr = GearTrain(g, [Mesh("p1", "p2", "belt"), Mesh("a", "b"), Mesh("c", "d", "chain")], "m", "s2")
     res = tr.solve(1500.0)
     assert res.shaft_speeds["s1"] == pytest.approx(600) and res.ratio == pytest.approx(-0.1)
     assert res.direction("s2") == "opposite" and res.direction("s3") == "same"
-    assert GearTrain([TrainGear("a", 1, "x"), TrainGear("b", 1, "y")], [Mesh("a", "b", "crossed_belt", 3.0)],
-                     "x", "y").ratio == pytest.approx(-3.0)
+    assert GearTrain(
+        [TrainGear("a", 1, "x"), TrainGear("b", 1, "y")], [Mesh("a", "b", "crossed_belt", 3.0)], "x", "y"
+    ).ratio == pytest.approx(-3.0)
 
 
 def test_reverted_train():
@@ -71,7 +85,7 @@ def test_planetary_willis_table_agree():
     # compound planets and a sun-planet-planet-sun train
     c = PlanetaryTrain(20, 30, 80, planet_last=10)
     assert c.speeds(ring=0, sun=1)["arm"] == pytest.approx(1 / (1 + 30 * 80 / (20 * 10)))
-    e = PlanetaryTrain(101, 100, 99, planet_last=100, ring_mesh="external")   # (coaxial only with shifts)
+    e = PlanetaryTrain(101, 100, 99, planet_last=100, ring_mesh="external")  # (coaxial only with shifts)
     # Ferguson-like: ring fixed, arm turns, the last sun barely moves relative
     assert e.speeds(ring=0, arm=1)["sun"] == pytest.approx(1 - 99 / 101)
 
@@ -90,11 +104,17 @@ def test_planetary_that_cannot_assemble():
 def test_bicycle_table_seed_values():
     # seeds/001 (the table rounds some values down: 22/28 is listed as 0.78)
     t = bicycle_ratios([48, 38, 28], [14, 16, 18, 22, 26, 30])
-    seed = [[0.29, 0.33, 0.38, 0.46, 0.54, 0.62], [0.37, 0.42, 0.47, 0.58, 0.68, 0.79],
-            [0.50, 0.57, 0.64, 0.78, 0.93, 1.07]]
+    seed = [
+        [0.29, 0.33, 0.38, 0.46, 0.54, 0.62],
+        [0.37, 0.42, 0.47, 0.58, 0.68, 0.79],
+        [0.50, 0.57, 0.64, 0.78, 0.93, 1.07],
+    ]
     assert np.allclose(t, seed, atol=0.0075)
-    bike_e = {1.2913: [0.25, 0.30, 0.34, 0.41, 0.48, 0.55, 0.64], 1.0: [0.32, 0.38, 0.44, 0.53, 0.62, 0.70, 0.82],
-              0.7: [0.46, 0.55, 0.63, 0.76, 0.88, 1.01, 1.18]}
+    bike_e = {
+        1.2913: [0.25, 0.30, 0.34, 0.41, 0.48, 0.55, 0.64],
+        1.0: [0.32, 0.38, 0.44, 0.53, 0.62, 0.70, 0.82],
+        0.7: [0.46, 0.55, 0.63, 0.76, 0.88, 1.01, 1.18],
+    }
     for hub, row in bike_e.items():
         assert np.allclose(bicycle_ratios([34], [11, 13, 15, 18, 21, 24, 28], hub)[0], row, atol=0.0075)
 

@@ -57,8 +57,12 @@ def test_classification_table(lengths, kind, code, grashof, inp, out, cpl):
 
 def test_grashof_shortest_link_turns_fully_relative_to_all():
     # Grashof: the two joints at the shortest link turn fully, the other two do not
-    for lengths, joints in (((2, 7, 9, 6), {"O2", "O4"}), ((6, 2, 7, 9), {"O2", "A"}),
-                            ((9, 6, 2, 7), {"A", "B"}), ((7, 9, 6, 2), {"B", "O4"})):
+    for lengths, joints in (
+        ((2, 7, 9, 6), {"O2", "O4"}),
+        ((6, 2, 7, 9), {"O2", "A"}),
+        ((9, 6, 2, 7), {"A", "B"}),
+        ((7, 9, 6, 2), {"B", "O4"}),
+    ):
         c = classify_four_bar(*lengths)
         assert {j for j, full in c.joint_turns_fully.items() if full} == joints
     # non-Grashof: no joint turns fully
@@ -70,9 +74,9 @@ def test_seed_example_1_double_rocker_limits():
     c = classify_four_bar(10, 6, 8, 7)
     assert c.grashof is False and not c.input_turns_fully
     arg = (10**2 + 6**2 - (8 + 7) ** 2) / (2 * 10 * 6)
-    assert arg == pytest.approx(-0.741667, abs=1e-6)        # printed acos[-0.742]
+    assert arg == pytest.approx(-0.741667, abs=1e-6)  # printed acos[-0.742]
     assert c.input_limits == pytest.approx((-math.acos(arg), math.acos(arg)), abs=1e-15)
-    assert math.degrees(c.input_limits[1]) == pytest.approx(137.87, abs=0.005)   # printed 137.9, +-137.87
+    assert math.degrees(c.input_limits[1]) == pytest.approx(137.87, abs=0.005)  # printed 137.9, +-137.87
     assert c.input_limit_kinds == ("extended", "extended")  # coupler and rocker stretched out
     assert c.input_ranges == (c.input_limits,)
 
@@ -94,11 +98,12 @@ def test_impossible_lengths_are_refused(bad):
 
 # ------------------------------------------------------------ against the solver
 
+
 def _sweep(lengths, branch, n=4001):
     """Sweep the catalogue four-bar over one crank turn; crank angles (rad, from O2 -> O4) and result."""
     c = classify_four_bar(*lengths)
     lo, hi = c.input_ranges[0]
-    th0 = 1.0 if c.input_turns_fully else lo + 0.37 * (hi - lo)   # a sketch pose that assembles
+    th0 = 1.0 if c.input_turns_fully else lo + 0.37 * (hi - lo)  # a sketch pose that assembles
     mech = four_bar(*lengths, theta=th0, branch=branch)
     mo = mech.drivers[0].motion
     t = np.linspace(0.0, 2 * math.pi / mo.speed, n)
@@ -142,8 +147,7 @@ def test_assembled_samples_are_exactly_those_inside_the_limits(row, branch):
         advance = abs(rocker[-1] - rocker[0])
         assert advance == pytest.approx(2 * math.pi if c.output_turns_fully else 0.0, abs=1e-9)
         coupler = res.body_state("coupler")["angle"]
-        assert abs(coupler[-1] - coupler[0]) == pytest.approx(2 * math.pi if c.coupler_turns_fully else 0.0,
-                                                              abs=1e-9)
+        assert abs(coupler[-1] - coupler[0]) == pytest.approx(2 * math.pi if c.coupler_turns_fully else 0.0, abs=1e-9)
 
 
 def test_the_seed_double_rocker_stops_at_137_87_degrees_in_the_sweep():
@@ -163,8 +167,8 @@ lengths = st.tuples(*[st.floats(0.5, 10.0) for _ in range(4)])
 def _usable(L):
     srt = sorted(L)
     if srt[3] > 0.97 * (srt[0] + srt[1] + srt[2]):
-        return False                                # nearly flat: poorly conditioned sketch
-    return abs(srt[0] + srt[3] - srt[1] - srt[2]) > 0.02 * sum(L)   # clear of the change point
+        return False  # nearly flat: poorly conditioned sketch
+    return abs(srt[0] + srt[3] - srt[1] - srt[2]) > 0.02 * sum(L)  # clear of the change point
 
 
 @settings(max_examples=40, deadline=None)
@@ -188,8 +192,11 @@ def test_rules_agree_with_the_exact_geometry(L):
     assert (m.input_turns_fully, m.output_turns_fully) == (c.output_turns_fully, c.input_turns_fully)
     # ... and the mirror's input limits are this linkage's output limits (both measured from O2 -> O4
     # at their own pivot: theta2' = pi - theta4 seen from the far side)
-    np.testing.assert_allclose(sorted(np.mod(m.input_limits, 2 * math.pi)),
-                               sorted(np.mod(math.pi - np.array(c.output_limits), 2 * math.pi)), atol=1e-9)
+    np.testing.assert_allclose(
+        sorted(np.mod(m.input_limits, 2 * math.pi)),
+        sorted(np.mod(math.pi - np.array(c.output_limits), 2 * math.pi)),
+        atol=1e-9,
+    )
 
 
 @settings(max_examples=40, deadline=None)

@@ -41,7 +41,7 @@ def _velocity(mech, q, qd, b, p):
     """Velocity of the point of body b at global p, straight from the solver's q, qd."""
     if b == -1:
         return np.zeros(2)
-    r, rd, w = q[3 * b:3 * b + 2], qd[3 * b:3 * b + 2], qd[3 * b + 2]
+    r, rd, w = q[3 * b : 3 * b + 2], qd[3 * b : 3 * b + 2], qd[3 * b + 2]
     d = np.asarray(p) - r
     return rd + w * np.array([-d[1], d[0]])
 
@@ -128,9 +128,17 @@ def test_centres_at_infinity(name):
         "crank_shaper": {("ground", "ram"), ("block", "lever")},
         "scotch_yoke": {("ground", "yoke")},
         "windshield_wiper": {("ground", "tandem_link"), ("wiper1", "wiper2")},
-        "scissor_lift": {("ground", "roller0"), ("ground", "platform"), ("ground", "roller1"),
-                         ("arm1a", "arm2a"), ("arm1b", "arm2b"), ("roller0", "platform"),
-                         ("roller0", "roller1"), ("platform", "roller1"), ("barrel", "rod")},
+        "scissor_lift": {
+            ("ground", "roller0"),
+            ("ground", "platform"),
+            ("ground", "roller1"),
+            ("arm1a", "arm2a"),
+            ("arm1b", "arm2b"),
+            ("roller0", "platform"),
+            ("roller0", "roller1"),
+            ("platform", "roller1"),
+            ("barrel", "rod"),
+        },
     }[name]
     assert inf == expected
     # a prismatic joint's centre is primary, perpendicular to the slide axis (horizontal guides here)
@@ -180,8 +188,7 @@ MERIAM_KRAIGE_5_8 = {
         "B": {"type": "revolute", "links": ["AB", "BC"], "at": [175, 50]},
         "C": {"type": "revolute", "links": ["ground", "BC"], "at": [250, 50]},
     },
-    "drivers": {"rocker": {"type": "angle", "joint": "C",
-                           "motion": {"type": "constant_speed", "speed": "2 rad/s"}}},
+    "drivers": {"rocker": {"type": "angle", "joint": "C", "motion": {"type": "constant_speed", "speed": "2 rad/s"}}},
 }
 
 
@@ -198,10 +205,12 @@ def test_meriam_kraige_sample_5_8():
     assert w["AB"] == pytest.approx(-6 / 7, rel=1e-12)
     assert w["ground"] == 0.0 and w["BC"] == 2.0
     # v_A = w_AB x (A - P) = (300/7, 0) mm/s; v_B = w_CB x (B - C) = (0, -150) mm/s
-    np.testing.assert_allclose(velocity_from_instant_centres(ics, "AB", (0, 0.1), "BC", 2.0),
-                               [0.3 / 7, 0.0], atol=1e-15)
-    np.testing.assert_allclose(velocity_from_instant_centres(ics, "AB", (0.175, 0.05), "BC", 2.0),
-                               [0.0, -0.150], atol=1e-15)
+    np.testing.assert_allclose(
+        velocity_from_instant_centres(ics, "AB", (0, 0.1), "BC", 2.0), [0.3 / 7, 0.0], atol=1e-15
+    )
+    np.testing.assert_allclose(
+        velocity_from_instant_centres(ics, "AB", (0.175, 0.05), "BC", 2.0), [0.0, -0.150], atol=1e-15
+    )
     # and the velocity solver agrees at the sketch
     res = solve_sweep(mech, [0.0])
     assert res.body_state("OA")["omega"][0] == pytest.approx(-3 / 7, rel=1e-12)
@@ -219,8 +228,9 @@ def test_velocity_helper_matches_named_points():
             known = mech.bodies[int(np.argmax(np.abs(w)))].name
             for pt in mech.points:
                 p, v, _ = res.point_state(pt.name)
-                got = velocity_from_instant_centres(ics, mech.body_name(pt.body), p[s], known, np.max(np.abs(w)) *
-                                                    np.sign(w[int(np.argmax(np.abs(w)))]))
+                got = velocity_from_instant_centres(
+                    ics, mech.body_name(pt.body), p[s], known, np.max(np.abs(w)) * np.sign(w[int(np.argmax(np.abs(w)))])
+                )
                 scale = np.max(np.abs(w)) * mech.characteristic_length
                 assert np.linalg.norm(got - v[s]) <= TOL * scale, (name, pt.name, got, v[s])
 
@@ -300,8 +310,14 @@ def test_two_degrees_of_freedom_need_qd():
 def test_result_is_a_frozen_mapping():
     mech = slider_crank()
     ics = instant_centres(mech, mech.sketch_q())
-    assert list(ics) == [("ground", "crank"), ("ground", "rod"), ("ground", "slider"),
-                         ("crank", "rod"), ("crank", "slider"), ("rod", "slider")]
+    assert list(ics) == [
+        ("ground", "crank"),
+        ("ground", "rod"),
+        ("ground", "slider"),
+        ("crank", "rod"),
+        ("crank", "slider"),
+        ("rod", "slider"),
+    ]
     assert ics["crank", "ground"] is ics["ground", "crank"] is ics[-1, 0]
     assert ics["crank", "ground"].via == ("O2",) and ics["crank", "ground"].method == PRIMARY
     np.testing.assert_allclose(ics["crank", "ground"].point, [0, 0], atol=1e-15)

@@ -23,8 +23,11 @@ def with_masses(mech, gravity=(0.0, -9.81), loads=None, seed=0):
     spec["bodies"] = {}
     for b in mech.bodies:
         o = np.array(b.origin)
-        spec["bodies"][b.name] = {"mass": float(rng.uniform(0.5, 3)), "inertia": float(rng.uniform(0.01, 0.2)),
-                                  "cg": (o + rng.uniform(-0.05, 0.05, 2)).tolist()}
+        spec["bodies"][b.name] = {
+            "mass": float(rng.uniform(0.5, 3)),
+            "inertia": float(rng.uniform(0.01, 0.2)),
+            "cg": (o + rng.uniform(-0.05, 0.05, 2)).tolist(),
+        }
         if mech.spec.bodies.get(b.name) is not None and mech.spec.bodies[b.name].line is not None:
             spec["bodies"][b.name]["line"] = list(mech.spec.bodies[b.name].line)
         if mech.spec.bodies.get(b.name) is not None and mech.spec.bodies[b.name].origin is not None:
@@ -65,11 +68,21 @@ def test_loads_springs_dampers_and_friction_keep_the_balance():
     mech = CATALOGUE["slider_crank"]()
     loads = {
         "push": {"type": "force", "body": "slider", "at": "B", "value": ["-20 N", "5 N"]},
-        "pulse": {"type": "force", "body": "rod", "at": [1.0, 1.0], "expression": ["3*sin(2*pi*t)", "0"],
-                  "frame": "body"},
+        "pulse": {
+            "type": "force",
+            "body": "rod",
+            "at": [1.0, 1.0],
+            "expression": ["3*sin(2*pi*t)", "0"],
+            "frame": "body",
+        },
         "motor_drag": {"type": "torque", "body": "rod", "value": "0.5 N*m"},
-        "spring": {"type": "spring_damper", "ends": ["A", "B"], "stiffness": "100 N/m", "damping": "2 N*s/m",
-                   "free_length": 2.5},
+        "spring": {
+            "type": "spring_damper",
+            "ends": ["A", "B"],
+            "stiffness": "100 N/m",
+            "damping": "2 N*s/m",
+            "free_length": 2.5,
+        },
         "pin_damping": {"type": "damper", "joint": "O2", "coefficient": "0.1 N*m*s"},
         "slide_damping": {"type": "damper", "joint": "slide", "coefficient": "0.3 N*s/m"},
         "slide_friction": {"type": "friction", "joint": "slide", "coefficient": 0.2},
@@ -94,11 +107,14 @@ def test_masses_from_shapes_in_the_file(tmp_path):
     """Term Example 1 with links cut from one plate (seeds/001, NOTES): the coupler's centre of
     mass is the coupler point C, and the shapes give the same numbers as the formulas."""
     text = (Path(__file__).resolve().parents[1] / "examples" / "four_bar.yaml").read_text()
-    text = text.replace("bodies: {crank: null, coupler: null, rocker: null}", """bodies:
+    text = text.replace(
+        "bodies: {crank: null, coupler: null, rocker: null}",
+        """bodies:
   crank: {shape: {shape: bar, from: [0, 0], to: [2.598076211353316, 1.5], width: 0.75, areal_density: 10.555 kg/m^2}}
   coupler: null
   rocker: {shape: {shape: bar, from: [11, 2], to: [7.32236530112, 7.95608957468], width: -0.75,
-                   areal_density: 10.555 kg/m^2}}""")
+                   areal_density: 10.555 kg/m^2}}""",
+    )
     p = tmp_path / "m.yaml"
     p.write_text(text)
     with pytest.raises(ModelError) as e:
@@ -107,7 +123,7 @@ def test_masses_from_shapes_in_the_file(tmp_path):
     p.write_text(text.replace("width: -0.75", "width: 0.75"))
     mech = load_mechanism(p)
     crank = mech.bodies[mech.body_index("crank")]
-    m = 10.555 * 3 * 0.75 * IN ** 2
+    m = 10.555 * 3 * 0.75 * IN**2
     assert crank.mass == pytest.approx(m, rel=1e-12)
     assert crank.inertia == pytest.approx(m * ((3 * IN) ** 2 + (0.75 * IN) ** 2) / 12, rel=1e-12)
     assert crank.cg == pytest.approx((0.0, 0.0), abs=1e-15)  # the bar's centre is the crank's reference point

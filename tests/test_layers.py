@@ -27,11 +27,11 @@ LAYER_OF = {
     "kinematics": 2,
     "dynamics": 3,
     **{name: 4 for name in DOMAINS},  # domain packages, beside each other
-    "report": 5,                      # faces: report < studio < cli
+    "report": 5,  # faces: report < studio < cli
     "studio": 6,
     "cli": 7,
     "__main__": 8,
-    "": 8,                            # the package root kinematica/__init__.py (the public API)
+    "": 8,  # the package root kinematica/__init__.py (the public API)
 }
 
 
@@ -74,10 +74,16 @@ def imports_of(module: str) -> list[tuple[int, str]]:
             base = _resolve_from(module, node)
             # ``from pkg import sub`` imports the submodule pkg.sub; ``from pkg import name`` imports pkg
             targets = [f"{base}.{a.name}" if f"{base}.{a.name}" in MODULES else base for a in node.names]
-        elif (isinstance(node, ast.Call) and node.args and isinstance(node.args[0], ast.Constant)
-              and isinstance(node.args[0].value, str)
-              and (getattr(node.func, "attr", None) == "import_module" or getattr(node.func, "id", None)
-                   in ("import_module", "__import__"))):
+        elif (
+            isinstance(node, ast.Call)
+            and node.args
+            and isinstance(node.args[0], ast.Constant)
+            and isinstance(node.args[0].value, str)
+            and (
+                getattr(node.func, "attr", None) == "import_module"
+                or getattr(node.func, "id", None) in ("import_module", "__import__")
+            )
+        ):
             targets = [node.args[0].value]  # importlib.import_module("kinematica.x"): an import all the same
         else:
             continue
@@ -123,8 +129,9 @@ def upward_imports(graph) -> list[str]:
         for line, target in edges:
             if target != mod and not may_import(mod, target):
                 rel = MODULES[mod].relative_to(SRC.parent)
-                bad.append(f"{rel}:{line}: {mod} ({part_of(mod) or 'root'}) imports {target} "
-                           f"({part_of(target) or 'root'})")
+                bad.append(
+                    f"{rel}:{line}: {mod} ({part_of(mod) or 'root'}) imports {target} ({part_of(target) or 'root'})"
+                )
     return bad
 
 
@@ -185,6 +192,7 @@ def _cycle_report(graph, comp) -> str:
 
 # ----------------------------------------------------------------------------- the scanner itself
 
+
 def test_scanner_resolves_relative_and_function_level_imports():
     """The scanner sees what Python would import (checked on modules whose imports are known)."""
     edges = {t for _, t in imports_of("kinematica.kinematics.constraints")}
@@ -207,18 +215,19 @@ def test_layer_table():
     assert may_import("kinematica.model.mechanism", "kinematica.units")
     assert not may_import("kinematica.units", "kinematica.model.spec")
     assert may_import("kinematica.synthesis.sweep", "kinematica.kinematics")
-    assert may_import("kinematica.synthesis.path", "kinematica.gears")          # a domain's public API
+    assert may_import("kinematica.synthesis.path", "kinematica.gears")  # a domain's public API
     assert not may_import("kinematica.synthesis.path", "kinematica.gears.trains")  # not its internals
-    assert not may_import("kinematica.cams.plots", "kinematica.report.plots")    # the library never uses a face
+    assert not may_import("kinematica.cams.plots", "kinematica.report.plots")  # the library never uses a face
     assert may_import("kinematica.cli.cams", "kinematica.report.plots")
     assert not may_import("kinematica.report.plots", "kinematica.cli")
-    assert not may_import("kinematica.model.files", "kinematica")                 # nothing imports the root
-    assert not may_import("kinematica.model.files", "kinematica.newpart")         # unknown parts need a layer
+    assert not may_import("kinematica.model.files", "kinematica")  # nothing imports the root
+    assert not may_import("kinematica.model.files", "kinematica.newpart")  # unknown parts need a layer
     comps = cycles({"a": [(1, "b")], "b": [(1, "c")], "c": [(2, "a")], "d": [(1, "a")]})
     assert comps == [["a", "b", "c"]]
 
 
 # ----------------------------------------------------------------------------- the rules
+
 
 def test_no_upward_imports():
     bad = upward_imports(_graph())
@@ -237,6 +246,7 @@ def test_every_part_has_a_layer():
 
 
 # ----------------------------------------------------------------------------- one error root
+
 
 def _exception_classes() -> dict[str, tuple[str, list[str]]]:
     """Class name -> (module, base names) for every class of the package (names are unique enough here)."""
@@ -272,6 +282,9 @@ def test_every_error_class_is_under_the_root():
             return False
         return any(is_exception(b, (*seen, name)) for b in classes[name][1])
 
-    bad = [f"{mod}.{name}({', '.join(bases)})" for name, (mod, bases) in sorted(classes.items())
-           if name not in NOT_USER_ERRORS and is_exception(name) and not under_root(name)]
+    bad = [
+        f"{mod}.{name}({', '.join(bases)})"
+        for name, (mod, bases) in sorted(classes.items())
+        if name not in NOT_USER_ERRORS and is_exception(name) and not under_root(name)
+    ]
     assert not bad, "exception classes outside kinematica.errors.KinematicaError:\n" + "\n".join(bad)

@@ -61,6 +61,7 @@ def _wrapdiff(a, b):
 
 # ------------------------------------------------------------------ slider-crank
 
+
 def test_term_example_2_slider_limits_seed_numbers():
     lim = slider_crank_limit_positions(4 * IN, 8 * IN, 3 * IN)
     assert lim.x[0] == pytest.approx(math.sqrt(135) * IN, rel=1e-15)
@@ -102,7 +103,7 @@ def test_slider_limits_against_the_solver(branch):
         p = res.point_at("slider", B0)[0]
         vx = res.body_state("slider")["vx"]
         assert abs(vx[2]) <= 1e-9 * v_peak
-        assert np.sign(vx[0]) == -np.sign(vx[-1]) != 0          # it turns back there
+        assert np.sign(vx[0]) == -np.sign(vx[-1]) != 0  # it turns back there
         assert p[2, 0] == pytest.approx(lim.x[k], abs=1e-12)
         assert p[2, 1] == pytest.approx(e, abs=1e-12)
         assert _wrapdiff(res.body_state("rod")["angle"][2], lim.rod_angles[k]) == pytest.approx(0, abs=1e-9)
@@ -110,10 +111,16 @@ def test_slider_limits_against_the_solver(branch):
 
 # ---------------------------------------------------------------------- four-bar
 
+
 def _four_bar_lengths(mech):
     O4 = _joint(mech, "O4").at
-    return (_dist(mech, "O2", "O4"), _dist(mech, "O2", "A"), _dist(mech, "A", "B"), _dist(mech, "O4", "B"),
-            math.atan2(O4[1], O4[0]))
+    return (
+        _dist(mech, "O2", "O4"),
+        _dist(mech, "O2", "A"),
+        _dist(mech, "A", "B"),
+        _dist(mech, "O4", "B"),
+        math.atan2(O4[1], O4[0]),
+    )
 
 
 def _check_four_bar_limits(mech, branch, assembly=None):
@@ -154,7 +161,7 @@ def test_seed_crank_rocker_limits_against_the_solver(branch):
 
 @pytest.mark.parametrize("branch", ["open", "crossed"])
 def test_term_example_1_limits_against_the_solver(branch):
-    mech = load_mechanism(EX / "four_bar.yaml")   # ground at 10.3 deg (O4 at (11, 2) in), open sketch
+    mech = load_mechanism(EX / "four_bar.yaml")  # ground at 10.3 deg (O4 at (11, 2) in), open sketch
     _check_four_bar_limits(mech, branch, {} if branch == "open" else {"B": "mirrored"})
 
 
@@ -172,11 +179,12 @@ crank_rockers = st.tuples(st.floats(0.2, 1.0), st.floats(2.0, 6.0), st.floats(2.
 def test_limit_positions_have_zero_output_velocity(L, ground_deg, branch):
     a, g, b, c = L
     srt = sorted((g, a, b, c))
-    assume(srt[3] < 0.95 * (srt[0] + srt[1] + srt[2]))          # the loop closes, not nearly flat
-    assume(srt[0] + srt[3] < 0.95 * (srt[1] + srt[2]))          # clear of the change point
+    assume(srt[3] < 0.95 * (srt[0] + srt[1] + srt[2]))  # the loop closes, not nearly flat
+    assume(srt[0] + srt[3] < 0.95 * (srt[1] + srt[2]))  # clear of the change point
     assume(classify_four_bar(g, a, b, c).kind == "crank-rocker")
-    mech = four_bar(g, a, b, c, ground_angle=math.radians(ground_deg), theta=math.radians(ground_deg + 45.0),
-                    branch=branch)
+    mech = four_bar(
+        g, a, b, c, ground_angle=math.radians(ground_deg), theta=math.radians(ground_deg + 45.0), branch=branch
+    )
     g, a, b, c, ga = _four_bar_lengths(mech)
     lim = four_bar_limit_positions(g, a, b, c, ga, branch=branch)
     assembly = {}  # the sketch is on *branch*
@@ -190,20 +198,21 @@ def test_limit_positions_have_zero_output_velocity(L, ground_deg, branch):
 
 # ------------------------------------------------------------------ crank-shaper
 
+
 def test_quick_return_time_ratio_closed_form():
     gam = math.asin(0.1 / 0.25)
     assert quick_return_time_ratio(0.1, 0.25) == pytest.approx((math.pi + 2 * gam) / (math.pi - 2 * gam), rel=1e-15)
     with pytest.raises(ValueError):
-        quick_return_time_ratio(0.3, 0.25)   # a Whitworth drive: the lever turns fully
+        quick_return_time_ratio(0.3, 0.25)  # a Whitworth drive: the lever turns fully
 
 
 def test_crank_shaper_against_a_dense_sweep():
-    mech = crank_shaper(theta="60 deg")          # crank 0.1 about O2 = (0, 0.25), lever pivot O4 = (0, 0)
+    mech = crank_shaper(theta="60 deg")  # crank 0.1 about O2 = (0, 0.25), lever pivot O4 = (0, 0)
     a, d = _dist(mech, "O2", "A"), _dist(mech, "O2", "O4")
     L, l, h = _dist(mech, "O4", "B"), _dist(mech, "B", "C"), _joint(mech, "C").at[1]
     lim = crank_shaper_limit_positions(a, d, L, l, h)
     assert lim.time_ratio == pytest.approx(quick_return_time_ratio(0.1, 0.25), rel=1e-10)
-    assert lim.stroke == pytest.approx(2 * 0.6 * 0.1 / 0.25, rel=1e-10)   # 2 L sin(gamma)
+    assert lim.stroke == pytest.approx(2 * 0.6 * 0.1 / 0.25, rel=1e-10)  # 2 L sin(gamma)
     full = solve_sweep(mech, _cycle(mech, 36001))
     assert full.success
     lever = full.body_state("lever")
@@ -215,9 +224,10 @@ def test_crank_shaper_against_a_dense_sweep():
     th = crank[k] - w[k] * (crank[k + 1] - crank[k]) / (w[k + 1] - w[k])
     got = sorted(np.mod(th, 2 * math.pi))
     np.testing.assert_allclose(got, sorted(lim.crank_angles), atol=1e-7)
-    travel = (got[1] - got[0])
-    assert max(travel, 2 * math.pi - travel) / min(travel, 2 * math.pi - travel) == \
-        pytest.approx(lim.time_ratio, rel=1e-6)
+    travel = got[1] - got[0]
+    assert max(travel, 2 * math.pi - travel) / min(travel, 2 * math.pi - travel) == pytest.approx(
+        lim.time_ratio, rel=1e-6
+    )
     assert lever["angle"].min() == pytest.approx(lim.lever_angles[0], abs=1e-8)
     assert lever["angle"].max() == pytest.approx(lim.lever_angles[1], abs=1e-8)
     ram = full.point_at("ram", _joint(mech, "C").at)[0][:, 0]
@@ -231,9 +241,10 @@ def test_crank_shaper_against_a_dense_sweep():
 
 # ------------------------------------------------------------ transmission angle
 
+
 @pytest.mark.parametrize("assembly", [None, {"B": "mirrored"}], ids=["open", "crossed"])
 def test_term_example_1_transmission_angle(assembly):
-    mech = load_mechanism(EX / "four_bar.yaml")   # 30 deg crank; seeds/001 prints mu = 67.9 on both branches
+    mech = load_mechanism(EX / "four_bar.yaml")  # 30 deg crank; seeds/001 prints mu = 67.9 on both branches
     res = solve_sweep(mech, [0.0], assembly=assembly)
     ta = transmission_angles(res)
     assert list(ta) == ["B"] and ta["B"].kind == "RRR" and ta["B"].bodies == ("coupler", "rocker")
@@ -253,7 +264,7 @@ def test_four_bar_transmission_over_a_turn():
     assert tb.max == pytest.approx(math.acos((64 + 49 - 196) / 112), abs=1e-12)
     assert abs(_wrapdiff(tb.input_at_min[0], 0.0)) < 1e-12
     assert tb.input_at_max[0] == pytest.approx(math.pi, abs=1e-12)
-    assert not tb.outside and tb.outside_ranges == []                  # 46.6 to 137.8 deg
+    assert not tb.outside and tb.outside_ranges == []  # 46.6 to 137.8 deg
     np.testing.assert_allclose(np.sin(tb.mu), res.singularity, atol=1e-12)
     # the rate is the time derivative of mu
     np.testing.assert_allclose(np.gradient(tb.mu, t)[1:-1], tb.rate[1:-1], atol=2e-3 * np.abs(tb.rate).max())
@@ -263,7 +274,7 @@ def test_four_bar_transmission_over_a_turn():
     assert t2.outside and t2.outside_ranges
     lo, hi = t2.good
     for r in t2.outside_ranges:
-        seg = t2.mu[r["start"]:r["stop"] + 1]
+        seg = t2.mu[r["start"] : r["stop"] + 1]
         assert np.all((seg < lo) | (seg > hi))
         for k in (r["start"] - 1, r["stop"] + 1):
             if 0 <= k < len(t2.mu):
@@ -278,7 +289,7 @@ def test_slider_crank_transmission_angle_is_90_minus_the_rod_angle():
     assert tb.kind == "RRP" and tb.bodies == ("rod", "slider")
     th3 = res.body_state("rod")["angle"]
     np.testing.assert_allclose(tb.mu, math.pi / 2 - th3, atol=1e-12)
-    assert math.degrees(tb.mu[0]) == pytest.approx(90 - 7.18076, abs=1e-5)    # Term Example 2: theta3 = 7.2 deg
+    assert math.degrees(tb.mu[0]) == pytest.approx(90 - 7.18076, abs=1e-5)  # Term Example 2: theta3 = 7.2 deg
     np.testing.assert_allclose(np.sin(tb.mu), res.singularity, atol=1e-12)
     # the rod is steepest (90 deg - asin((h + r2) / r3)) with the crank straight up, at 28.96 deg: flagged
     assert tb.min == pytest.approx(math.pi / 2 - math.asin(7 / 8), abs=1e-6)
@@ -287,11 +298,12 @@ def test_slider_crank_transmission_angle_is_90_minus_the_rod_angle():
 
 # --------------------------------------------------------------------- toggles
 
+
 def test_toggle_of_the_seed_double_rocker_to_1e_9():
     mech = four_bar(10, 6, 8, 7, theta=0.0)
     t = _cycle(mech, 361)
     res = solve_sweep(mech, t)
-    exact = math.acos(-89 / 120)                        # 137.8736 deg
+    exact = math.acos(-89 / 120)  # 137.8736 deg
     found = find_toggle_positions(res)
     assert [p.kind for p in found] == ["assembly limit", "assembly limit"]
     got = [p.inputs[0] for p in found]
@@ -312,8 +324,9 @@ def test_toggle_of_a_change_point_is_a_singular_dip():
     mo = mech.drivers[0].motion
     tp = toggle_positions(mech, _t_at(mech, -0.05), _t_at(mech, -0.05) + 0.1 / mo.speed)
     assert tp.kind == "singular"
-    assert tp.inputs[0] % (2 * math.pi) == pytest.approx(0.0, abs=1e-6) or \
-        tp.inputs[0] % (2 * math.pi) == pytest.approx(2 * math.pi, abs=1e-6)
+    assert tp.inputs[0] % (2 * math.pi) == pytest.approx(0.0, abs=1e-6) or tp.inputs[0] % (
+        2 * math.pi
+    ) == pytest.approx(2 * math.pi, abs=1e-6)
     assert abs(tp.margin) < 1e-9
 
 

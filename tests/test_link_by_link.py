@@ -7,23 +7,30 @@ import pytest
 
 from kinematica import KinematicaError, solve_sweep
 from kinematica.dynamics import inverse_dynamics
-from kinematica.dynamics.link_by_link import (four_bar_forces, link_by_link, single_link_forces,
-                                              slider_crank_forces)
+from kinematica.dynamics.link_by_link import four_bar_forces, link_by_link, single_link_forces, slider_crank_forces
 from kinematica.dynamics.system import cg_kinematics
 from kinematica.model import compile_mechanism, spec_from_data
 from kinematica.model.catalogue import CATALOGUE
-
 from test_inverse_dynamics import with_masses
 
 TOL = 1e-10
 
 LOADS = {
-    "four_bar": {"push": {"type": "force", "body": "coupler", "at": "B", "value": ["4 N", "-7 N"]},
-                 "pulse": {"type": "force", "body": "rocker", "at": [2.0, 1.0], "expression": ["3*sin(2*pi*t)", "1"],
-                           "frame": "body"},
-                 "drag": {"type": "torque", "body": "coupler", "expression": "0.5*cos(2*pi*t)"}},
-    "slider_crank": {"push": {"type": "force", "body": "slider", "at": "B", "value": ["-20 N", "5 N"]},
-                     "drag": {"type": "torque", "body": "rod", "value": "0.5 N*m"}},
+    "four_bar": {
+        "push": {"type": "force", "body": "coupler", "at": "B", "value": ["4 N", "-7 N"]},
+        "pulse": {
+            "type": "force",
+            "body": "rocker",
+            "at": [2.0, 1.0],
+            "expression": ["3*sin(2*pi*t)", "1"],
+            "frame": "body",
+        },
+        "drag": {"type": "torque", "body": "coupler", "expression": "0.5*cos(2*pi*t)"},
+    },
+    "slider_crank": {
+        "push": {"type": "force", "body": "slider", "at": "B", "value": ["-20 N", "5 N"]},
+        "drag": {"type": "torque", "body": "rod", "value": "0.5 N*m"},
+    },
 }
 
 
@@ -53,8 +60,12 @@ def test_equals_the_multipliers_over_a_full_sweep(name, source, loaded):
 
 
 def test_mirrored_four_bar_and_other_geometry():
-    mech = with_masses(CATALOGUE["four_bar"](ground=0.3, crank=0.08, coupler=0.32, rocker=0.22, ground_angle="15 deg",
-                                             theta="100 deg", speed=-7.0), seed=5)
+    mech = with_masses(
+        CATALOGUE["four_bar"](
+            ground=0.3, crank=0.08, coupler=0.32, rocker=0.22, ground_angle="15 deg", theta="100 deg", speed=-7.0
+        ),
+        seed=5,
+    )
     for assembly in (None, {"B": "mirrored"}):
         res = solve_sweep(mech, steps=181, assembly=assembly)
         _compare(four_bar_forces(res), inverse_dynamics(res))
@@ -96,14 +107,19 @@ def _single_link(speed="100 rad/s", start=None):
     motion = {"type": "constant_speed", "speed": speed}
     if start is not None:
         motion["start"] = start
-    data = {"name": "rotating link", "units": {"angle": "deg"},
-            "bodies": {"link": {"mass": 2.0, "inertia": 2.0 / 12, "cg": [-0.43301270189, 0.25]}},
-            "joints": {"O2": {"type": "revolute", "links": ["ground", "link"], "at": [0, 0]}},
-            "points": {"tip": {"body": "link", "at": [-0.86602540378, 0.5]}},
-            "drivers": {"crank": {"type": "angle", "joint": "O2", "toward": "tip", "motion": motion}},
-            "gravity": [0, -9.81],
-            "loads": {"F": {"type": "force", "body": "link", "at": "tip", "value": [150, 0]},
-                      "M": {"type": "torque", "body": "link", "expression": "3*t"}}}
+    data = {
+        "name": "rotating link",
+        "units": {"angle": "deg"},
+        "bodies": {"link": {"mass": 2.0, "inertia": 2.0 / 12, "cg": [-0.43301270189, 0.25]}},
+        "joints": {"O2": {"type": "revolute", "links": ["ground", "link"], "at": [0, 0]}},
+        "points": {"tip": {"body": "link", "at": [-0.86602540378, 0.5]}},
+        "drivers": {"crank": {"type": "angle", "joint": "O2", "toward": "tip", "motion": motion}},
+        "gravity": [0, -9.81],
+        "loads": {
+            "F": {"type": "force", "body": "link", "at": "tip", "value": [150, 0]},
+            "M": {"type": "torque", "body": "link", "expression": "3*t"},
+        },
+    }
     return compile_mechanism(spec_from_data(data))
 
 

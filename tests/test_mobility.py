@@ -18,8 +18,9 @@ def test_catalogue_mechanisms_have_one_degree_of_freedom(name):
 
 def _linkage(joints, drivers=None):
     bodies = sorted({l for j in joints.values() for l in j["links"]} - {"ground"})
-    return compile_mechanism(spec_from_data({"name": "t", "bodies": {b: None for b in bodies},
-                                             "joints": joints, "drivers": drivers or {}}))
+    return compile_mechanism(
+        spec_from_data({"name": "t", "bodies": {b: None for b in bodies}, "joints": joints, "drivers": drivers or {}})
+    )
 
 
 def R(a, b, x, y):
@@ -28,8 +29,16 @@ def R(a, b, x, y):
 
 def test_double_parallelogram_is_redundant():
     """Gruebler says 0 (a structure); the special geometry moves with 1 degree of freedom."""
-    m = _linkage({"O2": R("ground", "l2", 0, 0), "O4": R("ground", "l4", 2, 0), "O6": R("ground", "l6", 1, 0),
-                  "A": R("l2", "c", 0, 1), "B": R("c", "l4", 2, 1), "C": R("c", "l6", 1, 1)})
+    m = _linkage(
+        {
+            "O2": R("ground", "l2", 0, 0),
+            "O4": R("ground", "l4", 2, 0),
+            "O6": R("ground", "l6", 1, 0),
+            "A": R("l2", "c", 0, 1),
+            "B": R("c", "l4", 2, 1),
+            "C": R("c", "l6", 1, 1),
+        }
+    )
     mob = mobility(m)
     assert mob.gruebler == 0 and mob.numerical == 1 and mob.redundant == 1
     assert "redundant" in mob.explanation
@@ -42,8 +51,13 @@ def test_compound_pin_counts_m_minus_one_joints():
 
 
 def test_drivers_must_match_the_mobility():
-    five_bar = {"O2": R("ground", "a", 0, 0), "O5": R("ground", "d", 3, 0), "A": R("a", "b", 0, 1),
-                "B": R("b", "c", 1.5, 2), "C": R("c", "d", 3, 1)}
+    five_bar = {
+        "O2": R("ground", "a", 0, 0),
+        "O5": R("ground", "d", 3, 0),
+        "A": R("a", "b", 0, 1),
+        "B": R("b", "c", 1.5, 2),
+        "C": R("c", "d", 3, 1),
+    }
     drv = {"in": {"type": "angle", "joint": "O2", "motion": {"type": "constant_speed", "speed": 1}}}
     m = _linkage(five_bar, drv)
     assert mobility(m).numerical == 2

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -9,21 +11,19 @@ from kinematica import compile_mechanism, solve_sweep
 from kinematica.cli import main
 from kinematica.model import spec_from_data
 from kinematica.model.catalogue import four_bar
-from kinematica.model.motion import (ConstantAcceleration, ConstantSpeed, ExpressionMotion, RiseMotion,
-                                     TableMotion)
-
-from pathlib import Path
+from kinematica.model.motion import ConstantAcceleration, ConstantSpeed, ExpressionMotion, RiseMotion, TableMotion
 
 MOTIONS = [
     ConstantSpeed(0.3, 2.0),
     ConstantAcceleration(0.1, 1.0, -0.7),
     ExpressionMotion("0.5 + 2*pi*t + 0.1*sin(4*pi*t)"),
     TableMotion(tuple(np.linspace(0, 1, 9)), tuple(np.sin(np.linspace(0, 1, 9)) + np.linspace(0, 1, 9))),
-    TableMotion(tuple(np.linspace(0, 1, 13)), tuple(2 * np.pi * np.linspace(0, 1, 13)
-                                                   + 0.2 * np.sin(2 * np.pi * np.linspace(0, 1, 13)))
-                , periodic=True),
-    *(RiseMotion(0.2, 1.9, 2.0, law) for law in ("constant_speed", "constant_acceleration", "harmonic",
-                                                 "cycloidal")),
+    TableMotion(
+        tuple(np.linspace(0, 1, 13)),
+        tuple(2 * np.pi * np.linspace(0, 1, 13) + 0.2 * np.sin(2 * np.pi * np.linspace(0, 1, 13))),
+        periodic=True,
+    ),
+    *(RiseMotion(0.2, 1.9, 2.0, law) for law in ("constant_speed", "constant_acceleration", "harmonic", "cycloidal")),
 ]
 
 
@@ -58,12 +58,19 @@ def test_expression_errors_are_located():
     assert "drivers.crank.motion.time.2: times must increase strictly" in str(e.value)
 
 
-@pytest.mark.parametrize("motion", [
-    {"type": "expression", "value": "1.0472 + 2*pi*t + 0.3*sin(2*pi*t)"},
-    {"type": "constant_acceleration", "acceleration": "2 rad/s^2", "speed": "1 rad/s"},
-    {"type": "table", "time": [0, 0.25, 0.5, 0.75, 1.0], "value": ["60 deg", "150 deg", "240 deg", "330 deg",
-                                                                   "420 deg"], "periodic": True},
-])
+@pytest.mark.parametrize(
+    "motion",
+    [
+        {"type": "expression", "value": "1.0472 + 2*pi*t + 0.3*sin(2*pi*t)"},
+        {"type": "constant_acceleration", "acceleration": "2 rad/s^2", "speed": "1 rad/s"},
+        {
+            "type": "table",
+            "time": [0, 0.25, 0.5, 0.75, 1.0],
+            "value": ["60 deg", "150 deg", "240 deg", "330 deg", "420 deg"],
+            "periodic": True,
+        },
+    ],
+)
 def test_a_mechanism_follows_any_motion(motion):
     spec = four_bar().spec.model_dump(mode="json")
     spec["drivers"]["crank"]["motion"] = motion
@@ -93,12 +100,15 @@ def test_point_at_any_sketch_location():
         np.testing.assert_allclose(got, want, rtol=0, atol=1e-14)
 
 
-@pytest.mark.parametrize("law, peak_v, peak_a", [
-    ("constant_speed", 1.0, 0.0),
-    ("constant_acceleration", 2.0, 4.0),
-    ("harmonic", np.pi / 2, np.pi ** 2 / 2),
-    ("cycloidal", 2.0, 2 * np.pi),
-])
+@pytest.mark.parametrize(
+    "law, peak_v, peak_a",
+    [
+        ("constant_speed", 1.0, 0.0),
+        ("constant_acceleration", 2.0, 4.0),
+        ("harmonic", np.pi / 2, np.pi**2 / 2),
+        ("cycloidal", 2.0, 2 * np.pi),
+    ],
+)
 def test_rise_laws_reach_the_end_with_their_textbook_peaks(law, peak_v, peak_a):
     d, T = 1.5, 2.0  # a rise of 1.5 rad in 2 s
     m = RiseMotion(0.3, 0.3 + d, T, law)
@@ -106,7 +116,7 @@ def test_rise_laws_reach_the_end_with_their_textbook_peaks(law, peak_v, peak_a):
     f, fd, fdd = m.evaluate(t)
     assert f[0] == pytest.approx(0.3) and f[-1] == pytest.approx(0.3 + d, abs=1e-14)
     assert np.max(np.abs(fd)) == pytest.approx(peak_v * d / T, rel=1e-9)
-    assert np.max(np.abs(fdd)) == pytest.approx(peak_a * d / T ** 2, rel=1e-9)
+    assert np.max(np.abs(fdd)) == pytest.approx(peak_a * d / T**2, rel=1e-9)
     # the integral of the velocity is the rise (trapezoid rule on a fine grid)
     assert np.sum(0.5 * (fd[1:] + fd[:-1]) * np.diff(t)) == pytest.approx(d, rel=1e-8)
     # dwell outside the rise

@@ -23,8 +23,16 @@ def _check_closure(mech, res):
 side = st.floats(1.0, 5.0, allow_nan=False)
 
 
-@given(g=side, b=side, c=side, frac=st.floats(0.05, 0.95), theta=st.floats(0, 360), ga=st.floats(-180, 180),
-       branch=st.sampled_from(["open", "crossed"]), method=st.sampled_from(["dyads", "newton"]))
+@given(
+    g=side,
+    b=side,
+    c=side,
+    frac=st.floats(0.05, 0.95),
+    theta=st.floats(0, 360),
+    ga=st.floats(-180, 180),
+    branch=st.sampled_from(["open", "crossed"]),
+    method=st.sampled_from(["dyads", "newton"]),
+)
 def test_random_crank_rockers_close_and_keep_their_branch(g, b, c, frac, theta, ga, branch, method):
     # a Grashof crank-rocker built directly: the crank a is shortest and a + l < p + q (by a margin,
     # away from change points), so the crank turns fully
@@ -43,8 +51,14 @@ def test_random_crank_rockers_close_and_keep_their_branch(g, b, c, frac, theta, 
     assert np.all(side == (1 if branch == "open" else -1))
 
 
-@given(a=length, b=length, e=st.floats(-2.0, 2.0), theta=st.floats(0, 360),
-       branch=st.sampled_from(["right", "left"]), method=st.sampled_from(["dyads", "newton"]))
+@given(
+    a=length,
+    b=length,
+    e=st.floats(-2.0, 2.0),
+    theta=st.floats(0, 360),
+    branch=st.sampled_from(["right", "left"]),
+    method=st.sampled_from(["dyads", "newton"]),
+)
 def test_random_slider_cranks_close_and_keep_their_branch(a, b, e, theta, branch, method):
     assume(a + abs(e) < 0.95 * b)  # the crank turns fully
     mech = slider_crank(a, b, e, theta=math.radians(theta), branch=branch)

@@ -13,8 +13,13 @@ from PIL import Image
 
 from kinematica import solve_sweep
 from kinematica.model.catalogue import CATALOGUE
-from kinematica.report import (mechanism_geometry, player_fragment, write_animation, write_diagram,
-                               write_player, write_report)
+from kinematica.report import (
+    mechanism_geometry,
+    write_animation,
+    write_diagram,
+    write_player,
+    write_report,
+)
 from kinematica.report.html import player_data
 
 STEPS = 73
@@ -42,8 +47,12 @@ def _check_drawn(res, k, drawn, tol=1e-9):
     joints = {e.name for e in mech.joints}
     for p in mech.points:
         if p.name not in joints:
-            np.testing.assert_allclose(drawn["points"][p.name], res.point_state(p.name)[0][k],
-                                       atol=tol * mech.characteristic_length, err_msg=p.name)
+            np.testing.assert_allclose(
+                drawn["points"][p.name],
+                res.point_state(p.name)[0][k],
+                atol=tol * mech.characteristic_length,
+                err_msg=p.name,
+            )
     assert set(drawn["joints"]) == set(_joint_truth(res, k))
 
 
@@ -97,8 +106,9 @@ def test_player_data_is_the_solved_positions(name, sweeps, tmp_path):
     for k in (0, STEPS // 2, STEPS - 1):
         truth = _joint_truth(res, k)
         for j in d["joints"]:
-            np.testing.assert_allclose(j["xy"][k], truth[j["name"]], rtol=2e-6,
-                                       atol=1e-6 * res.mechanism.characteristic_length)
+            np.testing.assert_allclose(
+                j["xy"][k], truth[j["name"]], rtol=2e-6, atol=1e-6 * res.mechanism.characteristic_length
+            )
     page = write_player(res, tmp_path / "p.html").read_text()
     assert "<script" in page and "http://" not in page.replace("http://www.w3.org/2000/svg", "")
     assert "https://" not in page
@@ -119,8 +129,17 @@ def test_report_is_self_contained(sweeps, tmp_path):
     s = summarize(res)
     path = write_report(res, tmp_path / "report.html", s)
     text = path.read_text()
-    for needle in ("mobility", "Kinematic diagram", "Animation", "limit positions", "transmission angle",
-                   "Warnings", "data:image/svg+xml;base64,", "data:image/png;base64,", "kinematicaPlayer"):
+    for needle in (
+        "mobility",
+        "Kinematic diagram",
+        "Animation",
+        "limit positions",
+        "transmission angle",
+        "Warnings",
+        "data:image/svg+xml;base64,",
+        "data:image/png;base64,",
+        "kinematicaPlayer",
+    ):
         assert needle in text, needle
     assert not re.search(r'src="(?!data:)', text)  # nothing loaded from outside
     assert "https://" not in text
@@ -147,8 +166,10 @@ def test_model_and_kinematics_do_not_import_report():
     import subprocess
     import sys
 
-    code = ("import sys, kinematica; from kinematica.model.catalogue import four_bar; "
-            "kinematica.solve_sweep(four_bar(), steps=5); "
-            "print([m for m in sys.modules if m.startswith('kinematica.report') or m.startswith('matplotlib')])")
+    code = (
+        "import sys, kinematica; from kinematica.model.catalogue import four_bar; "
+        "kinematica.solve_sweep(four_bar(), steps=5); "
+        "print([m for m in sys.modules if m.startswith('kinematica.report') or m.startswith('matplotlib')])"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[]"

@@ -19,8 +19,16 @@ from kinematica.model.catalogue import CATALOGUE
 from kinematica.report import write_player, write_report
 
 CHROMIUM = shutil.which("chromium") or ("/usr/bin/chromium" if Path("/usr/bin/chromium").exists() else None)
-ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-        "--disable-component-update", "--disable-sync"]
+ARGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+]
+
+
 @pytest.fixture(scope="module")
 def shots(tmp_path_factory):
     folder = Path(os.environ.get("KINEMATICA_SCREENSHOTS") or tmp_path_factory.mktemp("screenshots"))
@@ -72,8 +80,9 @@ def test_player_scrubs_and_plays(browser, shots, name, tmp_path):
         assert page.evaluate("window.kinematicaPlayers.player.frame()") == k
         for e in pins:
             truth = res.point_at(res.mechanism.body_name(e.j), e.at)[0][k]
-            np.testing.assert_allclose(_drawn(page, e.name), truth, rtol=1e-6,
-                                       atol=1e-6 * res.mechanism.characteristic_length)
+            np.testing.assert_allclose(
+                _drawn(page, e.name), truth, rtol=1e-6, atol=1e-6 * res.mechanism.characteristic_length
+            )
     shot = shots / f"player_{name}.png"
     page.screenshot(path=str(shot))
     print(f"screenshot: {shot}")

@@ -21,8 +21,9 @@ def run(args, capsys):
 
 def test_analyze_writes_the_report_by_default(tmp_path, capsys):
     out = tmp_path / "out"
-    code, _, err = run(["analyze", EX / "dynamics" / "four_bar_term1.yaml", "-o", out, "--steps", "73",
-                        "--frames", "4", "-q"], capsys)
+    code, _, err = run(
+        ["analyze", EX / "dynamics" / "four_bar_term1.yaml", "-o", out, "--steps", "73", "--frames", "4", "-q"], capsys
+    )
     assert code == 0, err
     for name in ("report.html", "diagram.png", "diagram.svg", "animation.gif"):
         assert (out / name).stat().st_size > 5_000, name
@@ -35,8 +36,9 @@ def test_analyze_writes_the_report_by_default(tmp_path, capsys):
 
 def test_no_report_skips_it(tmp_path, capsys):
     out = tmp_path / "out"
-    code, stdout, _ = run(["analyze", EX / "slider_crank.yaml", "-o", out, "--no-report", "--no-plots", "--json"],
-                          capsys)
+    code, stdout, _ = run(
+        ["analyze", EX / "slider_crank.yaml", "-o", out, "--no-report", "--no-plots", "--json"], capsys
+    )
     assert code == 0 and json.loads(stdout)["mechanism"]
     assert not (out / "report.html").exists() and not (out / "animation.gif").exists()
 

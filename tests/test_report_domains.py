@@ -38,8 +38,9 @@ def _check_report(path: Path, expected_images: int, title_word: str):
     p = _Sources()
     p.feed(text)
     assert all(s.startswith("data:") for s in p.sources), [s[:60] for s in p.sources if not s.startswith("data:")]
-    assert not re.search(r"(https?:)?//[\w.-]+/", re.sub(r'src="data:[^"]*"', "", text).replace(
-        "http://www.w3.org/", "")), "external reference"
+    assert not re.search(
+        r"(https?:)?//[\w.-]+/", re.sub(r'src="data:[^"]*"', "", text).replace("http://www.w3.org/", "")
+    ), "external reference"
     assert "url(" not in text and "@import" not in text
     assert len(p.imgs) == expected_images
     from PIL import Image
@@ -63,8 +64,24 @@ def _check_report(path: Path, expected_images: int, title_word: str):
 
 def test_simulate_writes_report(tmp_path):
     out = tmp_path / "sim"
-    assert main(["simulate", str(EX / "dynamics" / "four_bar_term1.yaml"), "--t-end", "0.2",
-                 "--effort", "crank=0.01 N*m", "-o", str(out), "--samples", "21", "-q"]) == 0
+    assert (
+        main(
+            [
+                "simulate",
+                str(EX / "dynamics" / "four_bar_term1.yaml"),
+                "--t-end",
+                "0.2",
+                "--effort",
+                "crank=0.01 N*m",
+                "-o",
+                str(out),
+                "--samples",
+                "21",
+                "-q",
+            ]
+        )
+        == 0
+    )
     assert (out / "angles.png").is_file() and (out / "energy.png").is_file()
     text = _check_report(out / "report.html", 2, "Simulation")
     assert "max_constraint_violation" in text and "energy.initial" in text

@@ -25,17 +25,18 @@ EXAMPLES = Path(__file__).resolve().parents[1] / "examples" / "dynamics"
 
 def bar(length_in, width_in):
     """Mass (kg) and centroidal inertia (kg m^2) of a rectangle of the plate: m (L^2 + w^2)/12."""
-    m = RHO * length_in * width_in * IN ** 2
-    return m, m * (length_in ** 2 + width_in ** 2) * IN ** 2 / 12
+    m = RHO * length_in * width_in * IN**2
+    return m, m * (length_in**2 + width_in**2) * IN**2 / 12
 
 
 def printed(value, expected, digits, units=0.5):
     """``value`` rounds to the printed magnitude ``expected`` (given to ``digits`` decimals);
     ``units``: the tolerance in units of the last printed digit."""
-    assert abs(abs(value) - expected) <= units * 10 ** -digits + 1e-12, (value, expected)
+    assert abs(abs(value) - expected) <= units * 10**-digits + 1e-12, (value, expected)
 
 
 # ------------------------------------------------------------------ single rotating link
+
 
 def test_single_rotating_link():
     """2 kg, 1 m uniform link at a constant 100 rad/s, snapshot at 150 deg, gravity -y, (150, 0) N at the tip.
@@ -43,14 +44,22 @@ def test_single_rotating_link():
     Printed: A_G = (4330, 2500) m/s^2, F12 = (8510, 4980) N, M_S = 66.5 N m.
     """
     tip = (math.cos(math.radians(150)), math.sin(math.radians(150)))
-    data = {"name": "rotating link",
-            "bodies": {"link": {"mass": 2.0, "inertia": 2.0 / 12, "cg": [tip[0] / 2, tip[1] / 2]}},
-            "joints": {"O2": {"type": "revolute", "links": ["ground", "link"], "at": [0, 0]}},
-            "points": {"tip": {"body": "link", "at": list(tip)}},
-            "drivers": {"crank": {"type": "angle", "joint": "O2", "toward": "tip",
-                                  "motion": {"type": "constant_speed", "speed": 100.0}}},
-            "gravity": [0, -9.81],
-            "loads": {"F": {"type": "force", "body": "link", "at": "tip", "value": [150, 0]}}}
+    data = {
+        "name": "rotating link",
+        "bodies": {"link": {"mass": 2.0, "inertia": 2.0 / 12, "cg": [tip[0] / 2, tip[1] / 2]}},
+        "joints": {"O2": {"type": "revolute", "links": ["ground", "link"], "at": [0, 0]}},
+        "points": {"tip": {"body": "link", "at": list(tip)}},
+        "drivers": {
+            "crank": {
+                "type": "angle",
+                "joint": "O2",
+                "toward": "tip",
+                "motion": {"type": "constant_speed", "speed": 100.0},
+            }
+        },
+        "gravity": [0, -9.81],
+        "loads": {"F": {"type": "force", "body": "link", "at": "tip", "value": [150, 0]}},
+    }
     res = solve_sweep(compile_mechanism(spec_from_data(data)), [0.0])
     L, f = link_by_link(res), inverse_dynamics(res)
     aG = L.vectors["aG2"][0]
@@ -68,24 +77,32 @@ def test_single_rotating_link():
 
 # ------------------------------------------------------------------ four-bar
 
+
 def term1_spec():
     m2, I2 = bar(3, 0.75)
     m3, I3 = bar(8, 6)  # the 8 x 6 in rectangle, A and B at two corners, centre at C
     m4, I4 = bar(7, 0.75)
     A, B = (2.59807621135, 1.5), (7.32236530112, 7.95608957468)
     C = (2.53918716573, 6.499653196)  # (4, 3) in from A in the coupler's frame
-    return {"name": "Term Example 1", "units": {"length": "in", "angle": "deg"},
-            "bodies": {"crank": {"mass": f"{m2!r} kg", "inertia": f"{I2!r} kg*m^2", "cg": [A[0] / 2, A[1] / 2]},
-                       "coupler": {"mass": f"{m3!r} kg", "inertia": f"{I3!r} kg*m^2", "cg": list(C)},
-                       "rocker": {"mass": f"{m4!r} kg", "inertia": f"{I4!r} kg*m^2",
-                                  "cg": [(B[0] + 11) / 2, (B[1] + 2) / 2]}},
-            "joints": {"O2": {"type": "revolute", "links": ["ground", "crank"], "at": [0, 0]},
-                       "O4": {"type": "revolute", "links": ["ground", "rocker"], "at": [11, 2]},
-                       "A": {"type": "revolute", "links": ["crank", "coupler"], "at": list(A)},
-                       "B": {"type": "revolute", "links": ["coupler", "rocker"], "at": list(B)}},
-            "drivers": {"crank": {"type": "angle", "joint": "O2",
-                                  "motion": {"type": "constant_speed", "speed": "20 rad/s"}}},
-            "gravity": ["0 m/s^2", "-9.81 m/s^2"]}
+    return {
+        "name": "Term Example 1",
+        "units": {"length": "in", "angle": "deg"},
+        "bodies": {
+            "crank": {"mass": f"{m2!r} kg", "inertia": f"{I2!r} kg*m^2", "cg": [A[0] / 2, A[1] / 2]},
+            "coupler": {"mass": f"{m3!r} kg", "inertia": f"{I3!r} kg*m^2", "cg": list(C)},
+            "rocker": {"mass": f"{m4!r} kg", "inertia": f"{I4!r} kg*m^2", "cg": [(B[0] + 11) / 2, (B[1] + 2) / 2]},
+        },
+        "joints": {
+            "O2": {"type": "revolute", "links": ["ground", "crank"], "at": [0, 0]},
+            "O4": {"type": "revolute", "links": ["ground", "rocker"], "at": [11, 2]},
+            "A": {"type": "revolute", "links": ["crank", "coupler"], "at": list(A)},
+            "B": {"type": "revolute", "links": ["coupler", "rocker"], "at": list(B)},
+        },
+        "drivers": {
+            "crank": {"type": "angle", "joint": "O2", "motion": {"type": "constant_speed", "speed": "20 rad/s"}}
+        },
+        "gravity": ["0 m/s^2", "-9.81 m/s^2"],
+    }
 
 
 PRINT_RHS = (0.202, 0.034, 0, 8.955, 4.497, 0.015, 0.638, 0.095, 0.0233)
@@ -170,6 +187,7 @@ def test_four_bar_example_file():
 
 # ------------------------------------------------------------------ slider-crank
 
+
 def test_slider_crank_snapshot_reproduces_the_print():
     """Term Example 2 at theta2 = 30 deg, omega2 = pi/2 rad/s (the Term Example 2 snapshot: the printed
     right-hand side m2 (aG2y + g) = 0.199 and m2 aG2x = -0.002 need omega2^2 ~ 2.5, and the printed
@@ -192,8 +210,16 @@ def test_slider_crank_snapshot_reproduces_the_print():
     for got, want in zip(A[5, 2:6], (0.013, 0.101, 0.013, 0.101)):
         printed(got, want, 3)
     assert A[6, 6] == pytest.approx(0.2)  # F14x = mu' F14y: the slider moves -x, so mu' = +0.2
-    answer = {"F21x": -0.935, "F21y": -0.517, "F32x": -0.938, "F32y": -0.318, "F43x": -0.949, "F43y": 0.081,
-              "F14y": 0.231, "tau2": -0.011}
+    answer = {
+        "F21x": -0.935,
+        "F21y": -0.517,
+        "F32x": -0.938,
+        "F32y": -0.318,
+        "F43x": -0.949,
+        "F43y": 0.081,
+        "F14y": 0.231,
+        "tau2": -0.011,
+    }
     for k, want in answer.items():
         # F32y = -0.31748 is printed -0.318: the print's last digit is one off there
         assert L[k][0] == pytest.approx(want, abs=1e-3 if k == "F32y" else 5e-4), k
@@ -214,6 +240,7 @@ def test_slider_crank_snapshot_reproduces_the_print():
 
 # ------------------------------------------------------------------ Meriam & Kraige (seeds/000)
 
+
 def _from_rest(build, key):
     """The input acceleration at which the actuator's effort vanishes (the free motion from rest)."""
     e = [inverse_dynamics(solve_sweep(build(a), [0.0])).driver_efforts[key][0] for a in (0.0, 1.0)]
@@ -229,20 +256,30 @@ def test_meriam_bar_in_guides_under_a_30_lb_force():
     A, B = (4 * s, 0.0), (0.0, 4 * c)
 
     def build(acc):
-        data = {"name": "bar in guides", "units": {"length": "ft", "mass": "slug", "force": "lbf"},
-                "bodies": {"bar": {"mass": 60 / 32.2, "inertia": 60 / 32.2 * 16 / 12},
-                           "roller_a": {"mass": 1e-12, "inertia": 1e-12},  # (masses must be positive)
-                           "roller_b": {"mass": 1e-12, "inertia": 1e-12}},
-                "joints": {"A": {"type": "revolute", "links": ["bar", "roller_a"], "at": list(A)},
-                           "B": {"type": "revolute", "links": ["bar", "roller_b"], "at": list(B)},
-                           "floor": {"type": "prismatic", "links": ["ground", "roller_a"], "at": list(A),
-                                     "axis": [1, 0]},
-                           "wall": {"type": "prismatic", "links": ["ground", "roller_b"], "at": list(B),
-                                    "axis": [0, 1]}},
-                "drivers": {"x_A": {"type": "travel", "joint": "floor",
-                                    "motion": {"type": "constant_acceleration", "acceleration": acc}}},
-                "gravity": ["0 ft/s^2", "-32.2 ft/s^2"],
-                "loads": {"P": {"type": "force", "body": "roller_a", "at": "A", "value": [-30, 0]}}}
+        data = {
+            "name": "bar in guides",
+            "units": {"length": "ft", "mass": "slug", "force": "lbf"},
+            "bodies": {
+                "bar": {"mass": 60 / 32.2, "inertia": 60 / 32.2 * 16 / 12},
+                "roller_a": {"mass": 1e-12, "inertia": 1e-12},  # (masses must be positive)
+                "roller_b": {"mass": 1e-12, "inertia": 1e-12},
+            },
+            "joints": {
+                "A": {"type": "revolute", "links": ["bar", "roller_a"], "at": list(A)},
+                "B": {"type": "revolute", "links": ["bar", "roller_b"], "at": list(B)},
+                "floor": {"type": "prismatic", "links": ["ground", "roller_a"], "at": list(A), "axis": [1, 0]},
+                "wall": {"type": "prismatic", "links": ["ground", "roller_b"], "at": list(B), "axis": [0, 1]},
+            },
+            "drivers": {
+                "x_A": {
+                    "type": "travel",
+                    "joint": "floor",
+                    "motion": {"type": "constant_acceleration", "acceleration": acc},
+                }
+            },
+            "gravity": ["0 ft/s^2", "-32.2 ft/s^2"],
+            "loads": {"P": {"type": "force", "body": "roller_a", "at": "A", "value": [-30, 0]}},
+        }
         return compile_mechanism(spec_from_data(data))
 
     _, res = _from_rest(build, "x_A")
@@ -262,13 +299,21 @@ def test_meriam_hinged_plate_released_from_rest():
     each bearing (49.0 N in all)."""
 
     def build(acc):
-        data = {"name": "hinged plate",
-                "bodies": {"plate": {"mass": 20, "inertia": 20 * 0.4 ** 2 / 12, "cg": [0.2, 0]}},
-                "joints": {"O": {"type": "revolute", "links": ["ground", "plate"], "at": [0, 0]}},
-                "points": {"edge": {"body": "plate", "at": [0.4, 0]}},
-                "drivers": {"hinge": {"type": "angle", "joint": "O", "toward": "edge",
-                                      "motion": {"type": "constant_acceleration", "acceleration": acc}}},
-                "gravity": [0, -9.81]}
+        data = {
+            "name": "hinged plate",
+            "bodies": {"plate": {"mass": 20, "inertia": 20 * 0.4**2 / 12, "cg": [0.2, 0]}},
+            "joints": {"O": {"type": "revolute", "links": ["ground", "plate"], "at": [0, 0]}},
+            "points": {"edge": {"body": "plate", "at": [0.4, 0]}},
+            "drivers": {
+                "hinge": {
+                    "type": "angle",
+                    "joint": "O",
+                    "toward": "edge",
+                    "motion": {"type": "constant_acceleration", "acceleration": acc},
+                }
+            },
+            "gravity": [0, -9.81],
+        }
         return compile_mechanism(spec_from_data(data))
 
     alpha, res = _from_rest(build, "hinge")

@@ -42,8 +42,12 @@ def _four_bar_loop(theta2, branch):
     M = np.array([[-8 * math.sin(th3), 7 * math.sin(th4)], [8 * math.cos(th3), -7 * math.cos(th4)]])
     rhs = np.array([3 * w2 * math.sin(theta2), -3 * w2 * math.cos(theta2)])
     w3, w4 = np.linalg.solve(M, rhs)
-    rhs2 = np.array([3 * w2**2 * math.cos(theta2) + 8 * w3**2 * math.cos(th3) - 7 * w4**2 * math.cos(th4),
-                     3 * w2**2 * math.sin(theta2) + 8 * w3**2 * math.sin(th3) - 7 * w4**2 * math.sin(th4)])
+    rhs2 = np.array(
+        [
+            3 * w2**2 * math.cos(theta2) + 8 * w3**2 * math.cos(th3) - 7 * w4**2 * math.cos(th4),
+            3 * w2**2 * math.sin(theta2) + 8 * w3**2 * math.sin(th3) - 7 * w4**2 * math.sin(th4),
+        ]
+    )
     a3, a4 = np.linalg.solve(M, rhs2)
     return th3, th4, w3, w4, a3, a4
 
@@ -55,19 +59,19 @@ def test_term_example_1_open_branch_matches_printed_snapshot(method):
     cp, cv, ca = res.point_state("C")
     th3 = res.body_state("coupler")["angle"][0]
     th4 = res.body_state("rocker")["angle"][0]
-    assert _deg(th3) == pytest.approx(53.8, abs=0.05)        # printed 53.8 (seeds/001 L499)
-    assert _deg(th4) == pytest.approx(121.7, abs=0.05)       # printed 121.7 (L501)
+    assert _deg(th3) == pytest.approx(53.8, abs=0.05)  # printed 53.8 (seeds/001 L499)
+    assert _deg(th4) == pytest.approx(121.7, abs=0.05)  # printed 121.7 (L501)
     # printed P_C = (0.06, 0.16) m from rounded metric inputs; the exact geometry gives 0.1651
     assert cp[0, 0] == pytest.approx(0.06, abs=0.005)
     assert cp[0, 1] == pytest.approx(0.16, abs=0.006)
     w3, w4 = res.body_state("coupler")["omega"][0], res.body_state("rocker")["omega"][0]
-    assert w3 == pytest.approx(-1.271, abs=5e-4)             # printed 1.271 (L894), clockwise
-    assert w4 == pytest.approx(-0.587, abs=5e-4)             # printed 0.587 (L896)
+    assert w3 == pytest.approx(-1.271, abs=5e-4)  # printed 1.271 (L894), clockwise
+    assert w4 == pytest.approx(-0.587, abs=5e-4)  # printed 0.587 (L896)
     a3, a4 = res.body_state("coupler")["alpha"][0], res.body_state("rocker")["alpha"][0]
-    assert a3 == pytest.approx(0.213, abs=5e-4)              # printed 0.213, "both are positive"
-    assert a4 == pytest.approx(6.030, abs=5e-4)              # printed 6.030
-    assert ca[0, 0] == pytest.approx(-0.676, abs=5e-4)       # printed 0.676 (L1178)
-    assert ca[0, 1] == pytest.approx(-0.582, abs=5e-4)       # printed 0.582 (L1182)
+    assert a3 == pytest.approx(0.213, abs=5e-4)  # printed 0.213, "both are positive"
+    assert a4 == pytest.approx(6.030, abs=5e-4)  # printed 6.030
+    assert ca[0, 0] == pytest.approx(-0.676, abs=5e-4)  # printed 0.676 (L1178)
+    assert ca[0, 1] == pytest.approx(-0.582, abs=5e-4)  # printed 0.582 (L1182)
     # and to round-off against the independent loop-closure solution
     ref = _four_bar_loop(math.radians(30), "open")
     got = (th3, th4, w3, w4, a3, a4)
@@ -86,7 +90,7 @@ def test_term_example_1_crossed_branch(how):
         res = solve_pose(mech, 0.0, assembly={"B": "mirrored"})
     th3 = res.body_state("coupler")["angle"][0]
     th4 = res.body_state("rocker")["angle"][0]
-    assert abs(_deg(th3)) == pytest.approx(47.0, abs=0.05)   # printed 47.0 (L500), below the ground line
+    assert abs(_deg(th3)) == pytest.approx(47.0, abs=0.05)  # printed 47.0 (L500), below the ground line
     assert _deg(th3) < 0
     assert abs(_deg(th4)) == pytest.approx(114.9, abs=0.05)  # printed 114.9 (L502)
     cp, _, _ = res.point_state("C")
@@ -95,9 +99,16 @@ def test_term_example_1_crossed_branch(how):
     ref = _four_bar_loop(math.radians(30), "crossed")
     assert abs(math.remainder(th3 - ref[0], 2 * math.pi)) < 1e-9
     assert abs(math.remainder(th4 - ref[1], 2 * math.pi)) < 1e-9
-    np.testing.assert_allclose([res.body_state("coupler")["omega"][0], res.body_state("rocker")["omega"][0],
-                                res.body_state("coupler")["alpha"][0], res.body_state("rocker")["alpha"][0]],
-                               ref[2:], rtol=1e-9)
+    np.testing.assert_allclose(
+        [
+            res.body_state("coupler")["omega"][0],
+            res.body_state("rocker")["omega"][0],
+            res.body_state("coupler")["alpha"][0],
+            res.body_state("rocker")["alpha"][0],
+        ],
+        ref[2:],
+        rtol=1e-9,
+    )
 
 
 def test_term_example_2_slider_crank_snapshot_and_travel():
@@ -105,11 +116,11 @@ def test_term_example_2_slider_crank_snapshot_and_travel():
     res = solve_pose(mech, 0.0)  # theta2 = 30 deg, omega2 = pi/2 rad/s
     s = res.body_state("slider")
     x, _, _ = res.point_state("B")
-    assert x[0, 0] == pytest.approx(0.290, abs=5e-4)                       # printed 0.290 m (L705)
+    assert x[0, 0] == pytest.approx(0.290, abs=5e-4)  # printed 0.290 m (L705)
     assert math.degrees(res.body_state("rod")["angle"][0]) == pytest.approx(7.2, abs=0.05)
-    assert s["vx"][0] == pytest.approx(-0.062, abs=5e-4)                   # printed 0.062, "both negative"
+    assert s["vx"][0] == pytest.approx(-0.062, abs=5e-4)  # printed 0.062, "both negative"
     assert res.body_state("rod")["omega"][0] == pytest.approx(-0.686, abs=5e-4)
-    assert s["ax"][0] == pytest.approx(-0.329, abs=5e-4)                   # printed 0.329 (L1285)
+    assert s["ax"][0] == pytest.approx(-0.329, abs=5e-4)  # printed 0.329 (L1285)
     assert res.body_state("rod")["alpha"][0] == pytest.approx(0.681, abs=5e-4)
     # the other branch: slider left of the crank (printed x = 0.114 m, theta3 = 172.8 deg)
     left = solve_pose(mech, 0.0, assembly={"B": "mirrored"})
@@ -134,14 +145,22 @@ def _matlab_four_bar(T):
     mid-length, phi3 the angle of B->C), solved by fsolve at each instant with the MATLAB
     code's extrapolated guess; velocities and accelerations from its Jacobian and Gamma.
     """
+
     def cons(X, t):
         x1, y1, p1, x2, y2, p2, x3, y3, p3 = X
-        return np.array([
-            -x1 + 40 * np.cos(p1), -y1 + 40 * np.sin(p1),
-            x1 + 40 * np.cos(p1) - x2 + 130 * np.cos(p2), y1 + 40 * np.sin(p1) - y2 + 130 * np.sin(p2),
-            x2 + 130 * np.cos(p2) - x3 + 90 * np.cos(p3), y2 + 130 * np.sin(p2) - y3 + 90 * np.sin(p3),
-            x3 + 90 * np.cos(p3) - 180, y3 + 90 * np.sin(p3),
-            p1 - 2 * np.pi * t - np.pi / 2])
+        return np.array(
+            [
+                -x1 + 40 * np.cos(p1),
+                -y1 + 40 * np.sin(p1),
+                x1 + 40 * np.cos(p1) - x2 + 130 * np.cos(p2),
+                y1 + 40 * np.sin(p1) - y2 + 130 * np.sin(p2),
+                x2 + 130 * np.cos(p2) - x3 + 90 * np.cos(p3),
+                y2 + 130 * np.sin(p2) - y3 + 90 * np.sin(p3),
+                x3 + 90 * np.cos(p3) - 180,
+                y3 + 90 * np.sin(p3),
+                p1 - 2 * np.pi * t - np.pi / 2,
+            ]
+        )
 
     def jac(X):
         _, _, p1, _, _, p2, _, _, p3 = X
@@ -160,13 +179,22 @@ def _matlab_four_bar(T):
     def gamma(X, V):
         _, _, p1, _, _, p2, _, _, p3 = X
         w1, w2, w3 = V[2], V[5], V[8]
-        return np.array([
-            40 * np.cos(p1) * w1**2, 40 * np.sin(p1) * w1**2,
-            40 * np.cos(p1) * w1**2 + 130 * np.cos(p2) * w2**2, 40 * np.sin(p1) * w1**2 + 130 * np.sin(p2) * w2**2,
-            130 * np.cos(p2) * w2**2 + 90 * np.cos(p3) * w3**2, 130 * np.sin(p2) * w2**2 + 90 * np.sin(p3) * w3**2,
-            90 * np.cos(p3) * w3**2, 90 * np.sin(p3) * w3**2, 0.0])
+        return np.array(
+            [
+                40 * np.cos(p1) * w1**2,
+                40 * np.sin(p1) * w1**2,
+                40 * np.cos(p1) * w1**2 + 130 * np.cos(p2) * w2**2,
+                40 * np.sin(p1) * w1**2 + 130 * np.sin(p2) * w2**2,
+                130 * np.cos(p2) * w2**2 + 90 * np.cos(p3) * w3**2,
+                130 * np.sin(p2) * w2**2 + 90 * np.sin(p3) * w3**2,
+                90 * np.cos(p3) * w3**2,
+                90 * np.sin(p3) * w3**2,
+                0.0,
+            ]
+        )
 
-    beta = np.zeros(9); beta[8] = 2 * np.pi
+    beta = np.zeros(9)
+    beta[8] = 2 * np.pi
     X = np.array([0, 50, np.pi / 2, 125.86, 132.55, 0.2531, 215.86, 82.55, 4.3026])  # the code's X0
     Xp = X.copy()
     out = []

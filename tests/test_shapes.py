@@ -16,14 +16,26 @@ from matplotlib.path import Path as MplPath
 from kinematica.errors import ModelError
 from kinematica.model import load_mechanism
 from kinematica.model.shapes import (
-    Bar, Composite, Disk, Hole, PointMass, Plate, Polygon, Ring, Rod, ShapeError, cylinder,
-    shape_from_spec, triangle,
+    Bar,
+    Composite,
+    Disk,
+    Hole,
+    Plate,
+    PointMass,
+    Polygon,
+    Ring,
+    Rod,
+    ShapeError,
+    cylinder,
+    shape_from_spec,
+    triangle,
 )
 
 IN = 0.0254
 
 
 # --------------------------------------------------------------------------- independent references
+
 
 def grid_properties(inside, bbox, areal_density, n=2400):
     """Mass, centroid and I_G of the region ``inside(X, Y)`` by the midpoint rule on an n × n grid."""
@@ -52,6 +64,7 @@ def in_rotated_rect(centre, w, h, angle):
         dx, dy = X - centre[0], Y - centre[1]
         u, v = c * dx + s * dy, -s * dx + c * dy
         return (np.abs(u) <= w / 2) & (np.abs(v) <= h / 2)
+
     return inside
 
 
@@ -61,6 +74,7 @@ def in_polygon(vertices):
     def inside(X, Y):
         pts = np.column_stack([X.ravel(), Y.ravel()])
         return path.contains_points(pts).reshape(X.shape)
+
     return inside
 
 
@@ -75,6 +89,7 @@ def triangle_reference(a, b, c, rho):
 
 # --------------------------------------------------------------------------- primitives vs the grid
 
+
 def test_rod_against_monte_carlo():
     rod = Rod((0.3, -0.2), (1.5, 0.7), mass=2.5)
     rng = np.random.default_rng(12345)
@@ -84,7 +99,7 @@ def test_rod_against_monte_carlo():
     assert rod.centroid == pytest.approx(tuple(g), abs=2e-3)
     i_mc = 2.5 * np.mean(np.sum((p - np.array(rod.centroid)) ** 2, axis=1))
     assert rod.inertia == pytest.approx(i_mc, rel=3e-3)
-    assert rod.inertia == pytest.approx(2.5 * 1.5 ** 2 / 12)  # L = hypot(1.2, 0.9) = 1.5
+    assert rod.inertia == pytest.approx(2.5 * 1.5**2 / 12)  # L = hypot(1.2, 0.9) = 1.5
 
 
 def test_rod_from_linear_density():
@@ -107,8 +122,9 @@ def test_bar_against_grid():
     a, b, w, rho = (0.1, 0.2), (0.9, 0.8), 0.25, 7.5
     bar = Bar(a, b, w, areal_density=rho)
     ang = math.atan2(b[1] - a[1], b[0] - a[0])
-    m, c, i = grid_properties(in_rotated_rect(((a[0] + b[0]) / 2, (a[1] + b[1]) / 2), 1.0, w, ang),
-                              (-0.2, 1.2, -0.1, 1.1), rho)
+    m, c, i = grid_properties(
+        in_rotated_rect(((a[0] + b[0]) / 2, (a[1] + b[1]) / 2), 1.0, w, ang), (-0.2, 1.2, -0.1, 1.1), rho
+    )
     assert_props(bar, m, c, i, rtol=3e-3, atol_c=1e-3)
     assert bar.length == pytest.approx(1.0)
     assert bar.mass == pytest.approx(rho * 1.0 * w)
@@ -130,15 +146,16 @@ def test_plate_against_grid(angle):
 
 def test_disk_against_grid():
     disk = Disk((0.2, 0.1), 0.5, mass=3.0)
-    m, c, i = grid_properties(lambda X, Y: (X - 0.2) ** 2 + (Y - 0.1) ** 2 <= 0.25,
-                              (-0.35, 0.75, -0.45, 0.65), disk.areal_density)
+    m, c, i = grid_properties(
+        lambda X, Y: (X - 0.2) ** 2 + (Y - 0.1) ** 2 <= 0.25, (-0.35, 0.75, -0.45, 0.65), disk.areal_density
+    )
     assert_props(disk, m, c, i, rtol=3e-3, atol_c=1e-4)
     assert disk.areal_density == pytest.approx(3.0 / (math.pi * 0.25))
 
 
 def test_ring_against_grid():
     ring = Ring((0.0, 0.0), 0.5, 0.3, areal_density=4.0)
-    r2 = lambda X, Y: X ** 2 + Y ** 2  # noqa: E731
+    r2 = lambda X, Y: X**2 + Y**2  # noqa: E731
     m, c, i = grid_properties(lambda X, Y: (r2(X, Y) <= 0.25) & (r2(X, Y) >= 0.09), (-0.55, 0.55, -0.55, 0.55), 4.0)
     assert_props(ring, m, c, i, rtol=3e-3, atol_c=1e-4)
 
@@ -146,11 +163,11 @@ def test_ring_against_grid():
 def test_solid_cylinder_end_on_is_a_disk():
     cyl = cylinder((1.0, 2.0), 0.05, length=0.2, density=7850.0)
     assert isinstance(cyl, Disk)
-    m = 7850.0 * math.pi * 0.05 ** 2 * 0.2
+    m = 7850.0 * math.pi * 0.05**2 * 0.2
     assert cyl.mass == pytest.approx(m)
     # I_z of a solid cylinder about its axis, by integrating shells dm = rho L 2 pi r dr times r^2
     r = np.linspace(0, 0.05, 200_001)
-    f = 7850.0 * 0.2 * 2 * np.pi * r ** 3
+    f = 7850.0 * 0.2 * 2 * np.pi * r**3
     i_shells = float(np.sum((f[1:] + f[:-1]) / 2 * np.diff(r)))
     assert cyl.inertia == pytest.approx(i_shells, rel=1e-8)
     assert cylinder((0, 0), 0.05, mass=m).inertia == pytest.approx(cyl.inertia)
@@ -221,6 +238,7 @@ def test_rectangle_polygon_equals_plate():
 
 # --------------------------------------------------------------------------- composites and holes
 
+
 def test_disk_minus_disk_is_the_annulus():
     rho = 5.0
     annulus = Disk((1, 1), 0.5, areal_density=rho) - Disk((1, 1), 0.2, areal_density=rho)
@@ -256,7 +274,7 @@ def test_composite_against_monte_carlo():
     X, Y = rng.uniform(-0.2, 1.2, n), rng.uniform(-0.2, 0.2, n)
     in_bar = (X >= 0) & (X <= 1) & (np.abs(Y) <= 0.1)
     # the boss overlaps the bar: count the overlap twice, as adding the two parts does
-    w = in_bar.astype(float) + ((X - 1) ** 2 + Y ** 2 <= 0.15 ** 2) - (X ** 2 + Y ** 2 <= 0.05 ** 2)
+    w = in_bar.astype(float) + ((X - 1) ** 2 + Y**2 <= 0.15**2) - (X**2 + Y**2 <= 0.05**2)
     dA = 1.4 * 0.4 / n
     m = rho * w.sum() * dA
     cx, cy = (w * X).sum() / w.sum(), (w * Y).sum() / w.sum()
@@ -306,6 +324,7 @@ def test_body_fields():
 
 # --------------------------------------------------------------------------- the seeds' four-bar
 
+
 @pytest.fixture(scope="module")
 def term_example_1():
     mech = load_mechanism("examples/four_bar.yaml")
@@ -325,7 +344,7 @@ def test_term_example_1_link_masses_and_inertias(term_example_1):
     assert crank.length == pytest.approx(3 * IN)
     assert rocker.length == pytest.approx(7 * IN)
     # hand values: m = rho * L * w, I_G = m (L^2 + w^2) / 12
-    assert crank.mass == pytest.approx(0.01532174, rel=1e-6)      # kg
+    assert crank.mass == pytest.approx(0.01532174, rel=1e-6)  # kg
     assert crank.inertia == pytest.approx(7.877090e-6, rel=1e-6)  # kg m^2
     assert rocker.mass == pytest.approx(0.03575073, rel=1e-6)
     assert rocker.inertia == pytest.approx(9.526302e-5, rel=1e-6)
@@ -343,42 +362,56 @@ def test_term_example_1_coupler(term_example_1):
     # A and B are two (adjacent) corners of the rectangle
     assert min(np.linalg.norm(corners - A, axis=1)) < 1e-12
     assert min(np.linalg.norm(corners - B, axis=1)) < 1e-12
-    assert coupler.mass == pytest.approx(0.3268639, rel=1e-6)        # 48 in^2 * 10.555 kg/m^2
-    assert coupler.inertia == pytest.approx(1.757329e-3, rel=1e-6)   # m (8^2 + 6^2) in^2 / 12
+    assert coupler.mass == pytest.approx(0.3268639, rel=1e-6)  # 48 in^2 * 10.555 kg/m^2
+    assert coupler.inertia == pytest.approx(1.757329e-3, rel=1e-6)  # m (8^2 + 6^2) in^2 / 12
     assert coupler.inertia_about(tuple(A)) == pytest.approx(coupler.inertia + coupler.mass * (5 * IN) ** 2)
     # the same from the file form, in inches, against a grid over the rotated rectangle
-    spec = shape_from_spec({"shape": "rectangle", "centre": [2.53918716573283, 6.49965319600329],
-                            "width": 8, "height": 6, "angle": f"{math.degrees(angle)!r} deg",
-                            "areal_density": "10.555 kg/m^2"}, {"length": "in"})
+    spec = shape_from_spec(
+        {
+            "shape": "rectangle",
+            "centre": [2.53918716573283, 6.49965319600329],
+            "width": 8,
+            "height": 6,
+            "angle": f"{math.degrees(angle)!r} deg",
+            "areal_density": "10.555 kg/m^2",
+        },
+        {"length": "in"},
+    )
     assert spec.mass == pytest.approx(coupler.mass) and spec.inertia == pytest.approx(coupler.inertia)
-    m, c, i = grid_properties(in_rotated_rect(C, 8 * IN, 6 * IN, angle), (C[0] - 0.13, C[0] + 0.13, C[1] - 0.13, C[1] + 0.13), 10.555)
+    m, c, i = grid_properties(
+        in_rotated_rect(C, 8 * IN, 6 * IN, angle), (C[0] - 0.13, C[0] + 0.13, C[1] - 0.13, C[1] + 0.13), 10.555
+    )
     assert_props(coupler, m, c, i, rtol=4e-3, atol_c=5e-4)
 
 
 # --------------------------------------------------------------------------- validation
 
-@pytest.mark.parametrize("make, shape, field", [
-    (lambda: Bar((0, 0), (1, 0), -0.1, mass=1), "bar", "width"),
-    (lambda: Bar((0, 0), (0, 0), 0.1, mass=1), "bar", "end"),
-    (lambda: Bar((0, 0), (1, 0), 0.1), "bar", "mass"),
-    (lambda: Bar((0, 0), (1, 0), 0.1, mass=1, areal_density=2), "bar", "areal_density"),
-    (lambda: Bar((0, 0), (1, 0), 0.1, density=7850), "bar", "thickness"),
-    (lambda: Bar((0, 0), (1, 0), 0.1, thickness=0.01), "bar", "thickness"),
-    (lambda: Plate((0, 0), 1, 0, mass=1), "plate", "height"),
-    (lambda: Plate((0, 0), 1, 1, mass=-1), "plate", "mass"),
-    (lambda: Plate((0, float("nan")), 1, 1, mass=1), "plate", "centre"),
-    (lambda: Disk((0, 0), -1, mass=1), "disk", "radius"),
-    (lambda: Ring((0, 0), 0.2, 0.3, mass=1), "ring", "inner_radius"),
-    (lambda: Rod((0, 0), (1, 0)), "rod", "mass"),
-    (lambda: Rod((0, 0), (1, 0), mass=1, linear_density=1), "rod", "linear_density"),
-    (lambda: Polygon([(0, 0), (1, 0)], mass=1), "polygon", "vertices"),
-    (lambda: Polygon([(0, 0), (1, 1), (2, 2)], mass=1), "polygon", "vertices"),
-    (lambda: Polygon([(0, 0), (1, 1), (1, 0), (0, 1)], mass=1), "polygon", "vertices"),  # a bow tie
-    (lambda: cylinder((0, 0), 0.1, density=7850), "cylinder", "length"),
-    (lambda: PointMass((0, 0), 0), "point_mass", "mass"),
-    (lambda: Plate((0, 0), 1, 1, areal_density=1) - Disk((0, 0), 1, areal_density=1), "composite", "holes"),
-    (lambda: Composite(()), "composite", "parts"),
-])
+
+@pytest.mark.parametrize(
+    "make, shape, field",
+    [
+        (lambda: Bar((0, 0), (1, 0), -0.1, mass=1), "bar", "width"),
+        (lambda: Bar((0, 0), (0, 0), 0.1, mass=1), "bar", "end"),
+        (lambda: Bar((0, 0), (1, 0), 0.1), "bar", "mass"),
+        (lambda: Bar((0, 0), (1, 0), 0.1, mass=1, areal_density=2), "bar", "areal_density"),
+        (lambda: Bar((0, 0), (1, 0), 0.1, density=7850), "bar", "thickness"),
+        (lambda: Bar((0, 0), (1, 0), 0.1, thickness=0.01), "bar", "thickness"),
+        (lambda: Plate((0, 0), 1, 0, mass=1), "plate", "height"),
+        (lambda: Plate((0, 0), 1, 1, mass=-1), "plate", "mass"),
+        (lambda: Plate((0, float("nan")), 1, 1, mass=1), "plate", "centre"),
+        (lambda: Disk((0, 0), -1, mass=1), "disk", "radius"),
+        (lambda: Ring((0, 0), 0.2, 0.3, mass=1), "ring", "inner_radius"),
+        (lambda: Rod((0, 0), (1, 0)), "rod", "mass"),
+        (lambda: Rod((0, 0), (1, 0), mass=1, linear_density=1), "rod", "linear_density"),
+        (lambda: Polygon([(0, 0), (1, 0)], mass=1), "polygon", "vertices"),
+        (lambda: Polygon([(0, 0), (1, 1), (2, 2)], mass=1), "polygon", "vertices"),
+        (lambda: Polygon([(0, 0), (1, 1), (1, 0), (0, 1)], mass=1), "polygon", "vertices"),  # a bow tie
+        (lambda: cylinder((0, 0), 0.1, density=7850), "cylinder", "length"),
+        (lambda: PointMass((0, 0), 0), "point_mass", "mass"),
+        (lambda: Plate((0, 0), 1, 1, areal_density=1) - Disk((0, 0), 1, areal_density=1), "composite", "holes"),
+        (lambda: Composite(()), "composite", "parts"),
+    ],
+)
 def test_bad_fields_raise_naming_shape_and_field(make, shape, field):
     with pytest.raises(ShapeError) as info:
         make()
@@ -399,19 +432,25 @@ def test_radius_of_gyration_of_a_hole_is_refused():
 
 # --------------------------------------------------------------------------- from plain data
 
+
 def test_spec_bar_with_units_matches_the_class():
-    s = shape_from_spec({"shape": "bar", "from": [0, 0], "to": [3, 0], "width": "0.75 in",
-                         "areal_density": "10.555 kg/m^2"}, {"length": "in"})
+    s = shape_from_spec(
+        {"shape": "bar", "from": [0, 0], "to": [3, 0], "width": "0.75 in", "areal_density": "10.555 kg/m^2"},
+        {"length": "in"},
+    )
     assert s == Bar((0, 0), (3 * IN, 0), 0.75 * IN, areal_density=10.555)
 
 
-@pytest.mark.parametrize("value, units, expected", [
-    ("1.0555 g/cm^2", {}, 10.555),
-    ("10.555 kg/m**2", {}, 10.555),
-    (10.555, {}, 10.555),
-    ("2 lb/ft^2", {}, 2 * 0.45359237 / 0.3048 ** 2),
-    (3.0, {"areal_density": "g/cm^2"}, 30.0),
-])
+@pytest.mark.parametrize(
+    "value, units, expected",
+    [
+        ("1.0555 g/cm^2", {}, 10.555),
+        ("10.555 kg/m**2", {}, 10.555),
+        (10.555, {}, 10.555),
+        ("2 lb/ft^2", {}, 2 * 0.45359237 / 0.3048**2),
+        (3.0, {"areal_density": "g/cm^2"}, 30.0),
+    ],
+)
 def test_spec_areal_density_units(value, units, expected):
     s = shape_from_spec({"shape": "disk", "centre": [0, 0], "radius": 1, "areal_density": value}, units)
     assert s.areal_density == pytest.approx(expected, rel=1e-12)
@@ -423,14 +462,26 @@ def test_spec_all_kinds():
     assert rod.inertia == pytest.approx(1 / 6)
     rod2 = shape_from_spec({"shape": "rod", "from": [0, 0], "to": ["1 m", 0], "linear_density": "2 kg/m"}, u)
     assert rod2.mass == pytest.approx(2.0)
-    plate = shape_from_spec({"shape": "plate", "center": [0, 0], "width": 100, "height": 50, "angle": "30 deg",
-                             "density": "2.7 g/cm^3", "thickness": 5}, u)
+    plate = shape_from_spec(
+        {
+            "shape": "plate",
+            "center": [0, 0],
+            "width": 100,
+            "height": 50,
+            "angle": "30 deg",
+            "density": "2.7 g/cm^3",
+            "thickness": 5,
+        },
+        u,
+    )
     assert plate.mass == pytest.approx(2700 * 0.1 * 0.05 * 0.005) and plate.angle == pytest.approx(math.pi / 6)
-    cyl = shape_from_spec({"shape": "cylinder", "centre": [0, 0], "radius": 50, "length": 200,
-                           "density": "7850 kg/m^3"}, u)
-    assert cyl.mass == pytest.approx(7850 * math.pi * 0.05 ** 2 * 0.2)
-    ring = shape_from_spec({"shape": "annulus", "centre": [0, 0], "outer_radius": 50, "inner_radius": 20,
-                            "mass": 500}, u)
+    cyl = shape_from_spec(
+        {"shape": "cylinder", "centre": [0, 0], "radius": 50, "length": 200, "density": "7850 kg/m^3"}, u
+    )
+    assert cyl.mass == pytest.approx(7850 * math.pi * 0.05**2 * 0.2)
+    ring = shape_from_spec(
+        {"shape": "annulus", "centre": [0, 0], "outer_radius": 50, "inner_radius": 20, "mass": 500}, u
+    )
     assert ring == Ring((0, 0), 0.05, 0.02, mass=0.5)
     tri = shape_from_spec({"shape": "triangle", "vertices": [[0, 0], [1000, 0], [0, 1000]], "areal_density": 1}, u)
     assert tri.inertia == pytest.approx(1 / 18)
@@ -439,9 +490,12 @@ def test_spec_all_kinds():
 
 
 def test_spec_composite_inherits_material_and_subtracts_holes():
-    data = {"shape": "composite", "areal_density": "10 kg/m^2",
-            "parts": [{"shape": "disk", "centre": [0, 0], "radius": 0.5}],
-            "holes": [{"shape": "disk", "centre": [0, 0], "radius": 0.2}]}
+    data = {
+        "shape": "composite",
+        "areal_density": "10 kg/m^2",
+        "parts": [{"shape": "disk", "centre": [0, 0], "radius": 0.5}],
+        "holes": [{"shape": "disk", "centre": [0, 0], "radius": 0.2}],
+    }
     s = shape_from_spec(data, {})
     ring = Ring((0, 0), 0.5, 0.2, areal_density=10.0)
     assert s.mass == pytest.approx(ring.mass) and s.inertia == pytest.approx(ring.inertia)
@@ -453,18 +507,31 @@ def test_spec_composite_inherits_material_and_subtracts_holes():
 
 
 def test_spec_errors_list_every_bad_field_with_its_path():
-    data = {"shape": "composite", "parts": [
-        {"shape": "bar", "from": [0, 0], "to": [3, 0], "width": "0.75 in", "areal_density": 1},
-        {"shape": "bar", "from": [0, 0], "to": [3, 0], "width": "-0.75 in", "areal_density": 1},
-        {"shape": "plate", "centre": [0, 0], "width": "2 kg", "height": 1, "mass": 1, "colour": "red"},
-    ], "holes": [{"shape": "hexagon"}, {"radius": 1}, {"shape": "disk", "centre": [0, 0], "radius": 1,
-                                                       "areal_density": "3 kg/m^3"}]}
+    data = {
+        "shape": "composite",
+        "parts": [
+            {"shape": "bar", "from": [0, 0], "to": [3, 0], "width": "0.75 in", "areal_density": 1},
+            {"shape": "bar", "from": [0, 0], "to": [3, 0], "width": "-0.75 in", "areal_density": 1},
+            {"shape": "plate", "centre": [0, 0], "width": "2 kg", "height": 1, "mass": 1, "colour": "red"},
+        ],
+        "holes": [
+            {"shape": "hexagon"},
+            {"radius": 1},
+            {"shape": "disk", "centre": [0, 0], "radius": 1, "areal_density": "3 kg/m^3"},
+        ],
+    }
     with pytest.raises(ModelError) as info:
         shape_from_spec(data, {"length": "in"}, path=("bodies", "coupler", "shape"))
     locs = [p.location for p in info.value.problems]
     pre = ("bodies", "coupler", "shape")
-    assert locs == [(*pre, "parts", 1, "width"), (*pre, "parts", 2, "colour"), (*pre, "parts", 2, "width"),
-                    (*pre, "holes", 0, "shape"), (*pre, "holes", 1, "shape"), (*pre, "holes", 2, "areal_density")]
+    assert locs == [
+        (*pre, "parts", 1, "width"),
+        (*pre, "parts", 2, "colour"),
+        (*pre, "parts", 2, "width"),
+        (*pre, "holes", 0, "shape"),
+        (*pre, "holes", 1, "shape"),
+        (*pre, "holes", 2, "areal_density"),
+    ]
     msgs = [p.message for p in info.value.problems]
     assert "must be positive" in msgs[0] and "colour" in msgs[1] and "length" in msgs[2]
     assert "hexagon" in msgs[3] and "areal density" in msgs[5]
@@ -473,9 +540,15 @@ def test_spec_errors_list_every_bad_field_with_its_path():
 
 def test_spec_hole_larger_than_plate_is_located_at_the_holes():
     with pytest.raises(ModelError) as info:
-        shape_from_spec({"shape": "composite", "areal_density": 1,
-                         "parts": [{"shape": "disk", "centre": [0, 0], "radius": 1}],
-                         "holes": [{"shape": "disk", "centre": [0, 0], "radius": 2}]}, {})
+        shape_from_spec(
+            {
+                "shape": "composite",
+                "areal_density": 1,
+                "parts": [{"shape": "disk", "centre": [0, 0], "radius": 1}],
+                "holes": [{"shape": "disk", "centre": [0, 0], "radius": 2}],
+            },
+            {},
+        )
     (p,) = info.value.problems
     assert p.location == ("holes",)
     assert "leaving a mass of -" in p.message
@@ -549,7 +622,14 @@ def test_hole_undoes_its_part(s, dx, dy):
     assert both.inertia == pytest.approx(base.inertia, rel=1e-6, abs=1e-9)
 
 
-@given(vs=st.lists(st.tuples(st.floats(0.2, 3), st.floats(0, 2 * math.pi)), min_size=3, max_size=9, unique_by=lambda t: round(t[1], 2)))
+@given(
+    vs=st.lists(
+        st.tuples(st.floats(0.2, 3), st.floats(0, 2 * math.pi)),
+        min_size=3,
+        max_size=9,
+        unique_by=lambda t: round(t[1], 2),
+    )
+)
 def test_star_polygon_equals_its_triangle_fan(vs):
     # a polygon star-shaped about the origin: vertices by increasing polar angle, fanned from (0, 0)
     vs = sorted(vs, key=lambda t: t[1])

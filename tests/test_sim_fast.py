@@ -79,8 +79,9 @@ def test_tabulated_path_on_andrews():
 
     an = load_mechanism(EXAMPLES / "andrews.yaml")
     spec = an.spec.model_dump(mode="json")
-    spec["drivers"] = {"beta": {"type": "angle", "joint": "O",
-                                "motion": {"type": "constant_speed", "speed": "1 rad/s"}}}
+    spec["drivers"] = {
+        "beta": {"type": "angle", "joint": "O", "motion": {"type": "constant_speed", "speed": "1 rad/s"}}
+    }
     md = compile_mechanism(spec_from_data(spec))
     r = simulate_tabulated(md, 0.03, rtol=1e-12, atol=1e-14)
     assert r.success

@@ -13,8 +13,15 @@ from scipy.integrate import solve_ivp
 
 from kinematica import compile_mechanism, load_mechanism, solve_sweep
 from kinematica.dynamics import inverse_dynamics
-from kinematica.dynamics.simulate import (SimulationError, angle_reached, equivalent_inertia, flywheel,
-                                          joint_limit, simulate, simulate_one_dof)
+from kinematica.dynamics.simulate import (
+    SimulationError,
+    angle_reached,
+    equivalent_inertia,
+    flywheel,
+    joint_limit,
+    simulate,
+    simulate_one_dof,
+)
 from kinematica.model import spec_from_data
 from kinematica.model.catalogue import four_bar
 
@@ -28,8 +35,11 @@ def with_link_masses(mech, masses, inertias, gravity=(0.0, -9.81), loads=None):
     ends = {"crank": ("O2", "A"), "coupler": ("A", "B"), "rocker": ("O4", "B")}
     for name, m, inertia in zip(("crank", "coupler", "rocker"), masses, inertias):
         p, r = ends[name]
-        spec["bodies"][name] = {"mass": f"{m!r} kg", "inertia": f"{inertia!r} kg*m^2",
-                                "cg": ((pins[p] + pins[r]) / 2).tolist()}
+        spec["bodies"][name] = {
+            "mass": f"{m!r} kg",
+            "inertia": f"{inertia!r} kg*m^2",
+            "cg": ((pins[p] + pins[r]) / 2).tolist(),
+        }
     spec["gravity"] = [f"{gravity[0]} m/s^2", f"{gravity[1]} m/s^2"]
     spec["loads"] = loads or {}
     return compile_mechanism(spec_from_data(spec))
@@ -53,7 +63,7 @@ def smooth_change_point_reference(t_end, torque=1.0, g=9.81):
     dv = sp.Matrix([d, 0]) - A
     e2 = dv.dot(dv)
     e = sp.sqrt(e2)
-    cos_al = (b ** 2 + e2 - c ** 2) / (2 * b * e)
+    cos_al = (b**2 + e2 - c**2) / (2 * b * e)
     sin_al = 2 * sp.sqrt(a * d) * sp.cos(th / 2) * sp.sqrt(e2 - (b - c) ** 2) / (2 * b * e)
     u = dv / e
     # B = A + b (cos(al) u + sin(al) perp(u)), on the side the sketch has at theta = 90 deg
@@ -63,8 +73,9 @@ def smooth_change_point_reference(t_end, torque=1.0, g=9.81):
     cgs = [A / 2, (A + B) / 2, (B + sp.Matrix([d, 0])) / 2]
     ms, Is = (2.0, 3.0, 4.0), (0.2, 0.3, 0.4)
     angs = [th, th3, th4]
-    inertia = sum(m * cg.diff(th).dot(cg.diff(th)) + J * sp.diff(an, th) ** 2
-                  for m, J, cg, an in zip(ms, Is, cgs, angs))
+    inertia = sum(
+        m * cg.diff(th).dot(cg.diff(th)) + J * sp.diff(an, th) ** 2 for m, J, cg, an in zip(ms, Is, cgs, angs)
+    )
     V = sum(m * g * cg[1] for m, cg in zip(ms, cgs))
     f_I = sp.lambdify(th, inertia)
     f_dI = sp.lambdify(th, sp.diff(inertia, th))
@@ -72,8 +83,8 @@ def smooth_change_point_reference(t_end, torque=1.0, g=9.81):
 
     def rhs(t, y):
         return [y[1], (torque - f_dV(y[0]) - 0.5 * f_dI(y[0]) * y[1] ** 2) / f_I(y[0])]
-    sol = solve_ivp(rhs, (0, t_end), [np.pi / 2, 0.0], method="DOP853", rtol=1e-13, atol=1e-14,
-                    dense_output=True)
+
+    sol = solve_ivp(rhs, (0, t_end), [np.pi / 2, 0.0], method="DOP853", rtol=1e-13, atol=1e-14, dense_output=True)
     return sol
 
 
@@ -96,8 +107,7 @@ def test_change_point_four_bar_passes_along_the_smooth_branch():
 def test_naive_index_one_integration_does_not_pass():
     mech = seeds_four_bar()
     ref = smooth_change_point_reference(2.0)
-    res = simulate(mech, 0.8, efforts={"crank": 1.0}, rtol=1e-11, atol=1e-13, stabilisation="none",
-                   max_steps=2000)
+    res = simulate(mech, 0.8, efforts={"crank": 1.0}, rtol=1e-11, atol=1e-13, stabilisation="none", max_steps=2000)
     crank = res.body_state("crank")["angle"]
     # it stalls (spends its step budget), bounces back or drifts off the smooth continuation
     assert (not res.success) or abs(crank[-1] - ref.sol(0.8)[0]) > 1e-3 or res.constraint_violation > 1e-6
@@ -109,13 +119,20 @@ def test_energy_is_conserved_without_friction_or_input(make):
     if make == "four_bar":
         mech = seeds_four_bar()
     else:
-        spec = {"name": "double pendulum", "units": {"length": "m", "angle": "deg"},
-                "bodies": {"upper": {"mass": 1.0, "inertia": 1 / 12, "cg": [0.5, 0.0]},
-                           "lower": {"mass": 1.0, "inertia": 1 / 12, "cg": [1.5, 0.0]}},
-                "joints": {"O": {"type": "revolute", "links": ["ground", "upper"], "at": [0, 0]},
-                           "P": {"type": "revolute", "links": ["upper", "lower"], "at": [1, 0]}},
-                "points": {"tip": {"body": "lower", "at": [2, 0]}},
-                "gravity": ["0 m/s^2", "-9.81 m/s^2"]}
+        spec = {
+            "name": "double pendulum",
+            "units": {"length": "m", "angle": "deg"},
+            "bodies": {
+                "upper": {"mass": 1.0, "inertia": 1 / 12, "cg": [0.5, 0.0]},
+                "lower": {"mass": 1.0, "inertia": 1 / 12, "cg": [1.5, 0.0]},
+            },
+            "joints": {
+                "O": {"type": "revolute", "links": ["ground", "upper"], "at": [0, 0]},
+                "P": {"type": "revolute", "links": ["upper", "lower"], "at": [1, 0]},
+            },
+            "points": {"tip": {"body": "lower", "at": [2, 0]}},
+            "gravity": ["0 m/s^2", "-9.81 m/s^2"],
+        }
         mech = compile_mechanism(spec_from_data(spec))
     res = simulate(mech, 10.0, rtol=1e-12, atol=1e-13)
     assert res.success
@@ -134,7 +151,7 @@ def test_general_and_minimal_coordinate_paths_agree_on_the_regular_four_bar():
     np.testing.assert_allclose(gen.body_state("crank")["omega"], mini.theta_d, atol=1e-7)
     # equivalent inertia: 2 T / w^2 of the general path
     w = gen.qd[1:, 2]
-    np.testing.assert_allclose(2 * gen.kinetic_energy[1:] / w ** 2, mini.equivalent_inertia[1:], rtol=1e-8)
+    np.testing.assert_allclose(2 * gen.kinetic_energy[1:] / w**2, mini.equivalent_inertia[1:], rtol=1e-8)
     # the power balance: input power = d(T + V)/dt (no dissipation)
     from kinematica.dynamics.system import energy_rates
 
@@ -146,29 +163,39 @@ def test_matlab_ode45_four_bar_of_seeds_000():
     """Func4Bar of the multibody chapter: lengths 0.08/0.26/0.18 (ground 0.18), masses = lengths, L^3/12."""
     L1, L2, L3, torque, grav = 0.08, 0.26, 0.18, 0.1, -9.8
     mech0 = load_mechanism(EXAMPLES / "matlab_four_bar.yaml")
-    mech = with_link_masses(mech0, (L1, L2, L3), (L1 ** 3 / 12, L2 ** 3 / 12, L3 ** 3 / 12), (0.0, grav))
+    mech = with_link_masses(mech0, (L1, L2, L3), (L1**3 / 12, L2**3 / 12, L3**3 / 12), (0.0, grav))
     # in mm units the cg points are mm; inertia/mass SI
     res = simulate(mech, 2.0, efforts={"crank": torque}, rtol=1e-11, atol=1e-13, t_eval=np.linspace(0, 2, 401))
 
     def func4bar(t, z):
         phi1, phi2, phi3 = z[2], z[5], z[8]
         d1, d2, d3 = z[11], z[14], z[17]
-        M = np.diag([L1, L1, L1 ** 3 / 12, L2, L2, L2 ** 3 / 12, L3, L3, L3 ** 3 / 12])
+        M = np.diag([L1, L1, L1**3 / 12, L2, L2, L2**3 / 12, L3, L3, L3**3 / 12])
         s1, c1, s2, c2, s3, c3 = np.sin(phi1), np.cos(phi1), np.sin(phi2), np.cos(phi2), np.sin(phi3), np.cos(phi3)
-        J = np.array([[-1, 0, -0.5 * L1 * s1, 0, 0, 0, 0, 0, 0],
-                      [0, -1, 0.5 * L1 * c1, 0, 0, 0, 0, 0, 0],
-                      [1, 0, -0.5 * L1 * s1, -1, 0, -0.5 * L2 * s2, 0, 0, 0],
-                      [0, 1, 0.5 * L1 * c1, 0, -1, 0.5 * L2 * c2, 0, 0, 0],
-                      [0, 0, 0, 1, 0, -0.5 * L2 * s2, -1, 0, -0.5 * L3 * s3],
-                      [0, 0, 0, 0, 1, 0.5 * L2 * c2, 0, -1, 0.5 * L3 * c3],
-                      [0, 0, 0, 0, 0, 0, 1, 0, -0.5 * L3 * s3],
-                      [0, 0, 0, 0, 0, 0, 0, 1, 0.5 * L3 * c3]])
-        gamma = np.array([0.5 * L1 * c1 * d1 ** 2, 0.5 * L1 * s1 * d1 ** 2,
-                          0.5 * L1 * c1 * d1 ** 2 + 0.5 * L2 * c2 * d2 ** 2,
-                          0.5 * L1 * s1 * d1 ** 2 + 0.5 * L2 * s2 * d2 ** 2,
-                          0.5 * L2 * c2 * d2 ** 2 + 0.5 * L3 * c3 * d3 ** 2,
-                          0.5 * L2 * s2 * d2 ** 2 + 0.5 * L3 * s3 * d3 ** 2,
-                          0.5 * L3 * c3 * d3 ** 2, 0.5 * L3 * s3 * d3 ** 2])
+        J = np.array(
+            [
+                [-1, 0, -0.5 * L1 * s1, 0, 0, 0, 0, 0, 0],
+                [0, -1, 0.5 * L1 * c1, 0, 0, 0, 0, 0, 0],
+                [1, 0, -0.5 * L1 * s1, -1, 0, -0.5 * L2 * s2, 0, 0, 0],
+                [0, 1, 0.5 * L1 * c1, 0, -1, 0.5 * L2 * c2, 0, 0, 0],
+                [0, 0, 0, 1, 0, -0.5 * L2 * s2, -1, 0, -0.5 * L3 * s3],
+                [0, 0, 0, 0, 1, 0.5 * L2 * c2, 0, -1, 0.5 * L3 * c3],
+                [0, 0, 0, 0, 0, 0, 1, 0, -0.5 * L3 * s3],
+                [0, 0, 0, 0, 0, 0, 0, 1, 0.5 * L3 * c3],
+            ]
+        )
+        gamma = np.array(
+            [
+                0.5 * L1 * c1 * d1**2,
+                0.5 * L1 * s1 * d1**2,
+                0.5 * L1 * c1 * d1**2 + 0.5 * L2 * c2 * d2**2,
+                0.5 * L1 * s1 * d1**2 + 0.5 * L2 * s2 * d2**2,
+                0.5 * L2 * c2 * d2**2 + 0.5 * L3 * c3 * d3**2,
+                0.5 * L2 * s2 * d2**2 + 0.5 * L3 * s3 * d3**2,
+                0.5 * L3 * c3 * d3**2,
+                0.5 * L3 * s3 * d3**2,
+            ]
+        )
         g = np.array([0, grav * L1, torque, 0, grav * L2, 0, 0, grav * L3, 0])
         K = np.block([[M, J.T], [J, np.zeros((8, 8))]])
         d2q = np.linalg.solve(K, np.concatenate([g, gamma]))
@@ -177,11 +204,14 @@ def test_matlab_ode45_four_bar_of_seeds_000():
     # the chapter's initial pose: the crank at 90 deg from rest, the centres of the links
     P = {n: np.array(j.at) * 1e-3 for n, j in mech0.spec.joints.items()}
     cg = [(P["O2"] + P["A"]) / 2, (P["A"] + P["B"]) / 2, (P["B"] + P["O4"]) / 2]
-    ang = [np.arctan2(*(P["A"] - P["O2"])[::-1]), np.arctan2(*(P["B"] - P["A"])[::-1]),
-           np.arctan2(*(P["O4"] - P["B"])[::-1])]  # the chapter measures the rocker from B to O4
+    ang = [
+        np.arctan2(*(P["A"] - P["O2"])[::-1]),
+        np.arctan2(*(P["B"] - P["A"])[::-1]),
+        np.arctan2(*(P["O4"] - P["B"])[::-1]),
+    ]  # the chapter measures the rocker from B to O4
     z0 = np.zeros(18)
     for k in range(3):
-        z0[3 * k:3 * k + 2], z0[3 * k + 2] = cg[k], ang[k]
+        z0[3 * k : 3 * k + 2], z0[3 * k + 2] = cg[k], ang[k]
     ode45 = solve_ivp(func4bar, (0, 2), z0, method="RK45", rtol=1e-11, atol=1e-13, t_eval=res.t)
     mine = res.body_state("crank")["angle"]
     np.testing.assert_allclose(mine, ode45.y[2], atol=1e-7)

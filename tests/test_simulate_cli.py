@@ -22,8 +22,21 @@ def _run(args, capsys):
 
 def test_simulate_writes_a_table_and_a_summary(tmp_path, capsys):
     out = tmp_path / "sim"
-    code, stdout, err = _run(["simulate", EX / "dynamics" / "four_bar_term1.yaml", "--t-end", "0.2",
-                              "--effort", "crank=0.01 N*m", "-o", out, "--samples", "21"], capsys)
+    code, stdout, err = _run(
+        [
+            "simulate",
+            EX / "dynamics" / "four_bar_term1.yaml",
+            "--t-end",
+            "0.2",
+            "--effort",
+            "crank=0.01 N*m",
+            "-o",
+            out,
+            "--samples",
+            "21",
+        ],
+        capsys,
+    )
     assert code == 0, err
     s = json.loads((out / "summary.json").read_text())
     assert s["success"] and s["max_constraint_violation"] <= 1e-9
@@ -50,8 +63,12 @@ def test_simulate_reports_progress():
     from kinematica.dynamics import simulate
 
     seen = []
-    res = simulate(load_mechanism(EX / "dynamics" / "four_bar_term1.yaml"), 0.05, efforts={"crank": 0.01},
-                   progress=lambda t, T: seen.append((t, T)))
+    res = simulate(
+        load_mechanism(EX / "dynamics" / "four_bar_term1.yaml"),
+        0.05,
+        efforts={"crank": 0.01},
+        progress=lambda t, T: seen.append((t, T)),
+    )
     assert res.success and len(seen) == res.n_steps
     ts = [t for t, _ in seen]
     assert ts == sorted(ts) and ts[-1] == pytest.approx(0.05) and all(T == 0.05 for _, T in seen)

@@ -4,13 +4,26 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from kinematica.spatial import (christoffel_symbols, coriolis_matrix, coriolis_vector, forward_dynamics,
-                                gravity_torques, horn_chain, horn_coefficients, inverse_dynamics, kinetic_energy,
-                                mass_matrix, mass_matrix_derivatives, point_kinematics, potential_energy, puma560,
-                                scheinman_arm, torque_components)
 from kinematica.spatial import _kernels as K
+from kinematica.spatial import (
+    christoffel_symbols,
+    coriolis_matrix,
+    coriolis_vector,
+    forward_dynamics,
+    gravity_torques,
+    horn_chain,
+    horn_coefficients,
+    inverse_dynamics,
+    kinetic_energy,
+    mass_matrix,
+    mass_matrix_derivatives,
+    point_kinematics,
+    potential_energy,
+    puma560,
+    scheinman_arm,
+    torque_components,
+)
 from kinematica.spatial.model import StateError, dh_chain, link, rigid_body, thin_rod
-
 from kinematica.spatial.peers import to_pinocchio, to_rtb
 
 rng = np.random.default_rng(7)
@@ -18,16 +31,25 @@ rng = np.random.default_rng(7)
 
 def _prismatic_chain():
     rows = [[0.1, np.pi / 2, 0.3, 0.2], [0.0, -np.pi / 2, 0.4, 0.0], [0.25, 0.3, 0.05, 0.1]]
-    links = [link("a", [rigid_body(2.0, (0.01, -0.02, 0.03), (0.02, 0.03, 0.04, 0.001, -0.002, 0.003))]),
-             link("b", [thin_rod(1.5, (0, 0, -0.4), (0, 0, 0))]),
-             link("c", [rigid_body(0.7, (-0.1, 0.02, 0.0), (0.01, 0.01, 0.005))])]
+    links = [
+        link("a", [rigid_body(2.0, (0.01, -0.02, 0.03), (0.02, 0.03, 0.04, 0.001, -0.002, 0.003))]),
+        link("b", [thin_rod(1.5, (0, 0, -0.4), (0, 0, 0))]),
+        link("c", [rigid_body(0.7, (-0.1, 0.02, 0.0), (0.01, 0.01, 0.005))]),
+    ]
     return dh_chain(rows, links, types=["revolute", "prismatic", "revolute"], gravity=(0.3, -1.0, -9.6))
 
 
-CHAINS = {"horn": horn_chain(), "scheinman": scheinman_arm(), "puma560": puma560(payload=1.5),
-          "prismatic": _prismatic_chain(),
-          "modified": dh_chain([[0, 0, 0.2, 0], [0.3, np.pi / 2, 0, 0.1], [0.4, 0, 0.1, 0]],
-                               [link("l", [thin_rod(1.0, (0, 0, 0), (0.3, 0, 0))])] * 3, convention="modified")}
+CHAINS = {
+    "horn": horn_chain(),
+    "scheinman": scheinman_arm(),
+    "puma560": puma560(payload=1.5),
+    "prismatic": _prismatic_chain(),
+    "modified": dh_chain(
+        [[0, 0, 0.2, 0], [0.3, np.pi / 2, 0, 0.1], [0.4, 0, 0.1, 0]],
+        [link("l", [thin_rod(1.0, (0, 0, 0), (0.3, 0, 0))])] * 3,
+        convention="modified",
+    ),
+}
 
 
 def _states(n, N=40):
@@ -126,7 +148,9 @@ def test_horn_coefficients_reproduce_torques_and_known_terms():
     # Memo 478: I_22 = m2 a2^2/3 + M2 a2^2 + m3 (a2^2 + a3^2/3 + a2 a3 c3) + M3 (a2^2 + a3^2 + 2 a2 a3 c3)
     m2, a2, m3, a3, M2, M3 = 4.0, 0.5, 3.0, 0.4, 1.0, 2.0
     c3 = np.cos(q[:, 2])
-    I22 = m2 * a2**2 / 3 + M2 * a2**2 + m3 * (a2**2 + a3**2 / 3 + a2 * a3 * c3) + M3 * (a2**2 + a3**2 + 2 * a2 * a3 * c3)
+    I22 = (
+        m2 * a2**2 / 3 + M2 * a2**2 + m3 * (a2**2 + a3**2 / 3 + a2 * a3 * c3) + M3 * (a2**2 + a3**2 + 2 * a2 * a3 * c3)
+    )
     assert np.allclose(hc.I[:, 1, 1], I22, rtol=1e-13)
     # I_11 = m1 R^2/2 + (m2/3 + M2) a2^2 s2^2 + ... at the column alone (arm straight up: s2 = s23 = 0)
     z = np.zeros(3)
@@ -171,8 +195,12 @@ def test_agrees_with_robotics_toolbox(name):
     for k in range(3):
         assert np.abs(robot.inertia(q[k]) - mass_matrix(ch, q[k])).max() < 1e-10
         assert np.abs(robot.gravload(q[k], gravity=ch.gravity) - gravity_torques(ch, q[k])).max() < 1e-10
-        assert np.abs(robot.fkine(q[k]).A - __import__("kinematica.spatial", fromlist=["x"]).forward_kinematics(
-            ch, q[k])[-1]).max() < 1e-12
+        assert (
+            np.abs(
+                robot.fkine(q[k]).A - __import__("kinematica.spatial", fromlist=["x"]).forward_kinematics(ch, q[k])[-1]
+            ).max()
+            < 1e-12
+        )
 
 
 def test_generic_and_z_axis_kernels_agree():

@@ -7,9 +7,21 @@ import pinocchio as pin
 import pytest
 
 from kinematica.errors import KinematicaError, MechanismFileError
-from kinematica.spatial import (ArmModelError, analytic_jacobian, dh_chain, forward_kinematics, horn_chain,
-                                inverse_dynamics, jacobian, jacobian_derivative, link, mass_matrix,
-                                point_kinematics, puma560, rigid_body)
+from kinematica.spatial import (
+    ArmModelError,
+    analytic_jacobian,
+    dh_chain,
+    forward_kinematics,
+    horn_chain,
+    inverse_dynamics,
+    jacobian,
+    jacobian_derivative,
+    link,
+    mass_matrix,
+    point_kinematics,
+    puma560,
+    rigid_body,
+)
 from kinematica.spatial.files import ArmFileError, load_arm
 from kinematica.spatial.urdf import load_urdf
 
@@ -60,7 +72,9 @@ def test_jacobians_and_point_motion_against_pinocchio_and_differences():
     assert np.allclose(acc, np.concatenate([pk.acceleration, pk.angular_acceleration]), atol=1e-12)
     # J̇ qd by central differences along the motion
     h = 1e-6
-    dJ = (jacobian(ch, q + h * qd, point=(0.01, 0.02, 0.1)) - jacobian(ch, q - h * qd, point=(0.01, 0.02, 0.1))) / (2 * h)
+    dJ = (jacobian(ch, q + h * qd, point=(0.01, 0.02, 0.1)) - jacobian(ch, q - h * qd, point=(0.01, 0.02, 0.1))) / (
+        2 * h
+    )
     assert np.allclose(dJ @ qd, jacobian_derivative(ch, q, qd, point=(0.01, 0.02, 0.1)), atol=1e-6)
     from kinematica.spatial.peers import to_pinocchio
 
@@ -96,8 +110,13 @@ def test_model_is_frozen_and_payload_adds_mass():
 def test_bad_models_list_every_problem_with_the_joint():
     bad = link("l", [rigid_body(-1.0, (0, 0, 0), [[1, 2, 0], [0, 1, 0], [0, 0, 1]])])
     with pytest.raises(ArmModelError) as e:
-        dh_chain([[0, 0, 0, 0], [0, 0, 0, 0]], [bad, link("m")], types=["revolute", "spherical"],
-                 names=["j1", "j2"], gravity=(0, 0))
+        dh_chain(
+            [[0, 0, 0, 0], [0, 0, 0, 0]],
+            [bad, link("m")],
+            types=["revolute", "spherical"],
+            names=["j1", "j2"],
+            gravity=(0, 0),
+        )
     msg = str(e.value)
     assert "joints.j2.type" in msg and "gravity" in msg and "joints.j1.link.parts.0.mass" in msg
     assert "symmetric" in msg and isinstance(e.value, KinematicaError)
@@ -107,8 +126,11 @@ def test_bad_models_list_every_problem_with_the_joint():
 
 def test_arm_file_errors_have_lines(tmp_path):
     f = tmp_path / "arm.yaml"
-    f.write_text("name: x\njoints:\n  - name: a\n    dh: {a: 3 kg}\n    link:\n      parts:\n"
-                 "        - {type: point_mass, mass: 1 kg, at: [0, 0]}\n  - name: a\n", encoding="utf-8")
+    f.write_text(
+        "name: x\njoints:\n  - name: a\n    dh: {a: 3 kg}\n    link:\n      parts:\n"
+        "        - {type: point_mass, mass: 1 kg, at: [0, 0]}\n  - name: a\n",
+        encoding="utf-8",
+    )
     with pytest.raises(ArmFileError) as e:
         load_arm(f)
     msg = str(e.value)
@@ -122,10 +144,12 @@ def test_arm_file_errors_have_lines(tmp_path):
     with pytest.raises(MechanismFileError, match="no such file"):
         load_urdf(tmp_path / "none.urdf")
     u = tmp_path / "branch.urdf"
-    u.write_text('<robot name="b"><link name="a"/><link name="b"/><link name="c"/>'
-                 '<joint name="j1" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>'
-                 '<limit lower="-1" upper="1" effort="1" velocity="1"/></joint>'
-                 '<joint name="j2" type="floating"><parent link="a"/><child link="c"/></joint></robot>')
+    u.write_text(
+        '<robot name="b"><link name="a"/><link name="b"/><link name="c"/>'
+        '<joint name="j1" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>'
+        '<limit lower="-1" upper="1" effort="1" velocity="1"/></joint>'
+        '<joint name="j2" type="floating"><parent link="a"/><child link="c"/></joint></robot>'
+    )
     with pytest.raises(MechanismFileError) as e:
         load_urdf(u)
     assert "branches" in str(e.value) and "'floating' is not supported" in str(e.value)

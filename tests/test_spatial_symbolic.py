@@ -37,8 +37,7 @@ from kinematica.spatial.symbolic import (
 RNG = np.random.default_rng(478)
 
 # Numbers of the right size for a small arm (kg, m, kg·m², m/s² — gravity tilted on purpose).
-HORN_VALUES = dict(I1=0.35, m2=4.2, a2=0.45, m3=2.3, a3=0.38, M2=0.9, M3=1.7,
-                   g1=0.7, g2=-1.3, g3=-9.6)
+HORN_VALUES = dict(I1=0.35, m2=4.2, a2=0.45, m3=2.3, a3=0.38, M2=0.9, M3=1.7, g1=0.7, g2=-1.3, g3=-9.6)
 # Offsets along the shoulder and elbow axes, PUMA 560 (Scheinman's design as built by Unimation).
 OFFSETS = dict(d2=0.2435, d3=-0.0934)
 
@@ -48,12 +47,38 @@ def rprchain():
     I2 = [[0.05, 0.004, -0.002], [0.004, 0.03, 0.001], [-0.002, 0.001, 0.06]]
     I3 = [[0.02, -0.001, 0.0], [-0.001, 0.025, 0.003], [0.0, 0.003, 0.01]]
     links = (
-        LinkDescription(a=0.1, alpha=np.pi / 2, d=0.3, theta=0.0, joint="revolute", mass=3.0,
-                        com=(0.0, -0.1, 0.02), inertia=[0.1, 0.12, 0.08]),
-        LinkDescription(a=0.05, alpha=-np.pi / 2, d=0.2, theta=np.pi / 2, joint="prismatic", mass=2.0,
-                        com=(0.01, 0.02, -0.15), inertia=I2, point_masses=((0.5, (0.0, 0.0, 0.05)),)),
-        LinkDescription(a=0.25, alpha=0.0, d=0.04, theta=0.0, joint="revolute", mass=1.2,
-                        com=(-0.12, 0.01, 0.0), inertia=I3, point_masses=((0.8, (0.0, 0.0, 0.0)),)),
+        LinkDescription(
+            a=0.1,
+            alpha=np.pi / 2,
+            d=0.3,
+            theta=0.0,
+            joint="revolute",
+            mass=3.0,
+            com=(0.0, -0.1, 0.02),
+            inertia=[0.1, 0.12, 0.08],
+        ),
+        LinkDescription(
+            a=0.05,
+            alpha=-np.pi / 2,
+            d=0.2,
+            theta=np.pi / 2,
+            joint="prismatic",
+            mass=2.0,
+            com=(0.01, 0.02, -0.15),
+            inertia=I2,
+            point_masses=((0.5, (0.0, 0.0, 0.05)),),
+        ),
+        LinkDescription(
+            a=0.25,
+            alpha=0.0,
+            d=0.04,
+            theta=0.0,
+            joint="revolute",
+            mass=1.2,
+            com=(-0.12, 0.01, 0.0),
+            inertia=I3,
+            point_masses=((0.8, (0.0, 0.0, 0.0)),),
+        ),
     )
     return ChainDescription(links, gravity=(0.3, 0.0, -9.81), name="RPR test chain")
 
@@ -88,10 +113,9 @@ def is_zero(e):
 # --------------------------------------------------------------------------- numeric reference
 def _dh(a, alpha, d, theta):
     ct, st, ca, sa = np.cos(theta), np.sin(theta), np.cos(alpha), np.sin(alpha)
-    return np.array([[ct, -st * ca, st * sa, a * ct],
-                     [st, ct * ca, -ct * sa, a * st],
-                     [0.0, sa, ca, d],
-                     [0.0, 0.0, 0.0, 1.0]])
+    return np.array(
+        [[ct, -st * ca, st * sa, a * ct], [st, ct * ca, -ct * sa, a * st], [0.0, sa, ca, d], [0.0, 0.0, 0.0, 1.0]]
+    )
 
 
 def _numeric(desc):
@@ -112,7 +136,9 @@ def newton_euler(desc, q, qd, qdd):
     links, g = _numeric(desc)
     n = len(links)
     T = np.eye(4)
-    w = np.zeros(3); dw = np.zeros(3); acc = -g   # gravity as a base acceleration
+    w = np.zeros(3)
+    dw = np.zeros(3)
+    acc = -g  # gravity as a base acceleration
     vel = np.zeros(3)
     frames, KE, PE = [], 0.0, 0.0
     for i, (kind, a, alpha, d, theta, bodies) in enumerate(links):
@@ -131,14 +157,14 @@ def newton_euler(desc, q, qd, qdd):
             acc = acc + np.cross(dw, r) + np.cross(w, np.cross(w, r)) + 2 * np.cross(w, z * qd[i]) + z * qdd[i]
         w, dw = w_new, dw_new
         R, o = T[:3, :3], T[:3, 3]
-        F, N = np.zeros(3), np.zeros(3)   # resultant force, moment about o_prev
+        F, N = np.zeros(3), np.zeros(3)  # resultant force, moment about o_prev
         for m, c, I in bodies:
             rc = R @ c
             pc = o + rc
             a_c = acc + np.cross(dw, rc) + np.cross(w, np.cross(w, rc))
             v_c = vel + np.cross(w, rc)
             Iw = R @ I @ R.T
-            f = m * a_c   # includes the weight through acc = -g at the base
+            f = m * a_c  # includes the weight through acc = -g at the base
             F += f
             N += np.cross(pc - o_prev, f) + Iw @ dw + np.cross(w, Iw @ w)
             KE += 0.5 * m * v_c @ v_c + 0.5 * w @ Iw @ w
@@ -206,7 +232,7 @@ def test_memo_special_cases():
     # at 45° spinning the column needs a negative shoulder torque to hold the link up:
     t = horn_memo_torques(p, [0.0, np.pi / 4, 0.0], [2.0, 0.0, 0.0], [0, 0, 0])
     m2, a2 = p["m2"], p["a2"]
-    assert t[1] == pytest.approx(-(m2 * a2 ** 2 / 3) * 0.5 * 4.0, rel=1e-12)
+    assert t[1] == pytest.approx(-(m2 * a2**2 / 3) * 0.5 * 4.0, rel=1e-12)
     # pulling link 2 in (θ2 decreasing from 45°) with the column spinning needs a
     # negative column torque to keep its speed: free, it would spin faster (ice skater).
     t = horn_memo_torques(p, [0.0, np.pi / 4, 0.0], [2.0, -1.0, 0.0], [0, 0, 0])
@@ -244,8 +270,12 @@ def test_memo_convention_and_christoffel_agree(offsets):
 def _power_residual(dyn):
     """q̇ᵀτ − (dT/dt + dV/dt), with d/dt f(q, q̇) = Σ ∂f/∂q q̇ + ∂f/∂q̇ q̈."""
     T, V = dyn.kinetic_energy, dyn.potential_energy
-    ddt = lambda f: sum(sp.diff(f, q) * qd for q, qd in zip(dyn.q, dyn.qd)) + sum(  # noqa: E731
-        sp.diff(f, qd) * qdd for qd, qdd in zip(dyn.qd, dyn.qdd))
+    ddt = lambda f: (
+        sum(sp.diff(f, q) * qd for q, qd in zip(dyn.q, dyn.qd))
+        + sum(  # noqa: E731
+            sp.diff(f, qd) * qdd for qd, qdd in zip(dyn.qd, dyn.qdd)
+        )
+    )
     power = sum(qd * t for qd, t in zip(dyn.qd, dyn.torque))
     return power - ddt(T) - ddt(V)
 
@@ -287,6 +317,7 @@ def test_symbolic_equals_recursive_newton_euler(case, horn, offsets, rpr):
 
 def _pinocchio_model(desc):
     import pinocchio as pin  # a [dev] dependency: the cross-check always runs
+
     links, g = _numeric(desc)
     model = pin.Model()
     parent, prev_B = 0, np.eye(4)
@@ -347,8 +378,7 @@ def test_substitute(horn):
     a = horn.substitute(HORN_VALUES)
     assert a.parameters == ()
     q, qd, qdd = states(k=4)
-    np.testing.assert_allclose(a.numpy_function()(q, qd, qdd), horn.numpy_function(HORN_VALUES)(q, qd, qdd),
-                               rtol=1e-12)
+    np.testing.assert_allclose(a.numpy_function()(q, qd, qdd), horn.numpy_function(HORN_VALUES)(q, qd, qdd), rtol=1e-12)
     part = horn.substitute({"g1": 0, "g2": 0})
     assert {str(s) for s in part.parameters} == set(HORN_VALUES) - {"g1", "g2"}
 
@@ -357,13 +387,23 @@ def test_print_equations_reads_duck_typed_chains(horn):
     """An object with DH rows under other attribute names (as the numeric SerialChain)."""
     p = horn_parameters()
     desc = horn_chain()
-    rows = [types.SimpleNamespace(a=l.a, alpha=l.alpha, d=l.d, theta_offset=l.theta, kind="R", name=l.name,
-                                  mass=l.mass, center_of_mass=tuple(l.com), inertia=l.inertia,
-                                  point_masses=[types.SimpleNamespace(mass=m, position=tuple(c))
-                                                for m, c in l.point_masses])
-            for l in desc.links]
+    rows = [
+        types.SimpleNamespace(
+            a=l.a,
+            alpha=l.alpha,
+            d=l.d,
+            theta_offset=l.theta,
+            kind="R",
+            name=l.name,
+            mass=l.mass,
+            center_of_mass=tuple(l.com),
+            inertia=l.inertia,
+            point_masses=[types.SimpleNamespace(mass=m, position=tuple(c)) for m, c in l.point_masses],
+        )
+        for l in desc.links
+    ]
     chain = types.SimpleNamespace(joints=rows, gravity=(p["g1"], p["g2"], p["g3"]), name=desc.name)
-    assert as_description(chain) == desc        # so print_equations(chain) == horn.text()
+    assert as_description(chain) == desc  # so print_equations(chain) == horn.text()
     text = print_equations(horn)
     assert text == horn.text()
     assert "I11 = I1 + M2*a2**2*s2**2" in text

@@ -14,16 +14,19 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import pyarrow as pa  # noqa: E402 - a core dependency
-
 from kinematica import solve_sweep  # noqa: E402
 from kinematica.kinematics.grashof import classify_four_bar  # noqa: E402
-from kinematica.kinematics.limits import (four_bar_limit_positions, slider_crank_limit_positions,  # noqa: E402
-                                          transmission_angles)
+from kinematica.kinematics.limits import four_bar_limit_positions, slider_crank_limit_positions, transmission_angles  # noqa: E402
 from kinematica.model.catalogue import four_bar, slider_crank  # noqa: E402
 from kinematica.synthesis import sweep_metrics as SM  # noqa: E402
-from kinematica.synthesis.sweep import (SweepError, design_parameters, load_sweep, plan_from_data,  # noqa: E402
-                                        read_results, run_sweep)
+from kinematica.synthesis.sweep import (  # noqa: E402
+    SweepError,
+    design_parameters,
+    load_sweep,
+    plan_from_data,
+    read_results,
+    run_sweep,
+)
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples" / "sweeps"
 
@@ -32,17 +35,39 @@ def small(n=3000, chunk=700, method="lhs", **extra):
     d = {
         "name": "test",
         "units": {"length": "mm", "angle": "deg"},
-        "mechanism": {"type": "four_bar", "ground": 100, "crank": 25, "coupler": 90, "rocker": 70,
-                      "coupler_distance": 40, "coupler_angle": 30, "speed": "120 rpm",
-                      "linear_density": "1.5 kg/m", "gravity": "9.81 m/s^2"},
-        "parameters": {"crank": {"min": 10, "max": 40}, "coupler": {"min": 50, "max": 150},
-                       "rocker": {"min": 30, "max": 130}, "coupler_angle": {"min": -90, "max": 90},
-                       "ground": {"nominal": 100, "tolerance": 0.05}},
+        "mechanism": {
+            "type": "four_bar",
+            "ground": 100,
+            "crank": 25,
+            "coupler": 90,
+            "rocker": 70,
+            "coupler_distance": 40,
+            "coupler_angle": 30,
+            "speed": "120 rpm",
+            "linear_density": "1.5 kg/m",
+            "gravity": "9.81 m/s^2",
+        },
+        "parameters": {
+            "crank": {"min": 10, "max": 40},
+            "coupler": {"min": 50, "max": 150},
+            "rocker": {"min": 30, "max": 130},
+            "coupler_angle": {"min": -90, "max": 90},
+            "ground": {"nominal": 100, "tolerance": 0.05},
+        },
         "sampling": {"method": method, "samples": n, "seed": 3},
         "angles": 36,
-        "metrics": ["grashof", "crank_turns_fully", "rocker_swing", "time_ratio", "transmission_min",
-                    "transmission_max", "coupler_travel_x", "peak_input_torque", "peak_joint_force",
-                    "peak_shaking_force"],
+        "metrics": [
+            "grashof",
+            "crank_turns_fully",
+            "rocker_swing",
+            "time_ratio",
+            "transmission_min",
+            "transmission_max",
+            "coupler_travel_x",
+            "peak_input_torque",
+            "peak_joint_force",
+            "peak_shaking_force",
+        ],
         "filters": [{"metric": "transmission_min", "min": "30 deg"}],
         "pareto": {"minimize": ["peak_input_torque"], "maximize": ["transmission_min"]},
         "chunk_size": chunk,
@@ -70,14 +95,26 @@ def digest(out: Path) -> str:
 
 # ------------------------------------------------------------------ metrics against single designs
 
+
 def random_designs(n, seed=0):
     rng = np.random.default_rng(seed)
-    return {"ground": rng.uniform(0.8, 1.2, n), "crank": rng.uniform(0.1, 0.6, n), "coupler": rng.uniform(0.5, 1.5, n),
-            "rocker": rng.uniform(0.4, 1.3, n), "ground_angle": rng.uniform(-1, 1, n),
-            "coupler_distance": rng.uniform(0.1, 0.6, n), "coupler_angle": rng.uniform(-1.5, 1.5, n),
-            "speed": rng.uniform(2, 20, n), "crank_mass": rng.uniform(.1, 1, n), "coupler_mass": rng.uniform(.1, 1, n),
-            "rocker_mass": rng.uniform(.1, 1, n), "crank_inertia": rng.uniform(.001, .02, n),
-            "coupler_inertia": rng.uniform(.001, .05, n), "rocker_inertia": rng.uniform(.001, .05, n), "gravity": 9.81}
+    return {
+        "ground": rng.uniform(0.8, 1.2, n),
+        "crank": rng.uniform(0.1, 0.6, n),
+        "coupler": rng.uniform(0.5, 1.5, n),
+        "rocker": rng.uniform(0.4, 1.3, n),
+        "ground_angle": rng.uniform(-1, 1, n),
+        "coupler_distance": rng.uniform(0.1, 0.6, n),
+        "coupler_angle": rng.uniform(-1.5, 1.5, n),
+        "speed": rng.uniform(2, 20, n),
+        "crank_mass": rng.uniform(0.1, 1, n),
+        "coupler_mass": rng.uniform(0.1, 1, n),
+        "rocker_mass": rng.uniform(0.1, 1, n),
+        "crank_inertia": rng.uniform(0.001, 0.02, n),
+        "coupler_inertia": rng.uniform(0.001, 0.05, n),
+        "rocker_inertia": rng.uniform(0.001, 0.05, n),
+        "gravity": 9.81,
+    }
 
 
 def test_exact_metrics_match_classify_and_limits():
@@ -90,7 +127,7 @@ def test_exact_metrics_match_classify_and_limits():
     for i in range(400):
         try:
             cls = classify_four_bar(p["ground"][i], p["crank"][i], p["coupler"][i], p["rocker"][i])
-        except ValueError:                       # the loop cannot close
+        except ValueError:  # the loop cannot close
             assert not ex["valid"][i] and ex["grashof"][i] == "invalid" and not ex["crank_turns_fully"][i]
             continue
         assert ex["valid"][i]
@@ -99,8 +136,9 @@ def test_exact_metrics_match_classify_and_limits():
         assert ex["rocker_turns_fully"][i] == cls.output_turns_fully
         kinds.add(cls.kind)
         if cls.input_turns_fully and not cls.output_turns_fully:
-            lim = four_bar_limit_positions(p["ground"][i], p["crank"][i], p["coupler"][i], p["rocker"][i],
-                                           p["ground_angle"][i])
+            lim = four_bar_limit_positions(
+                p["ground"][i], p["crank"][i], p["coupler"][i], p["rocker"][i], p["ground_angle"][i]
+            )
             assert ex["rocker_swing"][i] == pytest.approx(lim.swing, abs=1e-12)
             assert ex["time_ratio"][i] == pytest.approx(lim.time_ratio, rel=1e-12)
             assert ex["imbalance_angle"][i] == pytest.approx(lim.imbalance, abs=1e-12)
@@ -111,7 +149,7 @@ def test_exact_metrics_match_classify_and_limits():
 
 def test_slider_crank_exact_matches_limits():
     rng = np.random.default_rng(5)
-    a, b, e = rng.uniform(.1, .3, 50), rng.uniform(.3, .9, 50), rng.uniform(-.2, .2, 50)
+    a, b, e = rng.uniform(0.1, 0.3, 50), rng.uniform(0.3, 0.9, 50), rng.uniform(-0.2, 0.2, 50)
     ex = SM.slider_crank_exact(a, b, e)
     for i in range(50):
         if b[i] < a[i] + abs(e[i]):
@@ -125,7 +163,6 @@ def test_slider_crank_exact_matches_limits():
 def _with_masses(mech, p, i):
     """The catalogue four-bar with the sweep's mass model (centres of mass at the pin midpoints)."""
     from kinematica.model.mechanism import compile_mechanism
-
     from kinematica.model.spec import BodySpec
 
     spec = mech.spec
@@ -133,8 +170,9 @@ def _with_masses(mech, p, i):
     bodies = {}
     for link, (j1, j2) in {"crank": ("O2", "A"), "coupler": ("A", "B"), "rocker": ("O4", "B")}.items():
         (x1, y1), (x2, y2) = joints[j1], joints[j2]
-        bodies[link] = BodySpec(mass=float(p[f"{link}_mass"][i]), inertia=float(p[f"{link}_inertia"][i]),
-                                cg=((x1 + x2) / 2, (y1 + y2) / 2))
+        bodies[link] = BodySpec(
+            mass=float(p[f"{link}_mass"][i]), inertia=float(p[f"{link}_inertia"][i]), cg=((x1 + x2) / 2, (y1 + y2) / 2)
+        )
     update = {"bodies": bodies}
     if "gravity" in type(spec).model_fields:
         update["gravity"] = (0.0, -float(p["gravity"]))
@@ -157,11 +195,18 @@ def test_cycle_metrics_match_solve_sweep_and_inverse_dynamics():
     for i in np.nonzero(ex["crank_turns_fully"])[0][:6]:
         g, a, b, c, ga = (float(p[k][i]) for k in ("ground", "crank", "coupler", "rocker", "ground_angle"))
         w = float(p["speed"][i])
-        mech = four_bar(g, a, b, c, ground_angle=ga, theta=ga,
-                        coupler_point=(float(p["coupler_distance"][i]), float(p["coupler_angle"][i])),
-                        speed=w)
+        mech = four_bar(
+            g,
+            a,
+            b,
+            c,
+            ground_angle=ga,
+            theta=ga,
+            coupler_point=(float(p["coupler_distance"][i]), float(p["coupler_angle"][i])),
+            speed=w,
+        )
         mech = _with_masses(mech, p, i)
-        t = 2 * np.pi * np.arange(m) / m / w           # crank angles ground_angle + 2 pi k / m
+        t = 2 * np.pi * np.arange(m) / m / w  # crank angles ground_angle + 2 pi k / m
         res = solve_sweep(mech, t)
         mu = transmission_angles(res)["B"].mu
         assert cyc["transmission_min"][i] == pytest.approx(np.min(mu), abs=1e-10)
@@ -197,8 +242,8 @@ def test_slider_crank_transmission_matches_solve_sweep():
 def test_pareto_mask_against_brute_force():
     rng = np.random.default_rng(0)
     V = rng.normal(size=(300, 3))
-    V[5] = V[6]                      # duplicates are both kept
-    V[7, 1] = np.nan                 # never on the front
+    V[5] = V[6]  # duplicates are both kept
+    V[7, 1] = np.nan  # never on the front
     keep = SM.pareto_mask(V)
     for i in range(300):
         if not np.all(np.isfinite(V[i])):
@@ -210,6 +255,7 @@ def test_pareto_mask_against_brute_force():
 
 # ------------------------------------------------------------------ sampling is deterministic
 
+
 def test_samples_do_not_depend_on_chunking():
     for method in ("random", "lhs", "sobol", "halton"):
         plan = plan_from_data(small(1000, method=method))
@@ -220,14 +266,17 @@ def test_samples_do_not_depend_on_chunking():
         assert np.all((whole["crank"] >= 0.010) & (whole["crank"] <= 0.040))
         assert np.all(np.abs(whole["ground"] - 0.1) <= 0.05e-3)
     plan = plan_from_data(small(1000, method="lhs"))
-    u = (design_parameters(plan, 0, 1000)["crank"] - 0.01) / 0.03   # Latin: one point per stratum
+    u = (design_parameters(plan, 0, 1000)["crank"] - 0.01) / 0.03  # Latin: one point per stratum
     assert sorted(np.floor(u * 1000).astype(int)) == list(range(1000))
 
 
 def test_grid_sweep_and_repeats():
     d = small()
-    d["parameters"] = {"crank": {"min": 10, "max": 30, "steps": 3}, "rocker": {"values": [60, 70]},
-                       "ground": {"nominal": 100, "tolerance": 1, "distribution": "normal"}}
+    d["parameters"] = {
+        "crank": {"min": 10, "max": 30, "steps": 3},
+        "rocker": {"values": [60, 70]},
+        "ground": {"nominal": 100, "tolerance": 1, "distribution": "normal"},
+    }
     d["sampling"] = {"method": "grid", "repeats": 4}
     plan = plan_from_data(d)
     assert plan.n_designs == 24
@@ -238,6 +287,7 @@ def test_grid_sweep_and_repeats():
 
 
 # ------------------------------------------------------------------ runs: resume, processes, Dask
+
 
 def test_interrupted_sweep_resumes_to_identical_files(tmp_path):
     plan = plan_from_data(small())
@@ -305,12 +355,14 @@ def test_killed_process_resumes_to_identical_files(tmp_path):
 
 def test_local_processes_and_dask_give_identical_results(tmp_path):
     import distributed  # a [dev] dependency: this cross-check always runs
+
     plan = plan_from_data(small(n=2000, chunk=500))
     run_sweep(plan, tmp_path / "serial", workers=1)
     run_sweep(plan, tmp_path / "proc", workers=2)
     assert digest(tmp_path / "proc") == digest(tmp_path / "serial")
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False, protocol="tcp",
-                                  host="127.0.0.1", dashboard_address=None) as cluster:
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=False, protocol="tcp", host="127.0.0.1", dashboard_address=None
+    ) as cluster:
         res = run_sweep(plan, tmp_path / "dask", scheduler=cluster.scheduler_address, progress=True)
     assert res.executor.startswith("dask(")
     assert digest(tmp_path / "dask") == digest(tmp_path / "serial")
@@ -320,7 +372,7 @@ def test_local_processes_and_dask_give_identical_results(tmp_path):
 def test_example_files_run(tmp_path):
     for f in sorted(EXAMPLES.glob("*.yaml")):
         plan = load_sweep(f)
-        if plan.n_designs > 3000:   # keep the test short: the same sweep, fewer samples
+        if plan.n_designs > 3000:  # keep the test short: the same sweep, fewer samples
             from kinematica.model.files import read_mechanism_data
 
             data, _ = read_mechanism_data(f)
@@ -331,6 +383,7 @@ def test_example_files_run(tmp_path):
 
 
 # ------------------------------------------------------------------ bad input
+
 
 def _problems(data, tmp_path=None):
     with pytest.raises(SweepError) as e:
@@ -346,8 +399,7 @@ def test_empty_range_is_reported_with_its_line(tmp_path):
     with pytest.raises(SweepError) as e:
         load_sweep(f)
     msg = str(e.value)
-    line = next(n for n, t in enumerate(f.read_text().splitlines(), 1) if t.strip().startswith("crank:")
-                and n > 10)
+    line = next(n for n, t in enumerate(f.read_text().splitlines(), 1) if t.strip().startswith("crank:") and n > 10)
     assert "parameters.crank: the range is empty" in msg and f"{f}:{line}:" in msg
     d["parameters"]["crank"] = {"values": []}
     assert "the list of values is empty" in _problems(d)
@@ -391,8 +443,9 @@ def test_bad_input_writes_nothing_from_the_cli(tmp_path):
     f = tmp_path / "bad.yaml"
     _write_yaml(f, d)
     out = tmp_path / "out"
-    r = subprocess.run([sys.executable, "-m", "kinematica", "sweep", str(f), "-o", str(out), "-q"],
-                       capture_output=True, text=True)
+    r = subprocess.run(
+        [sys.executable, "-m", "kinematica", "sweep", str(f), "-o", str(out), "-q"], capture_output=True, text=True
+    )
     assert r.returncode == 2
     assert "no metric 'no_such_metric'" in r.stderr
     assert not out.exists()

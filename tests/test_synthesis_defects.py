@@ -6,8 +6,8 @@ import pytest
 from kinematica.synthesis import FourBarDesign, SynthesisError, four_bar_defects
 
 R = np.radians
-CRANK_ROCKER = FourBarDesign((0, 0), (10, 0), 4, 8, 7, 0.0)       # seeds/001 Grashof example 2
-TRIPLE_ROCKER = FourBarDesign((0, 0), (10, 0), 6, 8, 7, 0.0)      # seeds/001 Grashof example 1
+CRANK_ROCKER = FourBarDesign((0, 0), (10, 0), 4, 8, 7, 0.0)  # seeds/001 Grashof example 2
+TRIPLE_ROCKER = FourBarDesign((0, 0), (10, 0), 6, 8, 7, 0.0)  # seeds/001 Grashof example 1
 
 
 def test_kinds():

@@ -64,19 +64,23 @@ def test_slider_crank_function_exact_and_solver_agrees():
     assert np.max(np.abs(p - fs.generated_output(x))) < 1e-10
 
 
-@pytest.mark.parametrize("kw,msg", [
-    ({"x_range": (1, 1)}, "input range is empty"),
-    ({"theta2_range": (0.5, 0.5)}, "crank-angle range is empty"),
-    ({"points": [1.2, 1.8]}, "at least 3 precision points"),
-    ({"f": "x**0"}, "output range is empty"),
-    ({"f": "x + y"}, "may use only x"),
-])
+@pytest.mark.parametrize(
+    "kw,msg",
+    [
+        ({"x_range": (1, 1)}, "input range is empty"),
+        ({"theta2_range": (0.5, 0.5)}, "crank-angle range is empty"),
+        ({"points": [1.2, 1.8]}, "at least 3 precision points"),
+        ({"f": "x**0"}, "output range is empty"),
+        ({"f": "x + y"}, "may use only x"),
+    ],
+)
 def test_bad_input(kw, msg):
     args = {"f": "log10(x)", "x_range": (1, 2), "theta2_range": R((45, 105)), "theta4_range": R((135, 225))}
     args.update(kw)
     with pytest.raises(SynthesisError, match=msg):
-        four_bar_function(args.pop("f"), args.pop("x_range"), args.pop("theta2_range"), args.pop("theta4_range"),
-                          **args)
+        four_bar_function(
+            args.pop("f"), args.pop("x_range"), args.pop("theta2_range"), args.pop("theta4_range"), **args
+        )
 
 
 def test_structural_error_plot(tmp_path):

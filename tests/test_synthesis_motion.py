@@ -22,7 +22,7 @@ TH = np.array([0.3, 1.2, 2.0, 2.9, 3.8])
 
 def _poses(extra_angle=0.4):
     s = TRUE.solve(TH)
-    return np.column_stack([s["C"], s["theta3"] + extra_angle])   # any line fixed in the coupler
+    return np.column_stack([s["C"], s["theta3"] + extra_angle])  # any line fixed in the coupler
 
 
 def _check_poses(ms, poses):
@@ -72,7 +72,7 @@ def test_burmester_curves_four_poses():
     P = _poses()[:4]
     bc = burmester_curves(P, n=361)
     for k in range(2):
-        pts = moving_point(P, bc.circle[k])                      # (m, 4, 2)
+        pts = moving_point(P, bc.circle[k])  # (m, 4, 2)
         r = np.linalg.norm(pts - bc.centre[k][:, None, :], axis=-1)
         ok = np.isfinite(r[:, 0])
         assert ok.sum() > 100

@@ -28,8 +28,9 @@ def test_recovers_random_linkage_with_timing(seed):
     true = _random_crank_rocker(rng)
     th = np.linspace(0, 2 * np.pi, 8, endpoint=False) + rng.uniform(-3, 3)
     T = true.solve(th)["C"]
-    res = path_four_bar(T, timing=th - th[0], pivot_regions=_regions(true), seed=seed, popsize=15, maxiter=600,
-                        samples=20)
+    res = path_four_bar(
+        T, timing=th - th[0], pivot_regions=_regions(true), seed=seed, popsize=15, maxiter=600, samples=20
+    )
     assert res.success, res.message
     assert res.max_error < 1e-3
     assert res.defects.ok
@@ -55,9 +56,18 @@ def test_constraints_reported():
     true = _random_crank_rocker(rng)
     th = np.linspace(0, 2 * np.pi, 6, endpoint=False)
     T = true.solve(th)["C"]
-    res = path_four_bar(T, timing=th, pivot_regions=_regions(true), grashof="crank-rocker",
-                        min_transmission=np.radians(10), max_length_ratio=8, seed=0, popsize=8, maxiter=80,
-                        samples=16)
+    res = path_four_bar(
+        T,
+        timing=th,
+        pivot_regions=_regions(true),
+        grashof="crank-rocker",
+        min_transmission=np.radians(10),
+        max_length_ratio=8,
+        seed=0,
+        popsize=8,
+        maxiter=80,
+        samples=16,
+    )
     assert set(res.constraints) == {"grashof", "min_transmission", "max_length_ratio"}
     assert res.constraints["grashof"]["ok"] == (res.design.classify().kind == "crank-rocker")
 
@@ -79,11 +89,23 @@ def test_bad_input():
 def test_impossible_target_is_reported_not_hidden():
     # four points on a straight line plus one far off it, with tiny pivot regions: out of reach
     T = np.array([[0, 0], [1, 0], [2, 0], [3, 0], [1.5, 5.0]])
-    kw = {"timing": np.radians([0, 10, 20, 30, 40]), "seed": 0, "popsize": 5, "maxiter": 20, "samples": 10, "polish": False}
-    with pytest.raises(SynthesisError, match="out of reach"):   # nothing in the bounds even closes its loop
-        path_four_bar(T, pivot_regions={"O2": ((0, 0.01), (0, 0.01)), "O4": ((0.5, 0.51), (0, 0.01))},
-                      length_bounds=(0.01, 0.05), **kw)
-    res = path_four_bar(T, pivot_regions={"O2": ((0, 0.1), (0, 0.1)), "O4": ((0.5, 0.6), (0, 0.1))},
-                        length_bounds=(0.2, 0.5), **kw)
+    kw = {
+        "timing": np.radians([0, 10, 20, 30, 40]),
+        "seed": 0,
+        "popsize": 5,
+        "maxiter": 20,
+        "samples": 10,
+        "polish": False,
+    }
+    with pytest.raises(SynthesisError, match="out of reach"):  # nothing in the bounds even closes its loop
+        path_four_bar(
+            T,
+            pivot_regions={"O2": ((0, 0.01), (0, 0.01)), "O4": ((0.5, 0.51), (0, 0.01))},
+            length_bounds=(0.01, 0.05),
+            **kw,
+        )
+    res = path_four_bar(
+        T, pivot_regions={"O2": ((0, 0.1), (0, 0.1)), "O4": ((0.5, 0.6), (0, 0.1))}, length_bounds=(0.2, 0.5), **kw
+    )
     assert not res.success
     assert "misses a target" in res.message

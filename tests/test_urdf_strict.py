@@ -65,8 +65,10 @@ def test_missing_child_and_missing_parent_element_are_both_reported(tmp_path):
 
 def test_a_closed_loop_is_refused_quickly(tmp_path):
     # a link with two parents ...
-    extra = ('  <joint name="loop" type="revolute"><parent link="forearm"/><child link="column"/>'
-             '<axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>\n</robot>')
+    extra = (
+        '  <joint name="loop" type="revolute"><parent link="forearm"/><child link="column"/>'
+        '<axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>\n</robot>'
+    )
     text = HORN.read_text().replace("</robot>", extra)
     t0 = time.perf_counter()
     msg = _problems(_write(tmp_path, text))

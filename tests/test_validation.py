@@ -44,21 +44,24 @@ def test_the_base_file_loads(tmp_path):
 
 
 # --------------------------------------------------------------------------- units
-@pytest.mark.parametrize(("text", "kind", "fragment"), [
-    ("", "length", "empty string"),
-    ("1e999", "length", "finite"),
-    ("1e999 m", "length", "finite"),
-    ("/etc/passwd", "length", "cannot read '/etc/passwd'"),
-    ("3 furlongs/kg", "length", "expected a length"),
-    ("5 kg", "length", "expected a length"),
-    ("9**9**9 m", "length", "powers must not be chained"),
-    ("2 m**99999", "length", "small literal exponent"),
-    ("1e308 m", "length", "beyond the sane magnitude"),
-    ("1e308 rpm", "angular_velocity", "beyond the sane magnitude"),
-    ("nan", "mass", "finite"),
-    ("3 in; rm -rf /", "length", "contains ';'"),
-    ("x" * 500, "length", "too long"),
-])
+@pytest.mark.parametrize(
+    ("text", "kind", "fragment"),
+    [
+        ("", "length", "empty string"),
+        ("1e999", "length", "finite"),
+        ("1e999 m", "length", "finite"),
+        ("/etc/passwd", "length", "cannot read '/etc/passwd'"),
+        ("3 furlongs/kg", "length", "expected a length"),
+        ("5 kg", "length", "expected a length"),
+        ("9**9**9 m", "length", "powers must not be chained"),
+        ("2 m**99999", "length", "small literal exponent"),
+        ("1e308 m", "length", "beyond the sane magnitude"),
+        ("1e308 rpm", "angular_velocity", "beyond the sane magnitude"),
+        ("nan", "mass", "finite"),
+        ("3 in; rm -rf /", "length", "contains ';'"),
+        ("x" * 500, "length", "too long"),
+    ],
+)
 def test_quantity_text_errors_are_unit_errors(text, kind, fragment):
     with pytest.raises(UnitError) as e:
         parse_quantity(text, kind)
@@ -66,7 +69,7 @@ def test_quantity_text_errors_are_unit_errors(text, kind, fragment):
     assert isinstance(e.value, KinematicaError) and isinstance(e.value, ValueError)
 
 
-@pytest.mark.parametrize("value", [float("nan"), float("inf"), -float("inf"), 10 ** 400, 1e300])
+@pytest.mark.parametrize("value", [float("nan"), float("inf"), -float("inf"), 10**400, 1e300])
 def test_numbers_that_are_not_finite_or_not_sane_are_refused(value):
     with pytest.raises(UnitError):
         parse_quantity(value, "length")
@@ -117,8 +120,10 @@ def test_a_schema_error_does_not_hide_unit_errors_and_references(tmp_path):
     assert "m.yaml:6: joints.O4.extra: unknown field 'extra'" in msg
     assert "m.yaml:7: joints.A.lnks: unknown field 'lnks' (did you mean 'links'?)" in msg
     assert "m.yaml:6: joints.O4.at.1: expected a length" in msg
-    assert "m.yaml:10: drivers.crank.motion.speed: expected a angular velocity" in msg or \
-        "m.yaml:10: drivers.crank.motion.speed: expected an angular velocity" in msg
+    assert (
+        "m.yaml:10: drivers.crank.motion.speed: expected a angular velocity" in msg
+        or "m.yaml:10: drivers.crank.motion.speed: expected an angular velocity" in msg
+    )
     # nothing reported as a consequence of the joint A taken out for the schema error
     assert "'A'" not in msg.replace("joints.A.", "")
 
@@ -151,8 +156,9 @@ drivers:
 
 
 def test_negative_cylinder_radius_is_refused(tmp_path):
-    text = FOUR_BAR.replace("crank: null", "crank: {shape: {shape: cylinder, centre: [1, 0.5], radius: -0.1, "
-                                           "length: 1, density: 7800}}")
+    text = FOUR_BAR.replace(
+        "crank: null", "crank: {shape: {shape: cylinder, centre: [1, 0.5], radius: -0.1, length: 1, density: 7800}}"
+    )
     msg = _error(tmp_path, text)
     assert "bodies.crank.shape.radius: cylinder: must be positive, got -0.00254" in msg  # -0.1 in
 

@@ -45,7 +45,19 @@ def _attach_notebook_display():
 _attach_notebook_display()
 
 __all__ = [
-    "AssemblyError", "KinematicResult", "KinematicaError", "Mechanism", "MechanismFileError",
-    "MechanismSpec", "MobilityError", "ModelError", "compile_mechanism", "load_mechanism", "mobility",
-    "__version__", "save_mechanism", "solve_pose", "solve_sweep",
+    "AssemblyError",
+    "KinematicResult",
+    "KinematicaError",
+    "Mechanism",
+    "MechanismFileError",
+    "MechanismSpec",
+    "MobilityError",
+    "ModelError",
+    "compile_mechanism",
+    "load_mechanism",
+    "mobility",
+    "__version__",
+    "save_mechanism",
+    "solve_pose",
+    "solve_sweep",
 ]

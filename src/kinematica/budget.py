@@ -18,16 +18,39 @@ import re
 
 from .errors import ResourceLimitError
 
-__all__ = ["ENV_VAR", "DEFAULT_FRACTION", "ResourceLimitError", "check_allocation", "check_count",
-           "format_bytes", "machine_memory", "memory_budget", "parse_bytes"]
+__all__ = [
+    "ENV_VAR",
+    "DEFAULT_FRACTION",
+    "ResourceLimitError",
+    "check_allocation",
+    "check_count",
+    "format_bytes",
+    "machine_memory",
+    "memory_budget",
+    "parse_bytes",
+]
 
 #: environment variable overriding the budget, e.g. ``KINEMATICA_MEMORY_BUDGET="2 GiB"``
 ENV_VAR = "KINEMATICA_MEMORY_BUDGET"
 #: fraction of the machine's memory one request may use by default
 DEFAULT_FRACTION = 0.25
 
-_UNITS = {"": 1, "b": 1, "k": 10**3, "kb": 10**3, "m": 10**6, "mb": 10**6, "g": 10**9, "gb": 10**9,
-          "t": 10**12, "tb": 10**12, "kib": 2**10, "mib": 2**20, "gib": 2**30, "tib": 2**40}
+_UNITS = {
+    "": 1,
+    "b": 1,
+    "k": 10**3,
+    "kb": 10**3,
+    "m": 10**6,
+    "mb": 10**6,
+    "g": 10**9,
+    "gb": 10**9,
+    "t": 10**12,
+    "tb": 10**12,
+    "kib": 2**10,
+    "mib": 2**20,
+    "gib": 2**30,
+    "tib": 2**40,
+}
 
 
 def parse_bytes(text: str) -> int:
@@ -91,8 +114,10 @@ def check_allocation(n_bytes: float, what: str, remedy: str) -> None:
     """
     budget = memory_budget()
     if not math.isfinite(float(n_bytes)) or float(n_bytes) > budget:
-        raise ResourceLimitError(f"{what} needs about {format_bytes(n_bytes)} of memory, more than the budget of "
-                                 f"{format_bytes(budget)} ({ENV_VAR} overrides it); {remedy}")
+        raise ResourceLimitError(
+            f"{what} needs about {format_bytes(n_bytes)} of memory, more than the budget of "
+            f"{format_bytes(budget)} ({ENV_VAR} overrides it); {remedy}"
+        )
 
 
 def check_count(n: float, limit: int, what: str) -> None:

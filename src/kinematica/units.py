@@ -83,11 +83,11 @@ def _guard(text: str, what: str) -> None:
     if odd:
         raise UnitError(f"{what} {text!r} contains {odd.group()!r}, which no quantity or unit has")
     for m in _POWER.finditer(text):
-        rest = text[m.end():]
+        rest = text[m.end() :]
         e = _SMALL_EXPONENT.match(rest)
         if e is None:
             raise UnitError(f"{what} {text!r}: a power needs a small literal exponent (like m**2 or s^-1)")
-        if _POWER.match(rest[e.end():].lstrip()):
+        if _POWER.match(rest[e.end() :].lstrip()):
             raise UnitError(f"{what} {text!r}: powers must not be chained")
 
 
@@ -140,8 +140,9 @@ def _parse_string(text: str, kind: str, default_unit: str) -> float:
     try:
         q = ureg.Quantity(text)
     except Exception:  # noqa: BLE001 - pint raises many kinds of errors on bad text
-        raise UnitError(f"cannot read {text!r} as a {label} (a number and a unit, like "
-                        f"'3 {_EXAMPLE.get(kind, SI_UNITS[kind])}')") from None
+        raise UnitError(
+            f"cannot read {text!r} as a {label} (a number and a unit, like '3 {_EXAMPLE.get(kind, SI_UNITS[kind])}')"
+        ) from None
     if not isinstance(q, pint.Quantity):
         try:
             q = ureg.Quantity(float(q), "")
@@ -228,7 +229,7 @@ def parse_quantity(value, kind: str, default_unit: str | None = None, *, bounded
     label = kind.replace("_", " ")
     if isinstance(value, bool):
         raise UnitError(f"expected a {label}, got {value!r}")
-    if isinstance(value, int) and not isinstance(value, float) and abs(value) > 10 ** 300:
+    if isinstance(value, int) and not isinstance(value, float) and abs(value) > 10**300:
         raise UnitError(f"expected a finite {label}, got a number of {len(str(abs(value)))} digits")
     if isinstance(value, (int, float)):
         if not math.isfinite(value):
@@ -238,13 +239,18 @@ def parse_quantity(value, kind: str, default_unit: str | None = None, *, bounded
         out = _parse_string(value.strip(), kind, default_unit or "")
     else:
         shown = repr(value)
-        raise UnitError(f"expected a {label} (a number or a string like '3 in'), got "
-                        f"{shown if len(shown) < 60 else shown[:57] + '...'}")
+        raise UnitError(
+            f"expected a {label} (a number or a string like '3 in'), got "
+            f"{shown if len(shown) < 60 else shown[:57] + '...'}"
+        )
     if not math.isfinite(out):
         raise UnitError(f"expected a finite {label}, got {value!r}")
     if bounded and abs(out) > MAX_MAGNITUDE[kind]:
-        raise UnitError(f"{value!r} is beyond the sane magnitude of a {label} (at most "
-                        f"{MAX_MAGNITUDE[kind]:g} {SI_UNITS[kind] or ''}".rstrip() + " in magnitude)")
+        raise UnitError(
+            f"{value!r} is beyond the sane magnitude of a {label} (at most "
+            f"{MAX_MAGNITUDE[kind]:g} {SI_UNITS[kind] or ''}".rstrip()
+            + " in magnitude)"
+        )
     return out
 
 

@@ -11,8 +11,9 @@ from .profile import CamProfile, cam_profile
 from .program import TWO_PI
 
 
-def export_angles(profile_or_design, follower=None, *, points: int | None = None, tolerance: float | None = None,
-                  dense: int = 20000):
+def export_angles(
+    profile_or_design, follower=None, *, points: int | None = None, tolerance: float | None = None, dense: int = 20000
+):
     """Cam angles at which to sample the surface, rad, shape (m,).
 
     With *tolerance* (m) the angles are spaced so the largest chord deviation
@@ -29,7 +30,7 @@ def export_angles(profile_or_design, follower=None, *, points: int | None = None
     rho = np.abs(p.radius_of_curvature)
     rho = np.where(np.isfinite(rho), rho, 1e300)
     rho = np.minimum(rho, np.roll(rho, -1))
-    dens = ds / np.sqrt(8 * np.maximum(rho, 1e-300) * tolerance)   # chords per sample step
+    dens = ds / np.sqrt(8 * np.maximum(rho, 1e-300) * tolerance)  # chords per sample step
     cum = np.concatenate(([0.0], np.cumsum(dens)))
     m = max(8, int(math.ceil(cum[-1] / 0.9)))
     th_dense = np.concatenate((p.theta, [TWO_PI]))
@@ -64,8 +65,9 @@ def write_dxf(profile: CamProfile, path, units: str = "m") -> Path:
     msp = doc.modelspace()
     doc.layers.add("PROFILE", color=7)
     doc.layers.add("CONSTRUCTION", color=8)
-    msp.add_lwpolyline([(float(x) * k, float(y) * k) for x, y in profile.surface], close=True,
-                       dxfattribs={"layer": "PROFILE"})
+    msp.add_lwpolyline(
+        [(float(x) * k, float(y) * k) for x, y in profile.surface], close=True, dxfattribs={"layer": "PROFILE"}
+    )
     msp.add_circle((0.0, 0.0), profile.follower.base_radius * k, dxfattribs={"layer": "CONSTRUCTION"})
     msp.add_point((0.0, 0.0), dxfattribs={"layer": "CONSTRUCTION"})
     path = Path(path)
@@ -81,10 +83,12 @@ def write_svg(profile: CamProfile, path, units: str = "mm") -> Path:
     pts = profile.surface * k
     r = float(np.max(np.hypot(pts[:, 0], pts[:, 1]))) * 1.05
     d = "M " + " L ".join(f"{x:.9g},{-y:.9g}" for x, y in pts) + " Z"
-    svg = (f'<svg xmlns="http://www.w3.org/2000/svg" width="{2 * r:.6g}{units}" height="{2 * r:.6g}{units}" '
-           f'viewBox="{-r:.9g} {-r:.9g} {2 * r:.9g} {2 * r:.9g}">\n'
-           f'  <path d="{d}" fill="none" stroke="black" stroke-width="{r / 500:.6g}"/>\n'
-           f'  <circle cx="0" cy="0" r="{r / 100:.6g}" fill="black"/>\n</svg>\n')
+    svg = (
+        f'<svg xmlns="http://www.w3.org/2000/svg" width="{2 * r:.6g}{units}" height="{2 * r:.6g}{units}" '
+        f'viewBox="{-r:.9g} {-r:.9g} {2 * r:.9g} {2 * r:.9g}">\n'
+        f'  <path d="{d}" fill="none" stroke="black" stroke-width="{r / 500:.6g}"/>\n'
+        f'  <circle cx="0" cy="0" r="{r / 100:.6g}" fill="black"/>\n</svg>\n'
+    )
     path = Path(path)
     path.write_text(svg, encoding="utf-8")
     return path

@@ -68,8 +68,9 @@ def _rate(value, kind_unit: str, order: int, default_unit: str, loc, problems):
             raise UnitError("not finite or not sane")
         return out
     except Exception:  # noqa: BLE001 - pint raises many kinds
-        problems.append(Problem(loc, f"cannot read {value!r} as a {kind_unit} per cam angle"
-                                     f"{'' if order == 1 else f'**{order}'}"))
+        problems.append(
+            Problem(loc, f"cannot read {value!r} as a {kind_unit} per cam angle{'' if order == 1 else f'**{order}'}")
+        )
         return 0.0
 
 
@@ -108,8 +109,9 @@ def design_from_spec(spec: CamFileSpec, source: str | None = None) -> CamDesign:
         dur = q(s.duration, "angle", (*loc, "duration"), u.angle)
         if s.rise is not None and s.fall is not None:
             problems.append(Problem((*loc, "fall"), f"{nm!r}: give 'rise' or 'fall', not both"))
-        rise = q(s.rise, skind, (*loc, "rise"), sunit) if s.rise is not None else -q(s.fall, skind, (*loc, "fall"),
-                                                                                     sunit)
+        rise = (
+            q(s.rise, skind, (*loc, "rise"), sunit) if s.rise is not None else -q(s.fall, skind, (*loc, "fall"), sunit)
+        )
         conds = []
         for key in ("start", "end"):
             c = getattr(s, key)
@@ -117,7 +119,9 @@ def design_from_spec(spec: CamFileSpec, source: str | None = None) -> CamDesign:
                 conds.append(None)
                 continue
             if s.law != "polynomial":
-                problems.append(Problem((*loc, key), f"{nm!r}: boundary conditions apply to 'polynomial' segments only"))
+                problems.append(
+                    Problem((*loc, key), f"{nm!r}: boundary conditions apply to 'polynomial' segments only")
+                )
             d = {}
             for order, name in enumerate(("s", "v", "a", "j")):
                 val = getattr(c, name)
@@ -143,8 +147,19 @@ def design_from_spec(spec: CamFileSpec, source: str | None = None) -> CamDesign:
             problems += exc.problems
     if problems:
         raise CamError(problems, source)
-    return CamDesign(spec.name, program, follower, speed, spec.steps, spec.positions, spec.export.points, tol,
-                     tuple(spec.export.formats), u.model_dump(), spec)
+    return CamDesign(
+        spec.name,
+        program,
+        follower,
+        speed,
+        spec.steps,
+        spec.positions,
+        spec.export.points,
+        tol,
+        tuple(spec.export.formats),
+        u.model_dump(),
+        spec,
+    )
 
 
 def design_from_data(data, source: str | None = None, lines=None) -> CamDesign:
@@ -155,8 +170,16 @@ def design_from_data(data, source: str | None = None, lines=None) -> CamDesign:
     CamFileError
         Every problem, each with its field path and (with *lines*) its line.
     """
-    return validate_and_compile(data, CamFileSpec, lambda spec: design_from_spec(spec, source), CamFileError,
-                                source, lines, compile_errors=(CamError,), what="a cam description")
+    return validate_and_compile(
+        data,
+        CamFileSpec,
+        lambda spec: design_from_spec(spec, source),
+        CamFileError,
+        source,
+        lines,
+        compile_errors=(CamError,),
+        what="a cam description",
+    )
 
 
 def load_cam(path: str | os.PathLike) -> CamDesign:

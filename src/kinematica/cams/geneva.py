@@ -133,11 +133,18 @@ def geneva_motion(geometry: GenevaGeometry, crank_angle, omega: float = 1.0) -> 
     beta = np.arctan2(y, x)
     den = 1 - 2 * lam * c + lam * lam
     ratio = lam * (c - lam) / den
-    accel = -lam * (1 - lam * lam) * s / den ** 2
+    accel = -lam * (1 - lam * lam) * s / den**2
     step = geometry.wheel_step / 2
     beta = np.where(engaged, beta, np.where(wrapped > 0, step, -step))
-    return GenevaMotion(th, engaged, beta, np.where(engaged, ratio * omega, 0.0),
-                        np.where(engaged, accel * omega ** 2, 0.0), float(omega), geometry)
+    return GenevaMotion(
+        th,
+        engaged,
+        beta,
+        np.where(engaged, ratio * omega, 0.0),
+        np.where(engaged, accel * omega**2, 0.0),
+        float(omega),
+        geometry,
+    )
 
 
 def geneva_peaks(geometry: GenevaGeometry) -> dict:
@@ -162,6 +169,12 @@ def geneva_peaks(geometry: GenevaGeometry) -> dict:
     if th > half:  # the peak lies outside the engagement: the largest value is at entry
         th = half
         acc = math.tan(math.pi / geometry.slots)
-    return {"velocity_ratio": lam / (1 - lam), "velocity_at": 0.0, "acceleration": acc, "acceleration_at": th,
-            "entry_acceleration": math.tan(math.pi / geometry.slots),
-            "index_angle": geometry.index_angle, "dwell_angle": geometry.dwell_angle}
+    return {
+        "velocity_ratio": lam / (1 - lam),
+        "velocity_at": 0.0,
+        "acceleration": acc,
+        "acceleration_at": th,
+        "entry_acceleration": math.tan(math.pi / geometry.slots),
+        "index_angle": geometry.index_angle,
+        "dwell_angle": geometry.dwell_angle,
+    }

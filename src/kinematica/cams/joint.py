@@ -41,8 +41,13 @@ def cam_contact(profile, source: str | None = None) -> tuple[CamContact | None, 
         return None, [(("profile",), f"the cam{where}: " + p.format()) for p in exc.problems]
     f = design.follower
     if not f.is_point:
-        return None, [(("profile",), f"the cam's follower is a {f.type}; the planar cam joint takes knife-edge "
-                                     "and roller followers (the contact of a point on the pitch curve)")]
+        return None, [
+            (
+                ("profile",),
+                f"the cam's follower is a {f.type}; the planar cam joint takes knife-edge "
+                "and roller followers (the contact of a point on the pitch curve)",
+            )
+        ]
     try:
         pitch = PitchCurve(design.program, f)
     except CamError as exc:

@@ -30,18 +30,18 @@ class Piece:
     poly: tuple[float, ...]
     trig: tuple[tuple[float, float, float], ...] = ()
 
-    def derivative(self) -> "Piece":
+    def derivative(self) -> Piece:
         poly = tuple(k * c for k, c in enumerate(self.poly))[1:] or (0.0,)
         trig = tuple((b * w, w, p + math.pi / 2) for b, w, p in self.trig)
         return Piece(self.lo, self.hi, poly, trig)
 
-    def integral(self) -> "Piece":
+    def integral(self) -> Piece:
         """An antiderivative (integration constant 0)."""
         poly = (0.0,) + tuple(c / (k + 1) for k, c in enumerate(self.poly))
         trig = tuple((b / w, w, p - math.pi / 2) for b, w, p in self.trig)
         return Piece(self.lo, self.hi, poly, trig)
 
-    def shifted(self, c0=0.0, c1=0.0, scale=1.0) -> "Piece":
+    def shifted(self, c0=0.0, c1=0.0, scale=1.0) -> Piece:
         """``scale * y + c0 + c1 u``."""
         poly = [scale * c for c in self.poly] + [0.0] * max(0, 2 - len(self.poly))
         poly[0] += c0
@@ -158,38 +158,72 @@ FOUR_PI = 4 * math.pi
 
 DWELL = PiecewiseLaw("dwell", (Piece(0.0, 1.0, (0.0,)),), "no motion")
 UNIFORM_VELOCITY = _poly("uniform_velocity", (0.0, 1.0), "constant velocity: y = u (infinite acceleration at its ends)")
-PARABOLIC = PiecewiseLaw("parabolic", (
-    Piece(0.0, 0.5, (0.0, 0.0, 2.0)),
-    Piece(0.5, 1.0, (-1.0, 4.0, -2.0)),
-), "constant acceleration (parabolic): y = 2u² then 1 - 2(1 - u)²; jerk infinite at u = 0, 1/2, 1")
-SIMPLE_HARMONIC = PiecewiseLaw("simple_harmonic", (
-    Piece(0.0, 1.0, (0.5,), ((-0.5, math.pi, math.pi / 2),)),
-), "simple harmonic: y = (1 - cos(pi u))/2; acceleration jumps at its ends")
-CYCLOIDAL = PiecewiseLaw("cycloidal", (
-    Piece(0.0, 1.0, (0.0, 1.0), ((-1.0 / TWO_PI, TWO_PI, 0.0),)),
-), "cycloidal: y = u - sin(2 pi u)/(2 pi)")
+PARABOLIC = PiecewiseLaw(
+    "parabolic",
+    (
+        Piece(0.0, 0.5, (0.0, 0.0, 2.0)),
+        Piece(0.5, 1.0, (-1.0, 4.0, -2.0)),
+    ),
+    "constant acceleration (parabolic): y = 2u² then 1 - 2(1 - u)²; jerk infinite at u = 0, 1/2, 1",
+)
+SIMPLE_HARMONIC = PiecewiseLaw(
+    "simple_harmonic",
+    (Piece(0.0, 1.0, (0.5,), ((-0.5, math.pi, math.pi / 2),)),),
+    "simple harmonic: y = (1 - cos(pi u))/2; acceleration jumps at its ends",
+)
+CYCLOIDAL = PiecewiseLaw(
+    "cycloidal",
+    (Piece(0.0, 1.0, (0.0, 1.0), ((-1.0 / TWO_PI, TWO_PI, 0.0),)),),
+    "cycloidal: y = u - sin(2 pi u)/(2 pi)",
+)
 POLY_345 = _poly("polynomial_345", (0, 0, 0, 10, -15, 6), "3-4-5 polynomial: y = 10u³ - 15u⁴ + 6u⁵")
-POLY_4567 = _poly("polynomial_4567", (0, 0, 0, 0, 35, -84, 70, -20),
-                  "4-5-6-7 polynomial: y = 35u⁴ - 84u⁵ + 70u⁶ - 20u⁷")
-MODIFIED_TRAPEZOID = _integrate_shape("modified_trapezoid", (
-    Piece(0.0, 1 / 8, (0.0,), ((1.0, FOUR_PI, 0.0),)),
-    Piece(1 / 8, 3 / 8, (1.0,)),
-    Piece(3 / 8, 5 / 8, (0.0,), ((1.0, FOUR_PI, math.pi / 2 - FOUR_PI * 3 / 8),)),
-    Piece(5 / 8, 7 / 8, (-1.0,)),
-    Piece(7 / 8, 1.0, (0.0,), ((1.0, FOUR_PI, -FOUR_PI),)),  # -sin(4 pi (1 - u)) = sin(4 pi u - 4 pi)
-), "modified trapezoid: sine ramps over 1/8, constant acceleration over 1/4")
-MODIFIED_SINE = _integrate_shape("modified_sine", (
-    Piece(0.0, 1 / 8, (0.0,), ((1.0, FOUR_PI, 0.0),)),
-    Piece(1 / 8, 7 / 8, (0.0,), ((1.0, FOUR_PI / 3, math.pi / 2 - FOUR_PI / 3 / 8),)),
-    Piece(7 / 8, 1.0, (0.0,), ((1.0, FOUR_PI, -FOUR_PI),)),
-), "modified sine: quarter-period sine of period 1/2 at the ends, 3/2 in the middle")
+POLY_4567 = _poly(
+    "polynomial_4567", (0, 0, 0, 0, 35, -84, 70, -20), "4-5-6-7 polynomial: y = 35u⁴ - 84u⁵ + 70u⁶ - 20u⁷"
+)
+MODIFIED_TRAPEZOID = _integrate_shape(
+    "modified_trapezoid",
+    (
+        Piece(0.0, 1 / 8, (0.0,), ((1.0, FOUR_PI, 0.0),)),
+        Piece(1 / 8, 3 / 8, (1.0,)),
+        Piece(3 / 8, 5 / 8, (0.0,), ((1.0, FOUR_PI, math.pi / 2 - FOUR_PI * 3 / 8),)),
+        Piece(5 / 8, 7 / 8, (-1.0,)),
+        Piece(7 / 8, 1.0, (0.0,), ((1.0, FOUR_PI, -FOUR_PI),)),  # -sin(4 pi (1 - u)) = sin(4 pi u - 4 pi)
+    ),
+    "modified trapezoid: sine ramps over 1/8, constant acceleration over 1/4",
+)
+MODIFIED_SINE = _integrate_shape(
+    "modified_sine",
+    (
+        Piece(0.0, 1 / 8, (0.0,), ((1.0, FOUR_PI, 0.0),)),
+        Piece(1 / 8, 7 / 8, (0.0,), ((1.0, FOUR_PI / 3, math.pi / 2 - FOUR_PI / 3 / 8),)),
+        Piece(7 / 8, 1.0, (0.0,), ((1.0, FOUR_PI, -FOUR_PI),)),
+    ),
+    "modified sine: quarter-period sine of period 1/2 at the ends, 3/2 in the middle",
+)
 
 #: every named law, by the name used in cam files
-LAWS: dict[str, PiecewiseLaw] = {law.name: law for law in (
-    DWELL, UNIFORM_VELOCITY, PARABOLIC, SIMPLE_HARMONIC, CYCLOIDAL, POLY_345, POLY_4567,
-    MODIFIED_TRAPEZOID, MODIFIED_SINE)}
-ALIASES = {"constant_velocity": "uniform_velocity", "constant_acceleration": "parabolic", "harmonic": "simple_harmonic",
-           "shm": "simple_harmonic", "345": "polynomial_345", "4567": "polynomial_4567"}
+LAWS: dict[str, PiecewiseLaw] = {
+    law.name: law
+    for law in (
+        DWELL,
+        UNIFORM_VELOCITY,
+        PARABOLIC,
+        SIMPLE_HARMONIC,
+        CYCLOIDAL,
+        POLY_345,
+        POLY_4567,
+        MODIFIED_TRAPEZOID,
+        MODIFIED_SINE,
+    )
+}
+ALIASES = {
+    "constant_velocity": "uniform_velocity",
+    "constant_acceleration": "parabolic",
+    "harmonic": "simple_harmonic",
+    "shm": "simple_harmonic",
+    "345": "polynomial_345",
+    "4567": "polynomial_4567",
+}
 
 
 def get_law(name: str) -> PiecewiseLaw:

@@ -14,8 +14,9 @@ from .files import CamDesign
 from .profile import _arm_start, follower_path
 
 
-def cam_follower_mechanism(cam_data: dict, design: CamDesign, *, output_arm: float | None = None,
-                           coupler: float | None = None) -> dict:
+def cam_follower_mechanism(
+    cam_data: dict, design: CamDesign, *, output_arm: float | None = None, coupler: float | None = None
+) -> dict:
     """A mechanism description: the cam turning at its speed and its follower.
 
     Parameters
@@ -49,19 +50,29 @@ def cam_follower_mechanism(cam_data: dict, design: CamDesign, *, output_arm: flo
             h = b[1] - 0.0
             if coupler is None or coupler <= abs(h):
                 raise ValueError("the coupler must be longer than the output pin's height above the slider line")
-            c = [b[0] + math.sqrt(coupler ** 2 - h ** 2), 0.0]
+            c = [b[0] + math.sqrt(coupler**2 - h**2), 0.0]
             bodies.update({"coupler": None, "slider": None})
             joints["B"] = {"type": "revolute", "links": ["follower", "coupler"], "at": b}
             joints["C"] = {"type": "revolute", "links": ["coupler", "slider"], "at": c}
             joints["way"] = {"type": "prismatic", "links": ["ground", "slider"], "at": c, "axis": 0.0}
     else:
         raise ValueError(f"the planar cam joint takes knife-edge and roller followers, not {f.type}")
-    joints["contact"] = {"type": "cam", "links": ["cam", "follower"], "profile": cam_data, "centre": [0.0, 0.0],
-                         "follower_point": pt}
+    joints["contact"] = {
+        "type": "cam",
+        "links": ["cam", "follower"],
+        "profile": cam_data,
+        "centre": [0.0, 0.0],
+        "follower_point": pt,
+    }
     return {
         "name": f"{design.name} (cam-driven)",
         "bodies": bodies,
         "joints": joints,
-        "drivers": {"cam": {"type": "angle", "joint": "O",
-                            "motion": {"type": "constant_speed", "speed": f.sigma * design.speed, "start": 0.0}}},
+        "drivers": {
+            "cam": {
+                "type": "angle",
+                "joint": "O",
+                "motion": {"type": "constant_speed", "speed": f.sigma * design.speed, "start": 0.0},
+            }
+        },
     }

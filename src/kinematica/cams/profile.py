@@ -99,7 +99,9 @@ class Follower:
         """Every problem of the geometry (empty when it can be built)."""
         p = []
         if self.type not in FOLLOWER_TYPES:
-            return [Problem((*loc, "type"), f"unknown follower {self.type!r}; choose one of {', '.join(FOLLOWER_TYPES)}")]
+            return [
+                Problem((*loc, "type"), f"unknown follower {self.type!r}; choose one of {', '.join(FOLLOWER_TYPES)}")
+            ]
         if self.rotation not in ("ccw", "cw"):
             p.append(Problem((*loc, "rotation"), f"choose 'ccw' or 'cw', got {self.rotation!r}"))
         if not self.base_radius > 0:
@@ -107,12 +109,21 @@ class Follower:
         if self.roller_radius < 0:
             p.append(Problem((*loc, "roller_radius"), f"must not be negative, got {self.roller_radius:g} m"))
         if self.type in ("roller", "oscillating_roller") and not self.roller_radius > 0:
-            p.append(Problem((*loc, "roller_radius"), "a roller follower needs a positive roller radius "
-                                                      "(use knife_edge for none)"))
+            p.append(
+                Problem(
+                    (*loc, "roller_radius"),
+                    "a roller follower needs a positive roller radius (use knife_edge for none)",
+                )
+            )
         rp = self.prime_radius
         if self.type in ("knife_edge", "roller") and abs(self.offset) >= rp:
-            p.append(Problem((*loc, "offset"), f"the offset {self.offset:g} m must be smaller than the prime-circle "
-                                               f"radius {rp:g} m (base + roller radius)"))
+            p.append(
+                Problem(
+                    (*loc, "offset"),
+                    f"the offset {self.offset:g} m must be smaller than the prime-circle "
+                    f"radius {rp:g} m (base + roller radius)",
+                )
+            )
         if self.type in OSCILLATING and not self.pivot_distance > 0:
             p.append(Problem((*loc, "pivot_distance"), f"must be positive, got {self.pivot_distance:g} m"))
         if self.type == "oscillating_roller":
@@ -120,12 +131,21 @@ class Follower:
             if not l > 0:
                 p.append(Problem((*loc, "arm_length"), f"must be positive, got {l:g} m"))
             elif not abs(d - l) < rp < d + l:
-                p.append(Problem((*loc, "arm_length"), f"the roller cannot reach the prime circle (radius {rp:g} m) "
-                                                       f"with a {l:g} m arm pivoted {d:g} m from the cam centre"))
+                p.append(
+                    Problem(
+                        (*loc, "arm_length"),
+                        f"the roller cannot reach the prime circle (radius {rp:g} m) "
+                        f"with a {l:g} m arm pivoted {d:g} m from the cam centre",
+                    )
+                )
         if self.type == "oscillating_flat_face" and self.pivot_distance > 0:
             if not abs(self.base_radius - self.face_offset) < self.pivot_distance:
-                p.append(Problem((*loc, "pivot_distance"), "the face cannot touch the base circle: need "
-                                                           "|base_radius - face_offset| < pivot_distance"))
+                p.append(
+                    Problem(
+                        (*loc, "pivot_distance"),
+                        "the face cannot touch the base circle: need |base_radius - face_offset| < pivot_distance",
+                    )
+                )
         return p
 
 
@@ -250,9 +270,12 @@ class CamProfile:
         out = {
             "follower": self.follower.type,
             "base_radius": self.follower.base_radius,
-            "max_pressure_angle_deg": math.degrees(pa), "max_pressure_angle_at_deg": math.degrees(pa_at),
-            "min_convex_radius": rc, "min_convex_radius_at_deg": math.degrees(rc_at),
-            "min_concave_radius": rv, "min_concave_radius_at_deg": math.degrees(rv_at),
+            "max_pressure_angle_deg": math.degrees(pa),
+            "max_pressure_angle_at_deg": math.degrees(pa_at),
+            "min_convex_radius": rc,
+            "min_convex_radius_at_deg": math.degrees(rc_at),
+            "min_concave_radius": rv,
+            "min_concave_radius_at_deg": math.degrees(rv_at),
             "undercut_deg": [[math.degrees(a), math.degrees(b)] for a, b in self.undercut_ranges()],
         }
         if self.pitch_radius_of_curvature is not None:
@@ -311,20 +334,20 @@ def follower_path(program: MotionProgram, f: Follower, theta):
     """
     s, v, a = program.evaluate(theta, 2)
     if f.type in ("knife_edge", "roller"):
-        d = math.sqrt(f.prime_radius ** 2 - f.offset ** 2)
+        d = math.sqrt(f.prime_radius**2 - f.offset**2)
         G = np.stack((np.full_like(s, f.offset), d + s), axis=-1)
         G1 = np.stack((np.zeros_like(v), v), axis=-1)
         G2 = np.stack((np.zeros_like(a), a), axis=-1)
         u = np.broadcast_to(np.array([0.0, 1.0]), G.shape)
         return G, G1, G2, u
-    g = _arm_start(f) - s        # roller moves away from the cam as S grows
+    g = _arm_start(f) - s  # roller moves away from the cam as S grows
     g1, g2 = -v, -a
     e = np.stack((np.cos(g), np.sin(g)), axis=-1)
     ep = _J(e)
     L = f.arm_length
     G = np.array([f.pivot_distance, 0.0]) + L * e
     G1 = L * g1[:, None] * ep
-    G2 = L * (g2[:, None] * ep - (g1 ** 2)[:, None] * e)
+    G2 = L * (g2[:, None] * ep - (g1**2)[:, None] * e)
     return G, G1, G2, ep
 
 
@@ -361,14 +384,21 @@ def _flat_support(program, f, th):
         D = f.pivot_distance
         h = D * np.cos(ag) + f.face_offset
         h1 = -D * np.sin(ag) * ag1
-        h2 = -D * np.cos(ag) * ag1 ** 2 - D * np.sin(ag) * ag2
+        h2 = -D * np.cos(ag) * ag1**2 - D * np.sin(ag) * ag2
     al = ag - sg * th
     al1 = ag1 - sg
     return h, h1, h2, ag, al, al1, ag2  # alpha'' = ag2
 
 
-def cam_profile(program: MotionProgram, follower: Follower, n: int = 721, *, theta=None,
-                check: bool = True, source: str | None = None) -> CamProfile:
+def cam_profile(
+    program: MotionProgram,
+    follower: Follower,
+    n: int = 721,
+    *,
+    theta=None,
+    check: bool = True,
+    source: str | None = None,
+) -> CamProfile:
     """Synthesise a disk cam for a motion program and a follower.
 
     Parameters
@@ -397,9 +427,14 @@ def cam_profile(program: MotionProgram, follower: Follower, n: int = 721, *, the
     f = follower
     problems = f.validate()
     if program.kind != f.kind:
-        problems.append(Problem(("follower", "type"), f"a {f.type} follower needs a program of "
-                                                      f"{'angles' if f.kind == 'angle' else 'lengths'} "
-                                                      f"(the program's displacement is a {program.kind})"))
+        problems.append(
+            Problem(
+                ("follower", "type"),
+                f"a {f.type} follower needs a program of "
+                f"{'angles' if f.kind == 'angle' else 'lengths'} "
+                f"(the program's displacement is a {program.kind})",
+            )
+        )
     if problems:
         raise CamError(problems, source)
     th = np.linspace(0.0, TWO_PI, n, endpoint=False) if theta is None else np.atleast_1d(np.asarray(theta, float))
@@ -412,7 +447,7 @@ def cam_profile(program: MotionProgram, follower: Follower, n: int = 721, *, the
         with np.errstate(divide="ignore", invalid="ignore"):
             t = P1 / speed[:, None]
             n_out = sg * _J(t)
-            kappa = -sg * _cross(P1, P2) / speed ** 3
+            kappa = -sg * _cross(P1, P2) / speed**3
             rho_p = 1.0 / kappa
         surface = P - f.roller_radius * n_out
         rho_s = rho_p - f.roller_radius
@@ -423,7 +458,7 @@ def cam_profile(program: MotionProgram, follower: Follower, n: int = 721, *, the
     else:
         h, h1, h2, ag, al, al1, al2 = _flat_support(program, f, th)
         ha = h1 / al1
-        haa = (h2 * al1 - h1 * al2) / al1 ** 3
+        haa = (h2 * al1 - h1 * al2) / al1**3
         nu = np.stack((np.cos(al), np.sin(al)), axis=-1)
         nup = _J(nu)
         surface = h[:, None] * nu + ha[:, None] * nup
@@ -445,8 +480,11 @@ def cam_profile(program: MotionProgram, follower: Follower, n: int = 721, *, the
     if check:
         ranges = prof.undercut_ranges()
         if ranges:
-            raise UndercutError([Problem(("follower",), _undercut_message(prof, lo, hi)) for lo, hi in ranges],
-                                source, cam_angles=np.array(ranges))
+            raise UndercutError(
+                [Problem(("follower",), _undercut_message(prof, lo, hi)) for lo, hi in ranges],
+                source,
+                cam_angles=np.array(ranges),
+            )
     return prof
 
 
@@ -461,26 +499,39 @@ def _segment_at(program, theta):
 def _undercut_message(prof: CamProfile, lo, hi) -> str:
     f = prof.follower
     k = int(np.argmin(np.abs(prof.theta - lo)))
-    where = (f"at cam angle {math.degrees(lo):.4g}°" if hi - lo < 1e-12 else
-             f"from cam angle {math.degrees(lo):.4g}° to {math.degrees(hi):.4g}°")
+    where = (
+        f"at cam angle {math.degrees(lo):.4g}°"
+        if hi - lo < 1e-12
+        else f"from cam angle {math.degrees(lo):.4g}° to {math.degrees(hi):.4g}°"
+    )
     seg = _segment_at(prof.program, 0.5 * (lo + hi))
     if f.type in FLAT_FOLLOWERS:
         sel = (prof.theta >= lo) & (prof.theta <= hi)
         worst = float(np.min(prof.radius_of_curvature[sel]))
-        return (f"the cam surface has a cusp {where} (segment {seg!r}): the radius of curvature "
-                f"{'Rb + S + A' if f.type == 'flat_face' else 'h + h″'} falls to {worst:.6g} m ≤ 0; "
-                f"enlarge the base radius ({f.base_radius:.6g} m) or soften the motion")
+        return (
+            f"the cam surface has a cusp {where} (segment {seg!r}): the radius of curvature "
+            f"{'Rb + S + A' if f.type == 'flat_face' else 'h + h″'} falls to {worst:.6g} m ≤ 0; "
+            f"enlarge the base radius ({f.base_radius:.6g} m) or soften the motion"
+        )
     sel = (prof.theta >= lo) & (prof.theta <= hi)
     rp = prof.pitch_radius_of_curvature[sel]
     worst = float(np.min(rp[rp > 0])) if np.any(rp > 0) else float(prof.pitch_radius_of_curvature[k])
-    return (f"the roller (radius {f.roller_radius:.6g} m) is larger than the pitch curve's radius of curvature "
-            f"({worst:.6g} m) {where} (segment {seg!r}): the surface undercuts; use a smaller roller or a larger "
-            f"base radius ({f.base_radius:.6g} m)")
+    return (
+        f"the roller (radius {f.roller_radius:.6g} m) is larger than the pitch curve's radius of curvature "
+        f"({worst:.6g} m) {where} (segment {seg!r}): the surface undercuts; use a smaller roller or a larger "
+        f"base radius ({f.base_radius:.6g} m)"
+    )
 
 
-def size_base_circle(program: MotionProgram, follower: Follower, *, max_pressure_angle: float | None = None,
-                     min_radius_of_curvature: float | None = None, n: int = 1441,
-                     upper: float | None = None) -> float:
+def size_base_circle(
+    program: MotionProgram,
+    follower: Follower,
+    *,
+    max_pressure_angle: float | None = None,
+    min_radius_of_curvature: float | None = None,
+    n: int = 1441,
+    upper: float | None = None,
+) -> float:
     """Smallest base radius meeting a pressure-angle and/or a curvature limit.
 
     Parameters
@@ -513,9 +564,15 @@ def size_base_circle(program: MotionProgram, follower: Follower, *, max_pressure
     if max_pressure_angle is None and min_radius_of_curvature is None:
         raise CamError([Problem((), "give a maximum pressure angle or a minimum radius of curvature")])
     th = np.linspace(0.0, TWO_PI, n, endpoint=False)
-    scale = max(program.stroke if program.kind == "length" else program.stroke * max(follower.arm_length,
-                                                                                       follower.pivot_distance, 1e-3),
-                follower.roller_radius, abs(follower.offset), abs(follower.face_offset), 1e-6)
+    scale = max(
+        program.stroke
+        if program.kind == "length"
+        else program.stroke * max(follower.arm_length, follower.pivot_distance, 1e-3),
+        follower.roller_radius,
+        abs(follower.offset),
+        abs(follower.face_offset),
+        1e-6,
+    )
 
     def margin(rb):
         f = replace(follower, base_radius=rb)
@@ -577,8 +634,15 @@ class PitchCurve:
 
     def __init__(self, program: MotionProgram, follower: Follower, n_table: int = 4096):
         if not follower.is_point:
-            raise CamError([Problem(("follower", "type"), f"a {follower.type} follower has no pitch curve; the "
-                                                          "planar cam joint takes knife-edge and roller followers")])
+            raise CamError(
+                [
+                    Problem(
+                        ("follower", "type"),
+                        f"a {follower.type} follower has no pitch curve; the "
+                        "planar cam joint takes knife-edge and roller followers",
+                    )
+                ]
+            )
         self.program, self.follower = program, follower
         th = np.linspace(0.0, TWO_PI, n_table + 1)
         P, P1, _ = pitch_curve(program, follower, th)
@@ -586,9 +650,16 @@ class PitchCurve:
         sign = np.sign(np.median(dpsi))
         if not np.all(dpsi * sign > 0):
             k = int(np.argmax(dpsi * sign <= 0))
-            raise CamError([Problem(("follower",), f"the pitch curve is not star-shaped about the cam centre near "
-                                                   f"cam angle {math.degrees(th[k]):.4g}°, so it has no polar form "
-                                                   f"r(psi)")])
+            raise CamError(
+                [
+                    Problem(
+                        ("follower",),
+                        f"the pitch curve is not star-shaped about the cam centre near "
+                        f"cam angle {math.degrees(th[k]):.4g}°, so it has no polar form "
+                        f"r(psi)",
+                    )
+                ]
+            )
         self._th = th
         self._psi = np.unwrap(np.arctan2(P[:, 1], P[:, 0]))
         self._sign = sign
@@ -620,10 +691,10 @@ class PitchCurve:
         rho = np.sqrt(rr)
         ps1 = _cross(P, P1) / rr
         rho1 = np.sum(P * P1, axis=-1) / rho
-        rho2 = (np.sum(P1 * P1, axis=-1) + np.sum(P * P2, axis=-1) - rho1 ** 2) / rho
+        rho2 = (np.sum(P1 * P1, axis=-1) + np.sum(P * P2, axis=-1) - rho1**2) / rho
         ps2 = _cross(P, P2) / rr - 2 * ps1 * rho1 / rho
         r1 = rho1 / ps1
-        r2 = (rho2 * ps1 - rho1 * ps2) / ps1 ** 3
+        r2 = (rho2 * ps1 - rho1 * ps2) / ps1**3
         shp = psi.shape
         return rho.reshape(shp), r1.reshape(shp), r2.reshape(shp)
 

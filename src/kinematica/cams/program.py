@@ -110,8 +110,11 @@ class Segment:
         if self.shape is not None:
             p = self.shape.peaks
             b, h = self.duration, abs(self.rise)
-            return {"velocity": h * p["velocity"] / b, "acceleration": h * p["acceleration"] / b ** 2,
-                    "jerk": h * p["jerk"] / b ** 3}
+            return {
+                "velocity": h * p["velocity"] / b,
+                "acceleration": h * p["acceleration"] / b**2,
+                "jerk": h * p["jerk"] / b**3,
+            }
         x = np.linspace(0.0, self.duration, 4001)
         y = np.abs(self.evaluate_local(x))
         return {"velocity": float(y[1].max()), "acceleration": float(y[2].max()), "jerk": float(y[3].max())}
@@ -206,7 +209,7 @@ class MotionProgram:
         """
         y = self.evaluate(theta)
         w = 1.0 if omega is None else float(omega)
-        return {"S": y[0], "V": y[1] * w, "A": y[2] * w ** 2, "J": y[3] * w ** 3}
+        return {"S": y[0], "V": y[1] * w, "A": y[2] * w**2, "J": y[3] * w**3}
 
     def continuity(self, tol: float | None = None) -> list[Junction]:
         """Jumps of S, V, A and J at every junction, the 360°→0° wrap included.
@@ -282,8 +285,11 @@ def motion_program(segments, kind: str = "length", name: str = "", *, loc=("segm
         nm = d.name or f"segment {k + 1}"
         where = (*loc, k)
         if not d.duration > 0:
-            problems.append(Problem((*where, "duration"), f"{nm!r}: the duration must be positive, got "
-                                                          f"{math.degrees(d.duration):g}°"))
+            problems.append(
+                Problem(
+                    (*where, "duration"), f"{nm!r}: the duration must be positive, got {math.degrees(d.duration):g}°"
+                )
+            )
             continue
         if d.law == "polynomial":
             st = dict(d.start or {})
@@ -295,8 +301,16 @@ def motion_program(segments, kind: str = "length", name: str = "", *, loc=("segm
             except ValueError as exc:
                 problems.append(Problem(where, f"{nm!r}: {exc}"))
                 continue
-            seg = Segment(nm, "polynomial", start, d.duration, float(st["s"]), float(en["s"] - st["s"]),
-                          None, tuple(float(x) for x in c))
+            seg = Segment(
+                nm,
+                "polynomial",
+                start,
+                d.duration,
+                float(st["s"]),
+                float(en["s"] - st["s"]),
+                None,
+                tuple(float(x) for x in c),
+            )
         else:
             try:
                 law = get_law(d.law)
@@ -307,8 +321,12 @@ def motion_program(segments, kind: str = "length", name: str = "", *, loc=("segm
             if law.name == "dwell" and d.rise:
                 problems.append(Problem((*where, "rise"), f"{nm!r}: a dwell cannot rise or fall"))
             if law.name != "dwell" and d.rise == 0:
-                problems.append(Problem((*where, "rise"), f"{nm!r}: a {law.name} segment needs a non-zero rise "
-                                                          f"or fall (use 'dwell' for none)"))
+                problems.append(
+                    Problem(
+                        (*where, "rise"),
+                        f"{nm!r}: a {law.name} segment needs a non-zero rise or fall (use 'dwell' for none)",
+                    )
+                )
             seg = Segment(nm, law.name, start, d.duration, s, rise, law)
         compiled.append(seg)
         start += d.duration
@@ -321,15 +339,19 @@ def motion_program(segments, kind: str = "length", name: str = "", *, loc=("segm
         for k, d in enumerate(segments):
             acc += max(d.duration, 0.0)
             if acc > TWO_PI * (1 + COVER_TOL):
-                detail = (f"; segment {k + 1} ({d.name or 'unnamed'!r}) runs past 360°, to "
-                          f"{math.degrees(acc):.6g}°")
+                detail = f"; segment {k + 1} ({d.name or 'unnamed'!r}) runs past 360°, to {math.degrees(acc):.6g}°"
                 break
         else:
             last = segments[-1].name or f"segment {len(segments)}"
             detail = f"; the last segment ({last!r}) ends at {math.degrees(total):.6g}°"
-        problems.append(Problem(tuple(loc), f"the segments cover {math.degrees(total):.6g}°, "
-                                            f"{'short of' if short > 0 else 'more than'} 360° by "
-                                            f"{abs(short):.6g}°{detail}"))
+        problems.append(
+            Problem(
+                tuple(loc),
+                f"the segments cover {math.degrees(total):.6g}°, "
+                f"{'short of' if short > 0 else 'more than'} 360° by "
+                f"{abs(short):.6g}°{detail}",
+            )
+        )
     if not segments:
         problems.append(Problem(tuple(loc), "a program needs at least one segment"))
     if compiled and not problems:
@@ -337,10 +359,14 @@ def motion_program(segments, kind: str = "length", name: str = "", *, loc=("segm
         s_last = compiled[-1].s0 + compiled[-1].rise
         span = max(max(abs(x.s0), abs(x.s0 + x.rise)) for x in compiled) or 1.0
         if abs(s_last - s_first) > 1e-9 * span:
-            problems.append(Problem((*loc, len(compiled) - 1),
-                                    f"the follower does not return to its start over the revolution: it ends "
-                                    f"segment {compiled[-1].name!r} at {s_last:.6g}, starts at {s_first:.6g} "
-                                    f"(net rise {s_last - s_first:.6g})"))
+            problems.append(
+                Problem(
+                    (*loc, len(compiled) - 1),
+                    f"the follower does not return to its start over the revolution: it ends "
+                    f"segment {compiled[-1].name!r} at {s_last:.6g}, starts at {s_first:.6g} "
+                    f"(net rise {s_last - s_first:.6g})",
+                )
+            )
     if problems:
         raise CamError(problems)
     prog = MotionProgram(tuple(compiled), kind, name)

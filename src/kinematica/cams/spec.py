@@ -42,8 +42,10 @@ class SegmentSpec(_Spec):
     """One segment of the follower motion program."""
 
     name: str | None = None
-    law: str = Field(description="dwell, uniform_velocity, parabolic, simple_harmonic, cycloidal, polynomial_345, "
-                                 "polynomial_4567, modified_trapezoid, modified_sine, or polynomial")
+    law: str = Field(
+        description="dwell, uniform_velocity, parabolic, simple_harmonic, cycloidal, polynomial_345, "
+        "polynomial_4567, modified_trapezoid, modified_sine, or polynomial"
+    )
     duration: Quantity = Field(description="cam angle of the segment")
     rise: Quantity | None = None
     fall: Quantity | None = None

@@ -21,8 +21,12 @@ from .errors import EXIT_INPUT, EXIT_INTERNAL, CommandExit, exit_code_for, messa
 
 __all__ = ["app", "main", "entry"]
 
-app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
-                  help="kinematica: kinematic analysis of planar mechanisms.")
+app = typer.Typer(
+    add_completion=False,
+    no_args_is_help=True,
+    pretty_exceptions_enable=False,
+    help="kinematica: kinematic analysis of planar mechanisms.",
+)
 
 app.command("analyze")(linkage.analyze)
 app.command("simulate")(simulate.simulate)
@@ -70,5 +74,5 @@ def main(argv=None) -> int:
 def entry():
     """Console-script wrapper: exits with :func:`main`'s code."""
     code = main()
-    sys.unraisablehook = lambda unraisable: None   # destructors at interpreter exit print nothing
+    sys.unraisablehook = lambda unraisable: None  # destructors at interpreter exit print nothing
     sys.exit(code)

@@ -28,14 +28,23 @@ from .common import (
 )
 from .output import OutputFolder
 
-CAM_FILES = ("svaj.csv", "profile_data.csv", "profile.csv", "profile.dxf", "profile.svg", "summary.json", "*.png",
-             "report.html")
+CAM_FILES = (
+    "svaj.csv",
+    "profile_data.csv",
+    "profile.csv",
+    "profile.dxf",
+    "profile.svg",
+    "summary.json",
+    "*.png",
+    "report.html",
+)
 
 
 def write_csv_table(path: Path, cols: dict) -> Path:
     keys = list(cols)
-    np.savetxt(path, np.column_stack([cols[k] for k in keys]), delimiter=",", header=",".join(keys),
-               comments="", fmt="%.12g")
+    np.savetxt(
+        path, np.column_stack([cols[k] for k in keys]), delimiter=",", header=",".join(keys), comments="", fmt="%.12g"
+    )
     return path
 
 
@@ -66,22 +75,50 @@ def cam(
     exp = cam_profile(design.program, design.follower, theta=th_exp, check=False)
     prog = design.program
     summary = {
-        "file": str(file), "name": design.name, "speed_rad_s": design.speed,
-        "junctions": [{"angle_deg": math.degrees(j.angle), "before": j.before, "after": j.after,
-                       "jumps": j.jumps, "discontinuous": list(j.discontinuous)} for j in prog.continuity()],
+        "file": str(file),
+        "name": design.name,
+        "speed_rad_s": design.speed,
+        "junctions": [
+            {
+                "angle_deg": math.degrees(j.angle),
+                "before": j.before,
+                "after": j.after,
+                "jumps": j.jumps,
+                "discontinuous": list(j.discontinuous),
+            }
+            for j in prog.continuity()
+        ],
         "warnings": list(prog.warnings),
-        "peaks_per_rad": prog.peaks(), "peaks_per_s": prog.peaks(design.speed),
-        "segments": [{"name": s.name, "law": s.law, "start_deg": math.degrees(s.start),
-                      "duration_deg": math.degrees(s.duration), "rise": s.rise, "peaks_per_rad": s.peaks()}
-                     for s in prog.segments],
-        "profile": prof.summary(), "export_points": int(len(th_exp)),
+        "peaks_per_rad": prog.peaks(),
+        "peaks_per_s": prog.peaks(design.speed),
+        "segments": [
+            {
+                "name": s.name,
+                "law": s.law,
+                "start_deg": math.degrees(s.start),
+                "duration_deg": math.degrees(s.duration),
+                "rise": s.rise,
+                "peaks_per_rad": s.peaks(),
+            }
+            for s in prog.segments
+        ],
+        "profile": prof.summary(),
+        "export_points": int(len(th_exp)),
     }
     with writer as w:
         files = [write_csv_table(w.file("svaj.csv"), P.svaj_table(prog, prof.theta, design.speed))]
-        files.append(write_csv_table(w.file("profile_data.csv"), {
-            "theta_deg": np.degrees(prof.theta), "x": prof.surface[:, 0], "y": prof.surface[:, 1],
-            "pressure_angle_deg": np.degrees(prof.pressure_angle),
-            "radius_of_curvature": prof.radius_of_curvature}))
+        files.append(
+            write_csv_table(
+                w.file("profile_data.csv"),
+                {
+                    "theta_deg": np.degrees(prof.theta),
+                    "x": prof.surface[:, 0],
+                    "y": prof.surface[:, 1],
+                    "pressure_angle_deg": np.degrees(prof.pressure_angle),
+                    "radius_of_curvature": prof.radius_of_curvature,
+                },
+            )
+        )
         if "csv" in design.formats:
             files.append(export.write_csv(exp, w.file("profile.csv"), lunit))
         if "dxf" in design.formats:
@@ -95,8 +132,13 @@ def cam(
             files.append(P.plot_profile(prof, w.file("profile.png"), max(design.positions, 1)))
             files.append(P.plot_profile_data(prof, w.file("pressure_curvature.png")))
         images = [f for f in files if Path(f).suffix.lower() in (".png", ".svg")]
-        write_simple_report(w.file("report.html"), f"Cam: {design.name}", report_summary(design, prof, summary),
-                            images, list(prog.warnings))
+        write_simple_report(
+            w.file("report.html"),
+            f"Cam: {design.name}",
+            report_summary(design, prof, summary),
+            images,
+            list(prog.warnings),
+        )
     for warning in prog.warnings:
         print_error(warning, "warning")
     if as_json:
@@ -104,15 +146,25 @@ def cam(
         return
     if not quiet:
         s = prof.summary()
-        out_console.print(f"{design.name}: {design.follower.type}, base radius "
-                          f"{design.follower.base_radius:.6g} m", highlight=False, markup=False)
-        out_console.print(f"  max pressure angle {s['max_pressure_angle_deg']:.3f}° at "
-                          f"{s['max_pressure_angle_at_deg']:.2f}°; min convex radius {s['min_convex_radius']:.6g} m "
-                          f"at {s['min_convex_radius_at_deg']:.2f}°", highlight=False, markup=False)
+        out_console.print(
+            f"{design.name}: {design.follower.type}, base radius {design.follower.base_radius:.6g} m",
+            highlight=False,
+            markup=False,
+        )
+        out_console.print(
+            f"  max pressure angle {s['max_pressure_angle_deg']:.3f}° at "
+            f"{s['max_pressure_angle_at_deg']:.2f}°; min convex radius {s['min_convex_radius']:.6g} m "
+            f"at {s['min_convex_radius_at_deg']:.2f}°",
+            highlight=False,
+            markup=False,
+        )
         pk = summary["peaks_per_s"]
-        out_console.print(f"  peaks at {design.speed:.6g} rad/s: V {pk['velocity']['value']:.6g}, "
-                          f"A {pk['acceleration']['value']:.6g}, J {pk['jerk']['value']:.6g} (SI)",
-                          highlight=False, markup=False)
+        out_console.print(
+            f"  peaks at {design.speed:.6g} rad/s: V {pk['velocity']['value']:.6g}, "
+            f"A {pk['acceleration']['value']:.6g}, J {pk['jerk']['value']:.6g} (SI)",
+            highlight=False,
+            markup=False,
+        )
         out_console.print(f"results written to {out}/", highlight=False, markup=False)
 
 
@@ -120,20 +172,25 @@ def report_summary(design, prof, summary: dict) -> dict:
     """The short table of the cam report: what the command prints, plus the segments."""
     s = prof.summary()
     pk = summary["peaks_per_s"]
-    out = {"file": summary["file"], "follower": design.follower.type,
-           "base radius [m]": design.follower.base_radius, "speed [rad/s]": design.speed,
-           "max pressure angle [deg]": s["max_pressure_angle_deg"],
-           "max pressure angle at [deg]": s["max_pressure_angle_at_deg"],
-           "min convex radius [m]": s["min_convex_radius"],
-           "min convex radius at [deg]": s["min_convex_radius_at_deg"]}
+    out = {
+        "file": summary["file"],
+        "follower": design.follower.type,
+        "base radius [m]": design.follower.base_radius,
+        "speed [rad/s]": design.speed,
+        "max pressure angle [deg]": s["max_pressure_angle_deg"],
+        "max pressure angle at [deg]": s["max_pressure_angle_at_deg"],
+        "min convex radius [m]": s["min_convex_radius"],
+        "min convex radius at [deg]": s["min_convex_radius_at_deg"],
+    }
     for k in ("velocity", "acceleration", "jerk"):
         try:
             out[f"peak {k} (SI)"] = pk[k]["value"]
         except (KeyError, TypeError):
             pass
     for seg in summary["segments"]:
-        out[f"segment {seg['name']}"] = (f"{seg['law']}, {seg['start_deg']:.6g}° + {seg['duration_deg']:.6g}°, "
-                                         f"rise {seg['rise']:.6g}")
+        out[f"segment {seg['name']}"] = (
+            f"{seg['law']}, {seg['start_deg']:.6g}° + {seg['duration_deg']:.6g}°, rise {seg['rise']:.6g}"
+        )
     out["export points"] = summary["export_points"]
     return out
 
@@ -156,28 +213,49 @@ def geneva(
     pk = geneva_peaks(g)
     th = np.linspace(-np.pi, np.pi, steps)
     m = geneva_motion(g, th, w)
-    summary = {"slots": g.slots, "crank_radius": g.crank_radius, "centre_distance": g.centre_distance,
-               "wheel_radius": g.wheel_radius, "slot_depth": g.slot_depth,
-               "index_angle_deg": math.degrees(g.index_angle), "dwell_angle_deg": math.degrees(g.dwell_angle),
-               "peak_velocity_ratio": pk["velocity_ratio"], "peak_velocity": pk["velocity_ratio"] * w,
-               "peak_velocity_at_deg": 0.0,
-               "peak_acceleration_ratio": pk["acceleration"], "peak_acceleration": pk["acceleration"] * w * w,
-               "peak_acceleration_at_deg": [-math.degrees(pk["acceleration_at"]), math.degrees(pk["acceleration_at"])],
-               "entry_acceleration_ratio": pk["entry_acceleration"], "crank_speed": w}
+    summary = {
+        "slots": g.slots,
+        "crank_radius": g.crank_radius,
+        "centre_distance": g.centre_distance,
+        "wheel_radius": g.wheel_radius,
+        "slot_depth": g.slot_depth,
+        "index_angle_deg": math.degrees(g.index_angle),
+        "dwell_angle_deg": math.degrees(g.dwell_angle),
+        "peak_velocity_ratio": pk["velocity_ratio"],
+        "peak_velocity": pk["velocity_ratio"] * w,
+        "peak_velocity_at_deg": 0.0,
+        "peak_acceleration_ratio": pk["acceleration"],
+        "peak_acceleration": pk["acceleration"] * w * w,
+        "peak_acceleration_at_deg": [-math.degrees(pk["acceleration_at"]), math.degrees(pk["acceleration_at"])],
+        "entry_acceleration_ratio": pk["entry_acceleration"],
+        "crank_speed": w,
+    }
     if writer is not None:
         with writer as wr:
-            write_csv_table(wr.file("geneva.csv"), {"crank_deg": np.degrees(th), "engaged": m.engaged.astype(int),
-                                                    "wheel_deg": np.degrees(m.wheel_angle),
-                                                    "wheel_omega": m.wheel_velocity,
-                                                    "wheel_alpha": m.wheel_acceleration})
+            write_csv_table(
+                wr.file("geneva.csv"),
+                {
+                    "crank_deg": np.degrees(th),
+                    "engaged": m.engaged.astype(int),
+                    "wheel_deg": np.degrees(m.wheel_angle),
+                    "wheel_omega": m.wheel_velocity,
+                    "wheel_alpha": m.wheel_acceleration,
+                },
+            )
             P.plot_geneva(m, wr.file("geneva.png"))
             wr.file("summary.json").write_text(json_text(summary) + "\n", encoding="utf-8")
     if as_json:
         emit_json(summary)
         return
-    out_console.print(f"Geneva, {g.slots} slots: crank radius {g.crank_radius:.6g} m, centre distance "
-                      f"{g.centre_distance:.6g} m, wheel radius {g.wheel_radius:.6g} m, slot depth "
-                      f"{g.slot_depth:.6g} m", highlight=False)
-    out_console.print(f"  index {summary['index_angle_deg']:.4g}° of crank, dwell {summary['dwell_angle_deg']:.4g}°; "
-                      f"peak ω_w/ω {pk['velocity_ratio']:.5g} at 0°, peak |α_w|/ω² {pk['acceleration']:.5g} at "
-                      f"±{math.degrees(pk['acceleration_at']):.4g}°", highlight=False)
+    out_console.print(
+        f"Geneva, {g.slots} slots: crank radius {g.crank_radius:.6g} m, centre distance "
+        f"{g.centre_distance:.6g} m, wheel radius {g.wheel_radius:.6g} m, slot depth "
+        f"{g.slot_depth:.6g} m",
+        highlight=False,
+    )
+    out_console.print(
+        f"  index {summary['index_angle_deg']:.4g}° of crank, dwell {summary['dwell_angle_deg']:.4g}°; "
+        f"peak ω_w/ω {pk['velocity_ratio']:.5g} at 0°, peak |α_w|/ω² {pk['acceleration']:.5g} at "
+        f"±{math.degrees(pk['acceleration_at']):.4g}°",
+        highlight=False,
+    )

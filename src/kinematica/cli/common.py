@@ -16,9 +16,24 @@ from ..report.jsonout import to_strict_json
 from ..units import UnitError, parse_quantity
 from .errors import bad_input, err_console, print_error
 
-__all__ = ["MAX_SAMPLES", "MAX_FRAMES", "MAX_POINTS", "out_console", "err_console", "print_error", "Progress",
-           "at_least", "positive", "finite", "count", "memory", "quantity", "emit_json", "json_text",
-           "to_strict_json"]
+__all__ = [
+    "MAX_SAMPLES",
+    "MAX_FRAMES",
+    "MAX_POINTS",
+    "out_console",
+    "err_console",
+    "print_error",
+    "Progress",
+    "at_least",
+    "positive",
+    "finite",
+    "count",
+    "memory",
+    "quantity",
+    "emit_json",
+    "json_text",
+    "to_strict_json",
+]
 
 #: the most samples of one sweep, simulation, trajectory or table a command accepts
 MAX_SAMPLES = 10_000_000
@@ -117,8 +132,14 @@ class Progress:
             from rich.progress import BarColumn, TextColumn, TimeRemainingColumn
             from rich.progress import Progress as RichProgress
 
-            self.bar = RichProgress(TextColumn(self.label), BarColumn(), TextColumn("{task.completed}/{task.total}"),
-                                    TimeRemainingColumn(), console=err_console, transient=True)
+            self.bar = RichProgress(
+                TextColumn(self.label),
+                BarColumn(),
+                TextColumn("{task.completed}/{task.total}"),
+                TimeRemainingColumn(),
+                console=err_console,
+                transient=True,
+            )
             self.bar.start()
             self.task = self.bar.add_task("sweep", total=total)
         self.bar.update(self.task, completed=done)

@@ -23,8 +23,20 @@ from rich.text import Text
 from ..errors import AssemblyError, KinematicaError
 from ..units import UnitError
 
-__all__ = ["EXIT_OK", "EXIT_PARTIAL", "EXIT_INPUT", "EXIT_NOTHING", "EXIT_INTERNAL", "CommandExit",
-           "bad_input", "exit_code_for", "message_for", "print_error", "quiet_unraisable", "err_console"]
+__all__ = [
+    "EXIT_OK",
+    "EXIT_PARTIAL",
+    "EXIT_INPUT",
+    "EXIT_NOTHING",
+    "EXIT_INTERNAL",
+    "CommandExit",
+    "bad_input",
+    "exit_code_for",
+    "message_for",
+    "print_error",
+    "quiet_unraisable",
+    "err_console",
+]
 
 EXIT_OK, EXIT_PARTIAL, EXIT_INPUT, EXIT_NOTHING, EXIT_INTERNAL = 0, 1, 2, 3, 4
 
@@ -71,12 +83,14 @@ def message_for(exc: BaseException) -> str:
     if isinstance(exc, CommandExit):
         return exc.message
     if isinstance(exc, MemoryError):
-        return ("not enough memory for this request; ask for fewer samples, points or designs "
-                "(or lower KINEMATICA_MEMORY_BUDGET so that it is refused before it starts)")
+        return (
+            "not enough memory for this request; ask for fewer samples, points or designs "
+            "(or lower KINEMATICA_MEMORY_BUDGET so that it is refused before it starts)"
+        )
     if isinstance(exc, OSError) and exc.filename is not None:
         return f"{exc.filename}: {exc.strerror or exc}"
     if exit_code_for(exc) == EXIT_INTERNAL:
-        return (f"{type(exc).__name__}: {exc}\nplease report this with the command line and the input file(s)")
+        return f"{type(exc).__name__}: {exc}\nplease report this with the command line and the input file(s)"
     return str(exc)
 
 

@@ -36,10 +36,27 @@ def gear_table(gears: dict) -> Table:
     for c in cols:
         t.add_column(c, justify="right")
     for n, g in gears.items():
-        t.add_row(n + (" (int)" if g.internal else ""), str(g.teeth), f"{g.module * 1e3:g}", f"{g.shift:g}",
-                  f"{math.degrees(g.pressure_angle):.4f}", f"{math.degrees(g.helix_angle):g}",
-                  *(_mm(v) for v in (g.pitch_radius, g.base_radius, g.tip_radius, g.root_radius, g.circular_pitch,
-                                     g.base_pitch, g.tooth_thickness, g.tip_thickness)))
+        t.add_row(
+            n + (" (int)" if g.internal else ""),
+            str(g.teeth),
+            f"{g.module * 1e3:g}",
+            f"{g.shift:g}",
+            f"{math.degrees(g.pressure_angle):.4f}",
+            f"{math.degrees(g.helix_angle):g}",
+            *(
+                _mm(v)
+                for v in (
+                    g.pitch_radius,
+                    g.base_radius,
+                    g.tip_radius,
+                    g.root_radius,
+                    g.circular_pitch,
+                    g.base_pitch,
+                    g.tooth_thickness,
+                    g.tip_thickness,
+                )
+            ),
+        )
     return t
 
 
@@ -49,10 +66,19 @@ def pair_table(pairs: dict) -> Table:
         t.add_column(c, justify="right")
     for n, p in pairs.items():
         s = p.summary()
-        t.add_row(n, f"{p.ratio:+.5f}", _mm(s["standard_centre_distance"]), _mm(s["working_centre_distance"]),
-                  f"{math.degrees(s['working_pressure_angle']):.4f}", _mm(s["tip_radius_1"]), _mm(s["tip_radius_2"]),
-                  f"{s['contact_ratio']:.4f}", f"{s['overlap_ratio']:.4f}", _mm(s["backlash"]),
-                  str(len(p.problems())))
+        t.add_row(
+            n,
+            f"{p.ratio:+.5f}",
+            _mm(s["standard_centre_distance"]),
+            _mm(s["working_centre_distance"]),
+            f"{math.degrees(s['working_pressure_angle']):.4f}",
+            _mm(s["tip_radius_1"]),
+            _mm(s["tip_radius_2"]),
+            f"{s['contact_ratio']:.4f}",
+            f"{s['overlap_ratio']:.4f}",
+            _mm(s["backlash"]),
+            str(len(p.problems())),
+        )
     return t
 
 
@@ -124,8 +150,13 @@ def gears(
         with writer as w:
             images = write_outputs(gs, w)
             notes = [] if images else ["no pictures were written (output: svg and picture are off)"]
-            write_simple_report(w.file("report.html"), f"Gears: {gs.name}", gear_report_summary(gs),
-                                [p for p in images if p.suffix.lower() in (".png", ".svg")], notes)
+            write_simple_report(
+                w.file("report.html"),
+                f"Gears: {gs.name}",
+                gear_report_summary(gs),
+                [p for p in images if p.suffix.lower() in (".png", ".svg")],
+                notes,
+            )
         data["written"] = [str(p) for p in w.written]
         for p in w.written:
             con.print(f"wrote {p}", highlight=False, markup=False)
@@ -164,26 +195,34 @@ def gear_report_summary(gs) -> dict:
     """The numbers the ``gears`` tables print, as plain data for the HTML report."""
     out = {"name": gs.name}
     for n, g in gs.gears.items():
-        out[f"gear {n}"] = (f"z {g.teeth}{' (internal)' if g.internal else ''}, m {g.module * 1e3:g} mm, "
-                            f"x {g.shift:g}, r {g.pitch_radius * 1e3:.4f} mm, r_b {g.base_radius * 1e3:.4f} mm, "
-                            f"r_a {g.tip_radius * 1e3:.4f} mm, r_f {g.root_radius * 1e3:.4f} mm")
+        out[f"gear {n}"] = (
+            f"z {g.teeth}{' (internal)' if g.internal else ''}, m {g.module * 1e3:g} mm, "
+            f"x {g.shift:g}, r {g.pitch_radius * 1e3:.4f} mm, r_b {g.base_radius * 1e3:.4f} mm, "
+            f"r_a {g.tip_radius * 1e3:.4f} mm, r_f {g.root_radius * 1e3:.4f} mm"
+        )
     for n, p in gs.pairs.items():
         s = p.summary()
-        out[f"pair {n}"] = (f"ratio {p.ratio:+.5f}, a_w {s['working_centre_distance'] * 1e3:.4f} mm, "
-                            f"α_w {math.degrees(s['working_pressure_angle']):.4f}°, ε_α {s['contact_ratio']:.4f}, "
-                            f"ε_β {s['overlap_ratio']:.4f}, backlash {s['backlash'] * 1e3:.4f} mm, "
-                            f"{len(p.problems())} problem(s)")
+        out[f"pair {n}"] = (
+            f"ratio {p.ratio:+.5f}, a_w {s['working_centre_distance'] * 1e3:.4f} mm, "
+            f"α_w {math.degrees(s['working_pressure_angle']):.4f}°, ε_α {s['contact_ratio']:.4f}, "
+            f"ε_β {s['overlap_ratio']:.4f}, backlash {s['backlash'] * 1e3:.4f} mm, "
+            f"{len(p.problems())} problem(s)"
+        )
     for n, (tr, w) in gs.trains.items():
         res = tr.solve(w)
-        out[f"train {n}"] = ((f"ratio {res.ratio:+.6g}; " if res.ratio is not None else "")
-                             + ", ".join(f"{s} {v * RPM:+.6g} rpm" for s, v in res.shaft_speeds.items()))
+        out[f"train {n}"] = (f"ratio {res.ratio:+.6g}; " if res.ratio is not None else "") + ", ".join(
+            f"{s} {v * RPM:+.6g} rpm" for s, v in res.shaft_speeds.items()
+        )
     for n, (pt, known) in gs.planetary.items():
         tot = pt.table(**known)["total"]
-        out[f"planetary {n}"] = (f"e {pt.train_value:+.6g}; "
-                                 + ", ".join(f"{m} {tot[m] * RPM:+.6g} rpm" for m in ("sun", "planet", "ring", "arm")))
+        out[f"planetary {n}"] = f"e {pt.train_value:+.6g}; " + ", ".join(
+            f"{m} {tot[m] * RPM:+.6g} rpm" for m in ("sun", "planet", "ring", "arm")
+        )
     for n, b in gs.bicycles.items():
-        out[f"bicycle {n}"] = (f"chainrings {' '.join(map(str, b.chainrings))}, sprockets "
-                               f"{' '.join(map(str, b.sprockets))}, hubs {' '.join(f'{h:g}' for h in b.hubs)}")
+        out[f"bicycle {n}"] = (
+            f"chainrings {' '.join(map(str, b.chainrings))}, sprockets "
+            f"{' '.join(map(str, b.sprockets))}, hubs {' '.join(f'{h:g}' for h in b.hubs)}"
+        )
     return out
 
 

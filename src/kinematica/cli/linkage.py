@@ -25,8 +25,16 @@ from .output import OutputFolder, check_output_file
 
 METHODS = ("auto", "closed_form", "dyads", "newton")
 #: files ``analyze`` may write (stale ones of an older run are removed)
-ANALYZE_FILES = ("results.csv", "results.parquet", "summary.json", "summary.txt", "*.png", "diagram.svg",
-                 "animation.gif", "report.html")
+ANALYZE_FILES = (
+    "results.csv",
+    "results.parquet",
+    "summary.json",
+    "summary.txt",
+    "*.png",
+    "diagram.svg",
+    "animation.gif",
+    "report.html",
+)
 
 
 def parse_assembly(items: list[str]) -> dict:
@@ -61,8 +69,9 @@ def analyze(
     method: str = typer.Option("auto", "--method", help="auto, closed_form, dyads or newton"),
     assembly: list[str] = typer.Option([], "--assembly", help="JOINT=mirrored to flip a dyad's assembly mode"),
     plots: bool = typer.Option(True, "--plots/--no-plots", help="write PNG plots"),
-    html_report: bool = typer.Option(True, "--report/--no-report",
-                                     help="write report.html, diagram.png/svg and animation.gif"),
+    html_report: bool = typer.Option(
+        True, "--report/--no-report", help="write report.html, diagram.png/svg and animation.gif"
+    ),
     frames: int = typer.Option(36, "--frames", help=f"frames of animation.gif (1 … {MAX_FRAMES})"),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="print nothing but errors"),
     as_json: bool = typer.Option(False, "--json", help="print the summary as JSON on stdout"),
@@ -114,11 +123,17 @@ def analyze(
 
 def print_summary(s: dict, out: Path):
     m = s["mobility"]
-    out_console.print(f"[bold]{s['mechanism']}[/]  mobility {m['numerical']} (Gruebler {m['gruebler']})"
-                      + (f" — {m['explanation']}" if m["explanation"] else ""), highlight=False)
-    out_console.print(f"solver {s['method']}, assembly "
-                      + (", ".join(f"{k}: {v}" for k, v in s["assembly"].items()) or "as sketched")
-                      + f"; {s['assembled']}/{s['samples']} samples assembled", highlight=False)
+    out_console.print(
+        f"[bold]{s['mechanism']}[/]  mobility {m['numerical']} (Gruebler {m['gruebler']})"
+        + (f" — {m['explanation']}" if m["explanation"] else ""),
+        highlight=False,
+    )
+    out_console.print(
+        f"solver {s['method']}, assembly "
+        + (", ".join(f"{k}: {v}" for k, v in s["assembly"].items()) or "as sketched")
+        + f"; {s['assembled']}/{s['samples']} samples assembled",
+        highlight=False,
+    )
     for p in s["singular_positions"]:
         ins = ", ".join(f"{k[:-4]} = {v:.4g}°" for k, v in p.items() if k.endswith("_deg"))
         out_console.print(f"  [yellow]{p['kind']}[/] at t = {p['t']:.4g} s ({ins})")
@@ -128,15 +143,24 @@ def print_summary(s: dict, out: Path):
     for col in ("body", "angle [deg]", "ω [rad/s]", "α [rad/s²]"):
         tab.add_column(col, justify="right" if col != "body" else "left")
     for name, b in s["bodies"].items():
-        tab.add_row(name, f"{b['angle_deg'][0]:.2f} … {b['angle_deg'][1]:.2f}",
-                    f"{b['omega'][0]:.4g} … {b['omega'][1]:.4g}", f"{b['alpha'][0]:.4g} … {b['alpha'][1]:.4g}")
+        tab.add_row(
+            name,
+            f"{b['angle_deg'][0]:.2f} … {b['angle_deg'][1]:.2f}",
+            f"{b['omega'][0]:.4g} … {b['omega'][1]:.4g}",
+            f"{b['alpha'][0]:.4g} … {b['alpha'][1]:.4g}",
+        )
     out_console.print(tab)
     tab = Table(title="named points")
     for col in ("point", "x [m]", "y [m]", "|v| max [m/s]", "|a| max [m/s²]"):
         tab.add_column(col, justify="right" if col != "point" else "left")
     for name, p in s["points"].items():
-        tab.add_row(name, f"{p['x'][0]:.4g} … {p['x'][1]:.4g}", f"{p['y'][0]:.4g} … {p['y'][1]:.4g}",
-                    f"{p['max_speed']:.4g}", f"{p['max_acceleration']:.4g}")
+        tab.add_row(
+            name,
+            f"{p['x'][0]:.4g} … {p['x'][1]:.4g}",
+            f"{p['y'][0]:.4g} … {p['y'][1]:.4g}",
+            f"{p['max_speed']:.4g}",
+            f"{p['max_acceleration']:.4g}",
+        )
     out_console.print(tab)
     out_console.print(f"results written to {out}/", highlight=False, markup=False)
 
@@ -158,15 +182,26 @@ def check(
     else:
         solver = "Newton–Raphson (the topology does not decompose into dyads)"
     if as_json:
-        emit_json({"file": str(file), "valid": True, "name": mech.name, "bodies": mech.n_bodies,
-                   "joints": len(mech.joints), "drivers": len(mech.drivers),
-                   "mobility": {"numerical": mob.numerical, "gruebler": mob.gruebler, "explanation": mob.explanation},
-                   "solver": solver})
+        emit_json(
+            {
+                "file": str(file),
+                "valid": True,
+                "name": mech.name,
+                "bodies": mech.n_bodies,
+                "joints": len(mech.joints),
+                "drivers": len(mech.drivers),
+                "mobility": {"numerical": mob.numerical, "gruebler": mob.gruebler, "explanation": mob.explanation},
+                "solver": solver,
+            }
+        )
         return
-    out_console.print(f"{file}: OK — {mech.name!r}: {mech.n_bodies} bodies, {len(mech.joints)} joint "
-                      f"elements, {len(mech.drivers)} driver(s); mobility {mob.numerical} "
-                      f"(Gruebler {mob.gruebler})"
-                      + (f" — {mob.explanation}" if mob.explanation else ""), highlight=False, markup=False)
+    out_console.print(
+        f"{file}: OK — {mech.name!r}: {mech.n_bodies} bodies, {len(mech.joints)} joint "
+        f"elements, {len(mech.drivers)} driver(s); mobility {mob.numerical} "
+        f"(Gruebler {mob.gruebler})" + (f" — {mob.explanation}" if mob.explanation else ""),
+        highlight=False,
+        markup=False,
+    )
     out_console.print("solver: " + solver, highlight=False, markup=False)
 
 
@@ -202,7 +237,7 @@ def catalogue(
         raise bad_input(f"-o {out}: give a .yaml, .yml or .json file name")
     path = check_output_file(out)
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.stem}.tmp{path.suffix}")   # the suffix picks YAML or JSON
+    tmp = path.with_name(f".{path.stem}.tmp{path.suffix}")  # the suffix picks YAML or JSON
     try:
         save_mechanism(mech, tmp)
         tmp.replace(path)
@@ -264,7 +299,7 @@ def examples(
         if key is None:
             raise bad_input(f"no bundled example {n!r}; `kinematica examples` lists them")
         chosen.append(key)
-    with OutputFolder(out, replace=False) as w:   # adds to the folder: copies the user may have edited stay
+    with OutputFolder(out, replace=False) as w:  # adds to the folder: copies the user may have edited stay
         for key in chosen:
             shutil.copyfile(files[key], w.file(key))
     if as_json:

@@ -171,8 +171,9 @@ class OutputFolder:
             here = parent if os.access(parent, os.W_OK | os.X_OK) or not self.out.exists() else self.out
             self.tmp = Path(tempfile.mkdtemp(prefix=f".{self.out.name or 'out'}.tmp-", dir=here))
         except OSError as exc:
-            raise OutputError(f"{self.option} {self.shown}: cannot create the results folder: "
-                              f"{exc.strerror or exc}") from None
+            raise OutputError(
+                f"{self.option} {self.shown}: cannot create the results folder: {exc.strerror or exc}"
+            ) from None
         return self
 
     def __exit__(self, exc_type, exc, tb) -> bool:
@@ -185,34 +186,38 @@ class OutputFolder:
         return False
 
     def _commit(self) -> None:
-        rels = sorted(p.relative_to(self.tmp).as_posix() for p in self.tmp.rglob("*")
-                      if p.is_file() and p.name != MANIFEST)
+        rels = sorted(
+            p.relative_to(self.tmp).as_posix() for p in self.tmp.rglob("*") if p.is_file() and p.name != MANIFEST
+        )
         if self.replace:
             self._write_manifest(rels)
         try:
             if not self.out.exists():
-                os.rename(self.tmp, self.out)   # one atomic step
+                os.rename(self.tmp, self.out)  # one atomic step
                 self.tmp = None
             else:
                 self._move(rels)
         except OSError as exc:
-            raise OutputError(f"{self.option} {self.shown}: cannot move the results into place: "
-                              f"{exc.strerror or exc}") from None
+            raise OutputError(
+                f"{self.option} {self.shown}: cannot move the results into place: {exc.strerror or exc}"
+            ) from None
         self.written = [self.out / rel for rel in rels]
 
     def _write_manifest(self, rels):
-        (self.tmp / MANIFEST).write_text(json.dumps({"written_by": "kinematica", "files": rels}, indent=1) + "\n",
-                                         encoding="utf-8")
+        (self.tmp / MANIFEST).write_text(
+            json.dumps({"written_by": "kinematica", "files": rels}, indent=1) + "\n", encoding="utf-8"
+        )
 
     def _move(self, rels):
         root = self.out.resolve()
-        for rel in rels:   # check first: a folder in the way must not leave half the files moved
+        for rel in rels:  # check first: a folder in the way must not leave half the files moved
             dest = self.out / rel
             if dest.is_dir():
                 raise OutputError(f"{self.option} {self.shown}: {dest} is a folder; cannot write {rel}")
             if dest.parent.exists() and root != dest.parent.resolve() and root not in dest.parent.resolve().parents:
-                raise OutputError(f"{self.option} {self.shown}: {dest.parent} leads outside the folder; "
-                                  f"cannot write {rel}")
+                raise OutputError(
+                    f"{self.option} {self.shown}: {dest.parent} leads outside the folder; cannot write {rel}"
+                )
         old = set()
         if self.replace:
             old = set(self._old_manifest())
@@ -222,7 +227,7 @@ class OutputFolder:
             dest = self.out / rel
             dest.parent.mkdir(parents=True, exist_ok=True)
             os.replace(self.tmp / rel, dest)
-        for rel in sorted(old - set(rels)):   # stale results of an earlier run
+        for rel in sorted(old - set(rels)):  # stale results of an earlier run
             p = self.out / rel
             if p.is_file() and root in p.resolve().parents:
                 p.unlink()

@@ -70,20 +70,35 @@ def simulate(
     mech = load_mechanism(file)
     unknown = set(efforts) - {d.name for d in mech.drivers}
     if unknown:
-        raise bad_input(f"--effort names no driver: {', '.join(sorted(unknown))} (drivers: "
-                        f"{', '.join(d.name for d in mech.drivers) or 'none'})")
-    memory(6.0 * 8 * samples * (4 * mech.nq + 8), f"a simulation with {samples:,} output samples",
-           "use fewer --samples")
+        raise bad_input(
+            f"--effort names no driver: {', '.join(sorted(unknown))} (drivers: "
+            f"{', '.join(d.name for d in mech.drivers) or 'none'})"
+        )
+    memory(
+        6.0 * 8 * samples * (4 * mech.nq + 8), f"a simulation with {samples:,} output samples", "use fewer --samples"
+    )
     with Progress(quiet or as_json, "simulating") as report:
-        res = run_simulation(mech, t_end, efforts=efforts, method=method, rtol=rtol, atol=atol,
-                             t_eval=np.linspace(0.0, t_end, samples),
-                             progress=lambda t, T: report(round(1000 * t / T), 1000))
+        res = run_simulation(
+            mech,
+            t_end,
+            efforts=efforts,
+            method=method,
+            rtol=rtol,
+            atol=atol,
+            t_eval=np.linspace(0.0, t_end, samples),
+            progress=lambda t, T: report(round(1000 * t / T), 1000),
+        )
     cv = np.asarray(res.constraint_violation, dtype=float)
-    summary = {"file": str(file), "t_end": t_end, "success": bool(res.success), "message": res.message,
-               "steps": int(res.n_steps),
-               "max_constraint_violation": float(np.nanmax(cv)) if np.isfinite(cv).any() else float("nan"),
-               "energy": {"initial": float(res.energy[0]), "final": float(res.energy[-1])},
-               "singular_passages": [float(x) for x in res.singular_passages]}
+    summary = {
+        "file": str(file),
+        "t_end": t_end,
+        "success": bool(res.success),
+        "message": res.message,
+        "steps": int(res.n_steps),
+        "max_constraint_violation": float(np.nanmax(cv)) if np.isfinite(cv).any() else float("nan"),
+        "energy": {"initial": float(res.energy[0]), "final": float(res.energy[-1])},
+        "singular_passages": [float(x) for x in res.singular_passages],
+    }
     status = "ok" if res.success else ("failed" if res.status < 0 else "stopped")
     with writer as w:
         cols = res.columns()
@@ -95,19 +110,31 @@ def simulate(
                 wr.writerow(["" if not np.isfinite(v) else repr(float(v)) for v in row])
         w.file("summary.json").write_text(json_text(summary, status) + "\n", encoding="utf-8")
         images = write_simulation_plots(res, cols, w.tmp)
-        rsum = {"mechanism": mech.name, **summary,
-                "efforts": ", ".join(f"{k} = {v:.6g}" for k, v in efforts.items()) or "none", "method": method}
-        write_simple_report(w.file("report.html"), f"Simulation: {mech.name}", rsum, images,
-                            [f"{len(res.t)} samples from t = 0 to {t_end:g} s, starting from the sketch at rest"])
+        rsum = {
+            "mechanism": mech.name,
+            **summary,
+            "efforts": ", ".join(f"{k} = {v:.6g}" for k, v in efforts.items()) or "none",
+            "method": method,
+        }
+        write_simple_report(
+            w.file("report.html"),
+            f"Simulation: {mech.name}",
+            rsum,
+            images,
+            [f"{len(res.t)} samples from t = 0 to {t_end:g} s, starting from the sketch at rest"],
+        )
     if as_json:
         emit_json(summary, status)
     elif not quiet:
-        out_console.print(f"{mech.name}: {res.message}; {res.n_steps} steps, constraint violation ≤ "
-                          f"{summary['max_constraint_violation']:.2g}; results written to {out}/",
-                          highlight=False, markup=False)
+        out_console.print(
+            f"{mech.name}: {res.message}; {res.n_steps} steps, constraint violation ≤ "
+            f"{summary['max_constraint_violation']:.2g}; results written to {out}/",
+            highlight=False,
+            markup=False,
+        )
     if not res.success and res.status < 0:
         reached = float(np.max(np.asarray(res.t, dtype=float), initial=0.0))
-        if reached > 0:   # the part up to the failure is written
+        if reached > 0:  # the part up to the failure is written
             raise CommandExit(EXIT_PARTIAL, f"{res.message} (results up to t = {reached:.6g} s)", "warning")
         raise CommandExit(EXIT_NOTHING, res.message)
 

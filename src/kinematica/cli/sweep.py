@@ -58,21 +58,31 @@ def _duration(seconds: float) -> str:
 
 def sweep_size(plan, chunk_size: int, workers: int) -> dict:
     """The size of a sweep before it runs: designs, chunks, bytes of results, memory, estimated seconds."""
-    columns = len(plan.parameters) + len(plan.metrics) + 3          # + design, passes, pareto_candidate
+    columns = len(plan.parameters) + len(plan.metrics) + 3  # + design, passes, pareto_candidate
     result_bytes = 8.0 * plan.n_designs * columns
-    per_task = 8.0 * 20 * chunk_size * plan.angles                  # (designs, angles) working arrays
+    per_task = 8.0 * 20 * chunk_size * plan.angles  # (designs, angles) working arrays
     lhs = 8.0 * plan.n_base * len(plan.parameters) if plan.method == "lhs" else 0.0
-    front = result_bytes if plan.objectives else 0.0                # worst case: every design a candidate
+    front = result_bytes if plan.objectives else 0.0  # worst case: every design a candidate
     rate = NOMINAL_RATE * 72.0 / max(plan.angles, 1) * max(workers, 1)
-    return {"designs": plan.n_designs, "chunks": plan.n_chunks(chunk_size), "chunk_size": chunk_size,
-            "columns": columns, "result_bytes": result_bytes, "task_bytes": per_task, "lhs_bytes": lhs,
-            "front_bytes": front, "estimated_seconds": plan.n_designs / rate, "workers": workers}
+    return {
+        "designs": plan.n_designs,
+        "chunks": plan.n_chunks(chunk_size),
+        "chunk_size": chunk_size,
+        "columns": columns,
+        "result_bytes": result_bytes,
+        "task_bytes": per_task,
+        "lhs_bytes": lhs,
+        "front_bytes": front,
+        "estimated_seconds": plan.n_designs / rate,
+        "workers": workers,
+    }
 
 
 def sweep(
     file: Path = typer.Argument(..., help="sweep file (YAML or JSON): mechanism template, parameters, metrics"),
-    out: Path | None = typer.Option(None, "-o", "--out",
-                                       help="results folder (default: FILE without suffix + '.sweep')"),
+    out: Path | None = typer.Option(
+        None, "-o", "--out", help="results folder (default: FILE without suffix + '.sweep')"
+    ),
     scheduler: str | None = typer.Option(None, "--scheduler", help="Dask scheduler address, e.g. tcp://host:8786"),
     workers: int | None = typer.Option(None, "--workers", "-j", help="local processes, >= 1 (default: all CPUs)"),
     chunk_size: int | None = typer.Option(None, "--chunk-size", help="designs per task, >= 1 (default: the file's)"),
@@ -96,29 +106,49 @@ def sweep(
     cs = int(chunk_size or plan.default_chunk_size)
     nw = 1 if scheduler else (workers or os.cpu_count() or 1)
     size = sweep_size(plan, cs, nw)
-    where = f"{plan.n_designs:,} designs ({plan.method}{' × ' + str(plan.repeats) + ' repeats' if plan.repeats > 1 else ''}) " \
-            f"in {size['chunks']:,} chunks of {cs:,}"
+    where = (
+        f"{plan.n_designs:,} designs ({plan.method}{' × ' + str(plan.repeats) + ' repeats' if plan.repeats > 1 else ''}) "
+        f"in {size['chunks']:,} chunks of {cs:,}"
+    )
     if plan.n_designs > MAX_DESIGNS:
-        raise bad_input(f"{file}: the sweep holds {where}, more than the limit of {MAX_DESIGNS:,} designs; "
-                        "use fewer grid steps or samples, or split it into several sweeps")
-    memory(size["front_bytes"] + size["lhs_bytes"] + size["task_bytes"] * min(nw, size["chunks"]),
-           f"{file}: the sweep ({where}, ~{format_bytes(size['result_bytes'])} of results)",
-           "use fewer grid steps or samples, a smaller --chunk-size, or fewer workers")
+        raise bad_input(
+            f"{file}: the sweep holds {where}, more than the limit of {MAX_DESIGNS:,} designs; "
+            "use fewer grid steps or samples, or split it into several sweeps"
+        )
+    memory(
+        size["front_bytes"] + size["lhs_bytes"] + size["task_bytes"] * min(nw, size["chunks"]),
+        f"{file}: the sweep ({where}, ~{format_bytes(size['result_bytes'])} of results)",
+        "use fewer grid steps or samples, a smaller --chunk-size, or fewer workers",
+    )
     anc = folder
     while not anc.exists():
         anc = anc.parent
     free = shutil.disk_usage(anc).free
     if size["result_bytes"] > free:
-        raise bad_input(f"{file}: the sweep ({where}) writes about {format_bytes(size['result_bytes'])} of results, "
-                        f"more than the {format_bytes(free)} free at {anc}; use fewer designs or another folder")
+        raise bad_input(
+            f"{file}: the sweep ({where}) writes about {format_bytes(size['result_bytes'])} of results, "
+            f"more than the {format_bytes(free)} free at {anc}; use fewer designs or another folder"
+        )
     if not quiet:
-        err_console.print(f"{plan.name}: {where}; ~{format_bytes(size['result_bytes'])} of results; estimated "
-                          f"{_duration(size['estimated_seconds'])} on {nw} worker{'s' if nw != 1 else ''}"
-                          + (" (plus the cluster's own workers)" if scheduler else ""), highlight=False, markup=False)
+        err_console.print(
+            f"{plan.name}: {where}; ~{format_bytes(size['result_bytes'])} of results; estimated "
+            f"{_duration(size['estimated_seconds'])} on {nw} worker{'s' if nw != 1 else ''}"
+            + (" (plus the cluster's own workers)" if scheduler else ""),
+            highlight=False,
+            markup=False,
+        )
     client = connect_scheduler(scheduler, timeout) if scheduler else None
     try:
-        res = run_sweep(plan, target, workers=workers, scheduler=client, chunk_size=chunk_size,
-                        progress=not (quiet or as_json), overwrite=overwrite, timeout=timeout)
+        res = run_sweep(
+            plan,
+            target,
+            workers=workers,
+            scheduler=client,
+            chunk_size=chunk_size,
+            progress=not (quiet or as_json),
+            overwrite=overwrite,
+            timeout=timeout,
+        )
     finally:
         if client is not None:
             try:
@@ -130,16 +160,26 @@ def sweep(
     if res.front is not None:
         front_rows = res.front.slice(0, top).to_pylist()
     if as_json:
-        emit_json({"file": str(file), "folder": str(target), **res.summary, "size": size,
-                   "pareto_front_rows": [{n: r.get(n) for n in names} for r in front_rows]})
+        emit_json(
+            {
+                "file": str(file),
+                "folder": str(target),
+                **res.summary,
+                "size": size,
+                "pareto_front_rows": [{n: r.get(n) for n in names} for r in front_rows],
+            }
+        )
         return
     con = Console(quiet=quiet)
     if not con.is_terminal:
         con = Console(quiet=quiet, width=160)
-    con.print(f"{plan.name}: {res.n_designs:,} designs in {res.n_chunks} chunks "
-              f"({res.computed_chunks} computed, {res.resumed_chunks} resumed) on {res.executor}, "
-              f"{res.elapsed:.2f} s" + (f", {res.designs_per_second:,.0f} designs/s" if res.computed_chunks else ""),
-              highlight=False, markup=False)
+    con.print(
+        f"{plan.name}: {res.n_designs:,} designs in {res.n_chunks} chunks "
+        f"({res.computed_chunks} computed, {res.resumed_chunks} resumed) on {res.executor}, "
+        f"{res.elapsed:.2f} s" + (f", {res.designs_per_second:,.0f} designs/s" if res.computed_chunks else ""),
+        highlight=False,
+        markup=False,
+    )
     con.print(f"{res.passing:,} designs pass the filters")
     if res.front is not None:
         t = res.front

@@ -51,8 +51,22 @@ MAX_PRECISION_POINTS = 1000
 MAX_FILE_BYTES = 50_000_000
 
 MOTION_KEYS = {"poses", "circle_points", "centres_near", "centre_points", "beta2", "solution", "burmester", "name"}
-PATH_KEYS = {"targets", "timing", "pivot_regions", "grashof", "min_transmission", "max_length_ratio", "popsize",
-             "maxiter", "seed", "samples", "tol", "length_bounds", "ordered", "name"}
+PATH_KEYS = {
+    "targets",
+    "timing",
+    "pivot_regions",
+    "grashof",
+    "min_transmission",
+    "max_length_ratio",
+    "popsize",
+    "maxiter",
+    "seed",
+    "samples",
+    "tol",
+    "length_bounds",
+    "ordered",
+    "name",
+}
 #: bounds of the numbers of a path problem (key: (lowest, highest))
 PATH_INTS = {"popsize": (4, 1000), "maxiter": (1, 100_000), "samples": (4, 10_000), "seed": (0, 2**32 - 1)}
 
@@ -87,8 +101,9 @@ def _read(file: Path, known: set) -> dict:
     if not file.is_file():
         raise SynthesisError(f"{file}: is not a file")
     if file.stat().st_size > MAX_FILE_BYTES:
-        raise SynthesisError(f"{file}: {file.stat().st_size:,} bytes is more than a problem file may hold "
-                             f"({MAX_FILE_BYTES:,})")
+        raise SynthesisError(
+            f"{file}: {file.stat().st_size:,} bytes is more than a problem file may hold ({MAX_FILE_BYTES:,})"
+        )
     try:
         data = YAML(typ="safe").load(file.read_text(encoding="utf-8"))
     except Exception as exc:  # noqa: BLE001 - any parser failure is a file the user must fix
@@ -99,16 +114,19 @@ def _read(file: Path, known: set) -> dict:
     if unknown:
         import difflib
 
-        hints = [f"{k!r}: did you mean {m[0]!r}?" for k in unknown
-                 if (m := difflib.get_close_matches(k, sorted(known), n=1))]
-        raise SynthesisError(f"{file}: unknown fields {', '.join(unknown)}; known: {', '.join(sorted(known))}"
-                             + (f" ({'; '.join(hints)})" if hints else ""))
+        hints = [
+            f"{k!r}: did you mean {m[0]!r}?" for k in unknown if (m := difflib.get_close_matches(k, sorted(known), n=1))
+        ]
+        raise SynthesisError(
+            f"{file}: unknown fields {', '.join(unknown)}; known: {', '.join(sorted(known))}"
+            + (f" ({'; '.join(hints)})" if hints else "")
+        )
     return data
 
 
 def _int(data, key, default, file, lo, hi):
     v = data.get(key, default)
-    if v is None and key == "seed":   # seed: null draws a fresh random seed
+    if v is None and key == "seed":  # seed: null draws a fresh random seed
         return None
     if isinstance(v, bool) or not isinstance(v, (int, float)) or not float(v).is_integer():
         raise SynthesisError(f"{file}: {key} must be a whole number, got {v!r}")
@@ -122,8 +140,7 @@ def _float(data, key, default, file, positive_only=True):
     if v is None:
         return None
     if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or (positive_only and v <= 0):
-        raise SynthesisError(f"{file}: {key} must be a finite{' positive' if positive_only else ''} number, "
-                             f"got {v!r}")
+        raise SynthesisError(f"{file}: {key} must be a finite{' positive' if positive_only else ''} number, got {v!r}")
     return float(v)
 
 
@@ -164,9 +181,16 @@ def _print(con, title, rows):
 
 
 def _design_rows(d):
-    return [("ground |O2O4|, m", d.ground), ("crank, m", d.crank), ("coupler, m", d.coupler),
-            ("rocker, m", d.rocker), ("O2, m", f"({d.O2[0]:.6g}, {d.O2[1]:.6g})"),
-            ("O4, m", f"({d.O4[0]:.6g}, {d.O4[1]:.6g})"), ("branch", d.branch), ("Grashof", d.classify().kind)]
+    return [
+        ("ground |O2O4|, m", d.ground),
+        ("crank, m", d.crank),
+        ("coupler, m", d.coupler),
+        ("rocker, m", d.rocker),
+        ("O2, m", f"({d.O2[0]:.6g}, {d.O2[1]:.6g})"),
+        ("O4, m", f"({d.O4[0]:.6g}, {d.O4[1]:.6g})"),
+        ("branch", d.branch),
+        ("Grashof", d.classify().kind),
+    ]
 
 
 def _pair(option, v):
@@ -178,10 +202,12 @@ def function(
     f: str = typer.Option(..., "--f", help="y = f(x), e.g. 'log10(x)'"),
     x: tuple[float, float] = typer.Option(..., "--x", help="range of x: start end"),
     theta2: tuple[float, float] = typer.Option(..., "--theta2", help="crank angles at start and end, deg"),
-    theta4: tuple[float, float] | None = typer.Option(None, "--theta4",
-                                                         help="rocker angles at start and end, deg (four-bar)"),
-    slider: tuple[float, float] | None = typer.Option(None, "--slider",
-                                                         help="slider positions at start and end, m (slider-crank)"),
+    theta4: tuple[float, float] | None = typer.Option(
+        None, "--theta4", help="rocker angles at start and end, deg (four-bar)"
+    ),
+    slider: tuple[float, float] | None = typer.Option(
+        None, "--slider", help="slider positions at start and end, m (slider-crank)"
+    ),
     points: int = typer.Option(3, "--points", "-n", help="Chebyshev precision points (3: exact)"),
     ground: float = typer.Option(1.0, "--ground", help="ground length |O2O4|, m (four-bar)"),
     out: Path = typer.Option(Path("synth-out"), "-o", "--out", help="folder for mechanism.yaml and PNG"),
@@ -199,8 +225,9 @@ def function(
     writer = OutputFolder(out, owns=SYNTH_FILES)
     if theta4 is not None:
         theta4 = _pair("--theta4", theta4)
-        fs = four_bar_function(f, x, (r(theta2[0]), r(theta2[1])), (r(theta4[0]), r(theta4[1])),
-                               n_points=points, ground=ground)
+        fs = four_bar_function(
+            f, x, (r(theta2[0]), r(theta2[1])), (r(theta4[0]), r(theta4[1])), n_points=points, ground=ground
+        )
     else:
         fs = slider_crank_function(f, x, (r(theta2[0]), r(theta2[1])), _pair("--slider", slider), n_points=points)
     summary = {"name": f"function generator for {f}", **fs.summary()}
@@ -211,10 +238,15 @@ def function(
         return
     con = Console(quiet=quiet)
     d = fs.design
-    rows = [("K1, K2, K3", ", ".join(f"{k:.6g}" for k in fs.K)),
-            ("precision points x", ", ".join(f"{v:.6g}" for v in fs.x_points))]
-    rows += _design_rows(d) if fs.kind == "four_bar" else [("crank, m", d.crank), ("rod, m", d.rod),
-                                                             ("offset, m", d.offset), ("branch", d.branch)]
+    rows = [
+        ("K1, K2, K3", ", ".join(f"{k:.6g}" for k in fs.K)),
+        ("precision points x", ", ".join(f"{v:.6g}" for v in fs.x_points)),
+    ]
+    rows += (
+        _design_rows(d)
+        if fs.kind == "four_bar"
+        else [("crank, m", d.crank), ("rod, m", d.rod), ("offset, m", d.offset), ("branch", d.branch)]
+    )
     rows.append(("max |structural error| (y)", summary["max_structural_error"]))
     if fs.defects is not None:
         rows.append(("defects", fs.defects.summary()))
@@ -236,8 +268,12 @@ def motion(
     if not isinstance(raw, list):
         raise SynthesisError(f"{file}: 'poses' must be a list of [x, y, angle] rows")
     try:
-        poses = np.array([[_L(p[0], f"{file}: poses[{i}]"), _L(p[1], f"{file}: poses[{i}]"),
-                           _A(p[2], f"{file}: poses[{i}]")] for i, p in enumerate(raw)])
+        poses = np.array(
+            [
+                [_L(p[0], f"{file}: poses[{i}]"), _L(p[1], f"{file}: poses[{i}]"), _A(p[2], f"{file}: poses[{i}]")]
+                for i, p in enumerate(raw)
+            ]
+        )
     except (TypeError, IndexError, KeyError):
         raise SynthesisError(f"{file}: each pose must be [x, y, angle]") from None
     n = len(poses)
@@ -248,13 +284,18 @@ def motion(
             raise SynthesisError(f"{file}: two poses need circle_points and centres_near (two points each)")
         ms = M.two_position(poses, cp, cn)
     elif n == 3:
-        ms = M.three_position(poses, circle_points=_points(data, "circle_points", file, 2),
-                              centre_points=_points(data, "centre_points", file, 2))
+        ms = M.three_position(
+            poses,
+            circle_points=_points(data, "circle_points", file, 2),
+            centre_points=_points(data, "centre_points", file, 2),
+        )
     elif n == 4:
         b = data.get("beta2")
         if not isinstance(b, list) or len(b) != 2:
-            raise SynthesisError(f"{file}: four poses need beta2: [crank dyad, rocker dyad] (deg), the "
-                                 "parameters on the Burmester curves")
+            raise SynthesisError(
+                f"{file}: four poses need beta2: [crank dyad, rocker dyad] (deg), the "
+                "parameters on the Burmester curves"
+            )
         sol = data.get("solution", [0, 0])
         if not isinstance(sol, list) or len(sol) != 2:
             raise SynthesisError(f"{file}: solution must be [i, j] (0 or 1 each), got {sol!r}")
@@ -275,14 +316,25 @@ def motion(
         raise SynthesisError(f"{file}: motion generation takes 2 to 5 poses, got {n}")
 
     def picture(w):
-        plot_coupler_curve(ms.design, w.file("coupler_curve.png"), poses=poses, theta=ms.input_angles,
-                           title=f"motion generation, {n} poses: {ms.defects.summary()}")
+        plot_coupler_curve(
+            ms.design,
+            w.file("coupler_curve.png"),
+            poses=poses,
+            theta=ms.input_angles,
+            title=f"motion generation, {n} poses: {ms.defects.summary()}",
+        )
         if curves is not None:
             plot_burmester(curves, w.file("burmester.png"))
 
-    summary = {"name": str(data.get("name", f"motion generator ({n} poses)")), "lengths": ms.design.lengths,
-               "O2": ms.design.O2, "O4": ms.design.O4, "branch": ms.design.branch, "defects": ms.defects.to_dict(),
-               "input_angles_deg": [math.degrees(v) for v in ms.input_angles]}
+    summary = {
+        "name": str(data.get("name", f"motion generator ({n} poses)")),
+        "lengths": ms.design.lengths,
+        "O2": ms.design.O2,
+        "O4": ms.design.O4,
+        "branch": ms.design.branch,
+        "defects": ms.defects.to_dict(),
+        "input_angles_deg": [math.degrees(v) for v in ms.input_angles],
+    }
     with writer as w:
         _write(w, ms.design, summary, picture)
     if as_json:
@@ -316,16 +368,20 @@ def path(
         raise SynthesisError(f"{file}: pivot_regions must map O2/O4 to [[x_min, x_max], [y_min, y_max]]")
     for k, v in pr.items():
         try:
-            regs[k] = tuple((_L(r[0], f"{file}: pivot_regions.{k}"), _L(r[1], f"{file}: pivot_regions.{k}"))
-                            for r in v)
+            regs[k] = tuple((_L(r[0], f"{file}: pivot_regions.{k}"), _L(r[1], f"{file}: pivot_regions.{k}")) for r in v)
         except (TypeError, IndexError, KeyError):
             raise SynthesisError(f"{file}: pivot_regions.{k} must be [[x_min, x_max], [y_min, y_max]]") from None
-    ints: dict = {k: _int(data, k, d, file, *PATH_INTS[k])
-            for k, d in (("popsize", 15), ("maxiter", 600), ("samples", 40 if timing is None else 20), ("seed", 0))}
+    ints: dict = {
+        k: _int(data, k, d, file, *PATH_INTS[k])
+        for k, d in (("popsize", 15), ("maxiter", 600), ("samples", 40 if timing is None else 20), ("seed", 0))
+    }
     count("targets", len(T), 1, 10_000)
     # the evolution holds popsize * 8 variables candidates, each solved at `samples` crank angles
-    memory(8.0 * 40 * ints["popsize"] * 8 * max(ints["samples"], len(T)), "the path-generation population",
-           "lower popsize or samples")
+    memory(
+        8.0 * 40 * ints["popsize"] * 8 * max(ints["samples"], len(T)),
+        "the path-generation population",
+        "lower popsize or samples",
+    )
     mt = data.get("min_transmission")
     lbv = data.get("length_bounds")
     if lbv is not None and not isinstance(lbv, list):
@@ -333,28 +389,58 @@ def path(
     ordered = data.get("ordered", True)
     if not isinstance(ordered, bool):
         raise SynthesisError(f"{file}: ordered must be true or false, got {ordered!r}")
-    res = path_four_bar(T, timing=timing, pivot_regions=regs or None, grashof=data.get("grashof"),
-                        min_transmission=None if mt is None else _A(mt, f"{file}: min_transmission"),
-                        max_length_ratio=_float(data, "max_length_ratio", None, file),
-                        popsize=ints["popsize"], maxiter=ints["maxiter"], seed=ints["seed"], samples=ints["samples"],
-                        tol=_float(data, "tol", 1e-3, file), ordered=ordered,
-                        length_bounds=None if lbv is None else [_L(v, f"{file}: length_bounds") for v in lbv])
-    summary = {"name": str(data.get("name", "path generator")), "lengths": res.design.lengths, "O2": res.design.O2,
-               "O4": res.design.O4, "coupler_point": res.design.coupler_point, "branch": res.design.branch,
-               "errors": res.errors.tolist(), "max_error": res.max_error, "success": res.success,
-               "message": res.message, "constraints": res.constraints, "defects": res.defects.to_dict()}
+    res = path_four_bar(
+        T,
+        timing=timing,
+        pivot_regions=regs or None,
+        grashof=data.get("grashof"),
+        min_transmission=None if mt is None else _A(mt, f"{file}: min_transmission"),
+        max_length_ratio=_float(data, "max_length_ratio", None, file),
+        popsize=ints["popsize"],
+        maxiter=ints["maxiter"],
+        seed=ints["seed"],
+        samples=ints["samples"],
+        tol=_float(data, "tol", 1e-3, file),
+        ordered=ordered,
+        length_bounds=None if lbv is None else [_L(v, f"{file}: length_bounds") for v in lbv],
+    )
+    summary = {
+        "name": str(data.get("name", "path generator")),
+        "lengths": res.design.lengths,
+        "O2": res.design.O2,
+        "O4": res.design.O4,
+        "coupler_point": res.design.coupler_point,
+        "branch": res.design.branch,
+        "errors": res.errors.tolist(),
+        "max_error": res.max_error,
+        "success": res.success,
+        "message": res.message,
+        "constraints": res.constraints,
+        "defects": res.defects.to_dict(),
+    }
     with writer as w:
-        _write(w, res.design, summary,
-               lambda w: plot_coupler_curve(res.design, w.file("coupler_curve.png"), targets=res.targets,
-                                            theta=res.input_angles,
-                                            title=f"path generation: max error {res.max_error:.3g} m"))
+        _write(
+            w,
+            res.design,
+            summary,
+            lambda w: plot_coupler_curve(
+                res.design,
+                w.file("coupler_curve.png"),
+                targets=res.targets,
+                theta=res.input_angles,
+                title=f"path generation: max error {res.max_error:.3g} m",
+            ),
+        )
     status = "ok" if res.success else "partial"
     if as_json:
         emit_json(summary, status)
     else:
         con = Console(quiet=quiet)
-        _print(con, "path generator", _design_rows(res.design) + [("max error, m", res.max_error),
-                                                                   ("defects", res.defects.summary())])
+        _print(
+            con,
+            "path generator",
+            _design_rows(res.design) + [("max error, m", res.max_error), ("defects", res.defects.summary())],
+        )
         con.print(f"wrote {out / 'mechanism.yaml'}, {out / 'coupler_curve.png'}", highlight=False, markup=False)
     if not res.success:
         raise CommandExit(EXIT_PARTIAL, res.message, "warning")

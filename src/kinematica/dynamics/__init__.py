@@ -4,5 +4,20 @@ from .inverse import ForceResult, force_summary, has_mass_properties, inverse_dy
 from .simulate import SimulationResult, equivalent_inertia, flywheel, simulate, simulate_one_dof
 from .system import applied_forces, check_masses, energies, energy_rates, mass_matrix, quadratic_velocity_forces
 
-__all__ = ["SimulationResult", "equivalent_inertia", "flywheel", "simulate", "simulate_one_dof", "ForceResult", "force_summary", "has_mass_properties", "applied_forces", "check_masses", "energies", "energy_rates", "inverse_dynamics",
-           "mass_matrix", "quadratic_velocity_forces"]
+__all__ = [
+    "SimulationResult",
+    "equivalent_inertia",
+    "flywheel",
+    "simulate",
+    "simulate_one_dof",
+    "ForceResult",
+    "force_summary",
+    "has_mass_properties",
+    "applied_forces",
+    "check_masses",
+    "energies",
+    "energy_rates",
+    "inverse_dynamics",
+    "mass_matrix",
+    "quadratic_velocity_forces",
+]

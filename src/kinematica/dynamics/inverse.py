@@ -20,8 +20,17 @@ from ..errors import KinematicaError
 from ..kinematics import constraints as C
 from ..kinematics.results import NOT_ASSEMBLED, KinematicResult
 from ..model.mechanism import GROUND, JointFriction, Mechanism, Prismatic, Revolute
-from .system import (_add_point_force, _add_torque, _sliding, applied_forces, check_masses, energies, energy_rates,
-                     mass_matrix, quadratic_velocity_forces)
+from .system import (
+    _add_point_force,
+    _add_torque,
+    _sliding,
+    applied_forces,
+    check_masses,
+    energies,
+    energy_rates,
+    mass_matrix,
+    quadratic_velocity_forces,
+)
 
 
 @dataclass(frozen=True)
@@ -219,8 +228,9 @@ def inverse_dynamics(res: KinematicResult, *, friction_tol: float = 1e-12, max_i
     _, (jac, jac_g), _, _ = C.evaluate(mech, np.where(ok[:, None], q, 0.0), t, ground_columns=True)
     M = mass_matrix(mech, np.where(ok[:, None], q, 0.0))
     load_frame = np.zeros((n, 3))  # reactions of springs, dampers and friction on the ground
-    Qa, p_ext, p_diss = applied_forces(mech, np.where(ok[:, None], q, 0.0), np.where(ok[:, None], qd, 0.0), t,
-                                       frame_out=load_frame)
+    Qa, p_ext, p_diss = applied_forces(
+        mech, np.where(ok[:, None], q, 0.0), np.where(ok[:, None], qd, 0.0), t, frame_out=load_frame
+    )
     Qv = quadratic_velocity_forces(mech, np.where(ok[:, None], q, 0.0), np.where(ok[:, None], qd, 0.0))
     rhs0 = Qa + Qv - np.einsum("nij,nj->ni", M, np.where(ok[:, None], qdd, 0.0))
     JT = np.swapaxes(jac, -1, -2)
@@ -248,8 +258,10 @@ def inverse_dynamics(res: KinematicResult, *, friction_tol: float = 1e-12, max_i
             if change < friction_tol:
                 break
         else:
-            raise KinematicaError(f"the friction iteration did not converge in {max_iter} steps "
-                                  f"(relative change {change:.2g}); is the friction coefficient too large?")
+            raise KinematicaError(
+                f"the friction iteration did not converge in {max_iter} steps "
+                f"(relative change {change:.2g}); is the friction coefficient too large?"
+            )
         Qf, f_diss = _friction_forces(mech, qs, qds, lam, starts, load_frame)
     lam[~ok] = np.nan
     # forces on the frame: -Phi_g^T lambda = (Fx, Fy, moment about the origin), plus the loads' reactions
@@ -258,7 +270,7 @@ def inverse_dynamics(res: KinematicResult, *, friction_tol: float = 1e-12, max_i
     for k, e in enumerate(mech.joints):
         r0 = starts[k]
         if isinstance(e, Revolute):
-            F = -lam[:, r0:r0 + 2]  # on body i from body j
+            F = -lam[:, r0 : r0 + 2]  # on body i from body j
         else:
             normal_local = np.array([-e.axis[1], e.axis[0]])
             if e.i == GROUND:
@@ -278,8 +290,9 @@ def inverse_dynamics(res: KinematicResult, *, friction_tol: float = 1e-12, max_i
     T, V = energies(mech, q, qd)
     dT, dV = energy_rates(mech, q, qd, qdd)
     rows = _row_names(mech)
-    return ForceResult(res, lam, rows, efforts, frame[:, :2], frame[:, 2], p_in, T, V, dT, dV, p_ext,
-                       p_diss + f_diss, iters, forces)
+    return ForceResult(
+        res, lam, rows, efforts, frame[:, :2], frame[:, 2], p_in, T, V, dT, dV, p_ext, p_diss + f_diss, iters, forces
+    )
 
 
 def has_mass_properties(mech: Mechanism) -> bool:
@@ -297,8 +310,12 @@ def force_summary(f: ForceResult) -> dict:
         if not np.isfinite(x).any():
             return {"max": None}
         k = int(np.nanargmax(np.abs(x)))
-        return {"max_abs": float(abs(x[k])), "at_t": float(res.t[k]), "min": float(np.nanmin(x)),
-                "max": float(np.nanmax(x))}
+        return {
+            "max_abs": float(abs(x[k])),
+            "at_t": float(res.t[k]),
+            "min": float(np.nanmin(x)),
+            "max": float(np.nanmax(x)),
+        }
 
     out = {"driver_efforts": {n: peak(e) for n, e in f.driver_efforts.items()}}
     joints = {}

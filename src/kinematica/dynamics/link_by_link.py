@@ -43,11 +43,20 @@ from ..errors import KinematicaError
 from ..kinematics import closed_form as CF
 from ..kinematics.classic import recognize
 from ..kinematics.results import KinematicResult
-from ..model.mechanism import (AngleDriver, BodyTorque, JointFriction, Mechanism, PointForce, Revolute)
+from ..model.mechanism import AngleDriver, BodyTorque, JointFriction, Mechanism, PointForce, Revolute
 from .system import check_masses
 
-__all__ = ["LinkByLinkResult", "link_by_link", "single_link_forces", "four_bar_forces", "slider_crank_forces",
-           "single_link_system", "four_bar_system", "slider_crank_system", "solve_system"]
+__all__ = [
+    "LinkByLinkResult",
+    "link_by_link",
+    "single_link_forces",
+    "four_bar_forces",
+    "slider_crank_forces",
+    "single_link_system",
+    "four_bar_system",
+    "slider_crank_system",
+    "solve_system",
+]
 
 
 def _cross(a, b):
@@ -131,7 +140,7 @@ class LinkByLinkResult:
             n = np.array([-u[1], u[0]])
             return N[:, None] * (n + self.friction_sign[:, None] * u)
         k = self.unknowns.index(key + "x")
-        return self.solution[:, k:k + 2]
+        return self.solution[:, k : k + 2]
 
     @property
     def input_torque(self) -> np.ndarray:
@@ -158,6 +167,7 @@ class LinkByLinkResult:
 
 
 # ------------------------------------------------------------------ the textbook systems
+
 
 def _rows(n, k):
     return np.zeros((n, k, k)), np.zeros((n, k))
@@ -214,7 +224,7 @@ def _link_rows(A, b, row, col_in, r_in, col_out, r_out, m, I, aG, alpha, g, FE, 
     if col_out is not None:
         A[:, row, col_out] = 1.0
         A[:, row + 1, col_out + 1] = 1.0
-    b[:, row:row + 2] = m * (aG - np.asarray(g, float)) - FE
+    b[:, row : row + 2] = m * (aG - np.asarray(g, float)) - FE
     if moment:
         cx, cy = _moment_coeffs(r_in)
         A[:, row + 2, col_in], A[:, row + 2, col_in + 1] = -cx, -cy
@@ -254,11 +264,28 @@ def four_bar_system(r, m, I, aG, alpha, g=(0.0, -9.81), ext=None):
     """
     n = np.asarray(r["r12"]).shape[0]
     A, b = _rows(n, 9)
-    for row, k, cin, rin, cout, rout in ((0, 2, 0, "r12", 2, "r32"), (3, 3, 2, "r23", 4, "r43"),
-                                         (6, 4, 4, "r34", 6, "r14")):
+    for row, k, cin, rin, cout, rout in (
+        (0, 2, 0, "r12", 2, "r32"),
+        (3, 3, 2, "r23", 4, "r43"),
+        (6, 4, 4, "r34", 6, "r14"),
+    ):
         FE, ME = _ext(n, ext, k)
-        _link_rows(A, b, row, cin, np.asarray(r[rin], float), cout, np.asarray(r[rout], float), m[k - 2], I[k - 2],
-                   np.asarray(aG[k - 2], float), np.asarray(alpha[k - 2], float), g, FE, ME)
+        _link_rows(
+            A,
+            b,
+            row,
+            cin,
+            np.asarray(r[rin], float),
+            cout,
+            np.asarray(r[rout], float),
+            m[k - 2],
+            I[k - 2],
+            np.asarray(aG[k - 2], float),
+            np.asarray(alpha[k - 2], float),
+            g,
+            FE,
+            ME,
+        )
     A[:, 2, 8] = 1.0
     return A, b
 
@@ -280,8 +307,22 @@ def slider_crank_system(r, m, I, aG, alpha, g=(0.0, -9.81), ext=None, mu_signed=
     A, b = _rows(n, 8)
     for row, k, cin, rin, cout, rout in ((0, 2, 0, "r12", 2, "r32"), (3, 3, 2, "r23", 4, "r43")):
         FE, ME = _ext(n, ext, k)
-        _link_rows(A, b, row, cin, np.asarray(r[rin], float), cout, np.asarray(r[rout], float), m[k - 2], I[k - 2],
-                   np.asarray(aG[k - 2], float), np.asarray(alpha[k - 2], float), g, FE, ME)
+        _link_rows(
+            A,
+            b,
+            row,
+            cin,
+            np.asarray(r[rin], float),
+            cout,
+            np.asarray(r[rout], float),
+            m[k - 2],
+            I[k - 2],
+            np.asarray(aG[k - 2], float),
+            np.asarray(alpha[k - 2], float),
+            g,
+            FE,
+            ME,
+        )
     FE, _ = _ext(n, ext, 4)
     _link_rows(A, b, 6, 4, None, None, None, m[2], 0.0, np.asarray(aG[2], float), 0.0, g, FE, 0.0, moment=False)
     u = np.asarray(axis, float)
@@ -294,6 +335,7 @@ def slider_crank_system(r, m, I, aG, alpha, g=(0.0, -9.81), ext=None, mu_signed=
 
 
 # ------------------------------------------------------------------ from a mechanism
+
 
 def _inputs(mech, desc, res, t):
     """Crank angle (absolute), speed, acceleration at the samples."""
@@ -342,7 +384,7 @@ class _Link:
 
     def accel(self, sketch_point):
         p, rel = self.point(sketch_point)
-        return self.aP + self.alpha[:, None] * _perp(rel) - (self.omega ** 2)[:, None] * rel
+        return self.aP + self.alpha[:, None] * _perp(rel) - (self.omega**2)[:, None] * rel
 
     @property
     def cg_sketch(self):
@@ -385,8 +427,10 @@ def _loads(mech, links, t, n):
         elif isinstance(ld, JointFriction):
             friction.append(ld)
         else:
-            raise KinematicaError(f"the link-by-link method takes gravity, point forces, torques and slider "
-                                  f"friction; the load {ld.name!r} is a {type(ld).__name__}")
+            raise KinematicaError(
+                f"the link-by-link method takes gravity, point forces, torques and slider "
+                f"friction; the load {ld.name!r} is a {type(ld).__name__}"
+            )
     return {k: tuple(v) for k, v in ext.items()}, friction
 
 
@@ -406,8 +450,13 @@ def single_link_forces(obj, t=None, *, source="closed_form") -> LinkByLinkResult
     """
     mech, res, t = _prepare(obj, t)
     check_masses(mech)
-    if mech.n_bodies != 1 or len(mech.joints) != 1 or not isinstance(mech.joints[0], Revolute) \
-            or len(mech.drivers) != 1 or not isinstance(mech.drivers[0], AngleDriver):
+    if (
+        mech.n_bodies != 1
+        or len(mech.joints) != 1
+        or not isinstance(mech.joints[0], Revolute)
+        or len(mech.drivers) != 1
+        or not isinstance(mech.drivers[0], AngleDriver)
+    ):
         raise KinematicaError(f"{mech.name!r} is not a single link pinned to the ground and driven at the pin")
     pin, d = mech.joints[0], mech.drivers[0]
     body = mech.bodies[0]
@@ -424,19 +473,25 @@ def single_link_forces(obj, t=None, *, source="closed_form") -> LinkByLinkResult
             f, fd, fdd = d.motion.evaluate(t)
         phi, w, al = sgn * (f - d.offset), sgn * fd, sgn * fdd
     P = np.broadcast_to(np.asarray(pin.at, float), (n, 2))
-    lk = _Link(body, pin.at, 0.0, P, np.zeros((n, 2)), _check_input(phi, n), _check_input(w, n),
-               _check_input(al, n))
+    lk = _Link(body, pin.at, 0.0, P, np.zeros((n, 2)), _check_input(phi, n), _check_input(w, n), _check_input(al, n))
     ext, fr = _loads(mech, {2: lk}, t, n)
     if fr:
         raise KinematicaError("friction is not supported by the single-link method")
     G = lk.G
-    A, b = single_link_system(P - G, body.mass, body.inertia, lk.aG, lk.alpha, mech.gravity, ext[2][0], 0.0,
-                              ext[2][1])
+    A, b = single_link_system(P - G, body.mass, body.inertia, lk.aG, lk.alpha, mech.gravity, ext[2][0], 0.0, ext[2][1])
     v = solve_system(A, b)
     names = ("F12x", "F12y", "tau2")
-    return LinkByLinkResult("single_link", t, names, A, b, v,
-                            {"r12": P - G, "aG2": lk.aG, "alpha2": lk.alpha},
-                            {"F12": (pin.name, body.name)}, {"O2": P})
+    return LinkByLinkResult(
+        "single_link",
+        t,
+        names,
+        A,
+        b,
+        v,
+        {"r12": P - G, "aG2": lk.aG, "alpha2": lk.alpha},
+        {"F12": (pin.name, body.name)},
+        {"O2": P},
+    )
 
 
 def four_bar_forces(obj, t=None, *, source="closed_form") -> LinkByLinkResult:
@@ -462,9 +517,11 @@ def four_bar_forces(obj, t=None, *, source="closed_form") -> LinkByLinkResult:
     crank, coupler, rocker = desc.geometry["idx"]
     p2, jA, jB, p4 = desc.geometry["pins"]
     O2, O4 = np.asarray(p2.at, float), np.asarray(p4.at, float)
-    sk = {"2": math.atan2(jA.at[1] - p2.at[1], jA.at[0] - p2.at[0]),
-          "3": math.atan2(jB.at[1] - jA.at[1], jB.at[0] - jA.at[0]),
-          "4": math.atan2(jB.at[1] - p4.at[1], jB.at[0] - p4.at[0])}
+    sk = {
+        "2": math.atan2(jA.at[1] - p2.at[1], jA.at[0] - p2.at[0]),
+        "3": math.atan2(jB.at[1] - jA.at[1], jB.at[0] - jA.at[0]),
+        "4": math.atan2(jB.at[1] - p4.at[1], jB.at[0] - p4.at[0]),
+    }
     if source == "solver":
         if res is None:
             raise KinematicaError("source='solver' needs a KinematicResult")
@@ -475,8 +532,18 @@ def four_bar_forces(obj, t=None, *, source="closed_form") -> LinkByLinkResult:
         th2, w2, a2 = _inputs(mech, desc, res, t)
         L = desc.lengths
         branch = _branch(mech, desc, res, lambda b: "crossed" if b == "open" else "open")
-        s = CF.four_bar(L["ground"], L["crank"], L["coupler"], L["rocker"], th2, w2, a2, branch=branch,
-                        ground_angle=desc.ground_angle, engine="numpy")
+        s = CF.four_bar(
+            L["ground"],
+            L["crank"],
+            L["coupler"],
+            L["rocker"],
+            th2,
+            w2,
+            a2,
+            branch=branch,
+            ground_angle=desc.ground_angle,
+            engine="numpy",
+        )
         th = {"2": th2, "3": s.theta3, "4": s.theta4}
         om = {"2": _check_input(w2, n), "3": s.omega3, "4": s.omega4}
         al = {"2": _check_input(a2, n), "3": s.alpha3, "4": s.alpha4}
@@ -489,8 +556,7 @@ def four_bar_forces(obj, t=None, *, source="closed_form") -> LinkByLinkResult:
     l4 = _Link(mech.bodies[rocker], p4.at, sk["4"], np.broadcast_to(O4, (n, 2)), zero, th["4"], om["4"], al["4"])
     B_pos = l4.point(jB.at)[0]
     G2, G3, G4 = l2.G, l3.G, l4.G
-    r = {"r12": O2 - G2, "r32": A_pos - G2, "r23": A_pos - G3, "r43": B_pos - G3, "r34": B_pos - G4,
-         "r14": O4 - G4}
+    r = {"r12": O2 - G2, "r32": A_pos - G2, "r23": A_pos - G3, "r43": B_pos - G3, "r34": B_pos - G4, "r14": O4 - G4}
     ext, fr = _loads(mech, {2: l2, 3: l3, 4: l4}, t, n)
     if fr:
         raise KinematicaError("pin friction is not supported by the link-by-link method")
@@ -501,10 +567,8 @@ def four_bar_forces(obj, t=None, *, source="closed_form") -> LinkByLinkResult:
     v = solve_system(A, b)
     names = ("F21x", "F21y", "F32x", "F32y", "F43x", "F43y", "F14x", "F14y", "tau2")
     bn = [x.name for x in bodies]
-    joints = {"F21": (p2.name, "ground"), "F32": (jA.name, bn[0]), "F43": (jB.name, bn[1]),
-              "F14": (p4.name, bn[2])}
-    vec = {**r, "aG2": aG[0], "aG3": aG[1], "aG4": aG[2], "alpha2": alpha[0], "alpha3": alpha[1],
-           "alpha4": alpha[2]}
+    joints = {"F21": (p2.name, "ground"), "F32": (jA.name, bn[0]), "F43": (jB.name, bn[1]), "F14": (p4.name, bn[2])}
+    vec = {**r, "aG2": aG[0], "aG3": aG[1], "aG4": aG[2], "alpha2": alpha[0], "alpha3": alpha[1], "alpha4": alpha[2]}
     return LinkByLinkResult("four_bar", t, names, A, b, v, vec, joints, {"O2": l2.P, "O4": l4.P})
 
 
@@ -537,10 +601,10 @@ def slider_crank_forces(obj, t=None, *, source="closed_form") -> LinkByLinkResul
         th2, w2, a2 = res.q[:, 3 * crank + 2] + sk2, res.qd[:, 3 * crank + 2], res.qdd[:, 3 * crank + 2]
         th3, w3, a3 = res.q[:, 3 * rod + 2] + sk3, res.qd[:, 3 * rod + 2], res.qdd[:, 3 * rod + 2]
         k = 3 * slider
-        vB_axis = res.qd[:, k:k + 2] @ u
-        aB = res.qdd[:, k:k + 2]
+        vB_axis = res.qd[:, k : k + 2] @ u
+        aB = res.qdd[:, k : k + 2]
         sB = jB.s_i if jB.i == slider else jB.s_j
-        B_pos = res.q[:, k:k + 2] + np.asarray(sB)  # the slider does not rotate
+        B_pos = res.q[:, k : k + 2] + np.asarray(sB)  # the slider does not rotate
     elif source == "closed_form":
         th2, w2, a2 = _inputs(mech, desc, res, t)
         L = desc.lengths
@@ -566,8 +630,9 @@ def slider_crank_forces(obj, t=None, *, source="closed_form") -> LinkByLinkResul
     mu = 0.0
     for f in fr:
         if f.joint != guide.name:
-            raise KinematicaError(f"the link-by-link method takes friction only at the slider's guide, "
-                                  f"not at {f.joint!r}")
+            raise KinematicaError(
+                f"the link-by-link method takes friction only at the slider's guide, not at {f.joint!r}"
+            )
         mu += f.coefficient
     bodies = [mech.bodies[k] for k in (crank, rod, slider)]
     aG = [l2.aG, l3.aG, l4.aG]
@@ -582,8 +647,10 @@ def slider_crank_forces(obj, t=None, *, source="closed_form") -> LinkByLinkResul
         ok_pos = sols[0][2][:, 6] >= 0
         ok_neg = sols[1][2][:, 6] <= 0
         if np.any(~ok_pos & ~ok_neg):
-            raise KinematicaError("the slider's friction admits no consistent normal force at some samples "
-                                  "(the friction coefficient is too large for this mechanism)")
+            raise KinematicaError(
+                "the slider's friction admits no consistent normal force at some samples "
+                "(the friction coefficient is too large for this mechanism)"
+            )
         pick = ok_pos[:, None]
         A = np.where(pick[..., None], sols[0][0], sols[1][0])
         b = np.where(pick, sols[0][1], sols[1][1])
@@ -598,11 +665,20 @@ def slider_crank_forces(obj, t=None, *, source="closed_form") -> LinkByLinkResul
     # the guide's point on the slider, and the slider's moment equation for the guide's couple M14
     sQ = guide.s_j if guide.j == slider else guide.s_i
     Q4 = l4.P + (np.asarray(bodies[2].origin) + np.asarray(sQ) - np.asarray(jB.at))
-    out = LinkByLinkResult("slider_crank", t, names, A, b, v,
-                           {**r, "aG2": aG[0], "aG3": aG[1], "aG4": aG[2], "alpha2": alpha[0], "alpha3": alpha[1]},
-                           {"F21": (p2.name, "ground"), "F32": (jA.name, bn[0]), "F43": (jB.name, bn[1]),
-                            "F14": (guide.name, bn[2])},
-                           {"O2": l2.P, "Q4": Q4}, None, mus, tuple(u))
+    out = LinkByLinkResult(
+        "slider_crank",
+        t,
+        names,
+        A,
+        b,
+        v,
+        {**r, "aG2": aG[0], "aG3": aG[1], "aG4": aG[2], "alpha2": alpha[0], "alpha3": alpha[1]},
+        {"F21": (p2.name, "ground"), "F32": (jA.name, bn[0]), "F43": (jB.name, bn[1]), "F14": (guide.name, bn[2])},
+        {"O2": l2.P, "Q4": Q4},
+        None,
+        mus,
+        tuple(u),
+    )
     F34, F14 = -out["F43"], out["F14"]
     M14 = -(_cross(r["r34"], F34) + _cross(Q4 - G4, F14) + ext[4][1])
     return LinkByLinkResult(out.kind, t, names, A, b, v, out.vectors, out.joints, out.pivots, M14, mus, tuple(u))
@@ -618,5 +694,7 @@ def link_by_link(obj, t=None, *, source="closed_form") -> LinkByLinkResult:
         return four_bar_forces(obj, t, source=source)
     if desc is not None and desc.kind == "slider_crank":
         return slider_crank_forces(obj, t, source=source)
-    raise KinematicaError(f"the link-by-link method covers a single link, the four-bar and the slider-crank; "
-                          f"{mech.name!r} is none of them")
+    raise KinematicaError(
+        f"the link-by-link method covers a single link, the four-bar and the slider-crank; "
+        f"{mech.name!r} is none of them"
+    )

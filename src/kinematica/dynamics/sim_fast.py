@@ -68,6 +68,7 @@ class FastResult:
 
 # --------------------------------------------------------------------- the kernel
 
+
 @nb.njit(cache=True)
 def _rot(c, s, x, y):
     return c * x - s * y, s * x + c * y
@@ -81,7 +82,7 @@ def _pose(theta, P):
     """
     off = P[0]
     o2x, o2y, o4x, o4y = P[1], P[2], P[3], P[4]
-    s1ox, s1oy, s1ax, s1ay = P[5], P[6], P[7], P[8]   # crank: pivot O2 and pin A, local
+    s1ox, s1oy, s1ax, s1ay = P[5], P[6], P[7], P[8]  # crank: pivot O2 and pin A, local
     s2ax, s2ay, s2bx, s2by = P[9], P[10], P[11], P[12]  # coupler: A and B, local
     s3ox, s3oy, s3bx, s3by = P[13], P[14], P[15], P[16]  # rocker: O4 and B, local
     sigma = P[17]
@@ -115,9 +116,9 @@ def _pose(theta, P):
     vx, vy = _rot(c3, s3, s3ox, s3oy)
     r3x, r3y = o4x - vx, o4y - vy
     # first-order coefficients (unit crank rate)
-    dax, day = -(ay - o2y), ax - o2x          # A' = perp(A - O2)
-    pbx, pby = -(by - ay), bx - ax            # perp(B - A)
-    qbx, qby = -(by - o4y), bx - o4x          # perp(B - O4)
+    dax, day = -(ay - o2y), ax - o2x  # A' = perp(A - O2)
+    pbx, pby = -(by - ay), bx - ax  # perp(B - A)
+    qbx, qby = -(by - o4y), bx - o4x  # perp(B - O4)
     det = pbx * (-qby) - (-qbx) * pby
     # w2 perp(BA) - w3 perp(BO4) = -A'
     w2 = ((-dax) * (-qby) - (-qbx) * (-day)) / det
@@ -130,10 +131,14 @@ def _pose(theta, P):
     w = np.array([1.0, w2, w3])
     wt = np.array([0.0, w2t, w3t])
     # centres of mass: G = P + R (cg - s_pivot); pivots O2 (fixed), A, O4 (fixed)
-    G = np.empty((3, 2)); Gt = np.empty((3, 2)); Gtt = np.empty((3, 2))
-    piv = ((o2x, o2y, 0.0, 0.0, 0.0, 0.0, c1, s1, s1ox, s1oy),
-           (ax, ay, dax, day, -(ax - o2x), -(ay - o2y), c2, s2, s2ax, s2ay),
-           (o4x, o4y, 0.0, 0.0, 0.0, 0.0, c3, s3, s3ox, s3oy))
+    G = np.empty((3, 2))
+    Gt = np.empty((3, 2))
+    Gtt = np.empty((3, 2))
+    piv = (
+        (o2x, o2y, 0.0, 0.0, 0.0, 0.0, c1, s1, s1ox, s1oy),
+        (ax, ay, dax, day, -(ax - o2x), -(ay - o2y), c2, s2, s2ax, s2ay),
+        (o4x, o4y, 0.0, 0.0, 0.0, 0.0, c3, s3, s3ox, s3oy),
+    )
     for k in range(3):
         px, py, ptx, pty, pttx, ptty, ck, sk, lx, ly = piv[k]
         dx, dy = _rot(ck, sk, cg[2 * k] - lx, cg[2 * k + 1] - ly)
@@ -143,7 +148,8 @@ def _pose(theta, P):
         Gtt[k, 1] = ptty + wt[k] * dx - w[k] * w[k] * dy
     # body coordinates (origin x, y and rotation) and their coefficients
     q = np.array([r1x, r1y, phi1, r2x, r2y, phi2, r3x, r3y, phi3])
-    qt = np.empty(9); qtt = np.empty(9)
+    qt = np.empty(9)
+    qtt = np.empty(9)
     orig = ((r1x, r1y), (r2x, r2y), (r3x, r3y))
     for k in range(3):
         # origin = G - R cg: its coefficients from G's
@@ -213,7 +219,8 @@ def _integrate(rhs, P, y0, t_out, rtol, atol, max_steps, A, B, C, E3, E5):
         sc = atol + abs(y[i]) * rtol
         d0 += (y[i] / sc) ** 2
         d1 += (f[i] / sc) ** 2
-    d0 = math.sqrt(d0 / n); d1 = math.sqrt(d1 / n)
+    d0 = math.sqrt(d0 / n)
+    d1 = math.sqrt(d1 / n)
     h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
     y1 = y + h0 * f
     f1 = np.empty(n)
@@ -268,7 +275,7 @@ def _integrate(rhs, P, y0, t_out, rtol, atol, max_steps, A, B, C, E3, E5):
                 scale[i] = atol + max(abs(y[i]), abs(y1[i])) * rtol
             en = _err_norm(K, h, scale, E3, E5)
             if en < 1.0:
-                factor = 10.0 if en == 0.0 else min(10.0, 0.9 * en ** exponent)
+                factor = 10.0 if en == 0.0 else min(10.0, 0.9 * en**exponent)
                 if rejected_now:
                     factor = min(1.0, factor)
                 if h < h_abs:  # clipped to an output time: keep the larger proposal
@@ -276,7 +283,7 @@ def _integrate(rhs, P, y0, t_out, rtol, atol, max_steps, A, B, C, E3, E5):
                 else:
                     h_abs = h * factor
                 break
-            h_abs = h * max(0.2, 0.9 * en ** exponent)
+            h_abs = h * max(0.2, 0.9 * en**exponent)
             rejected_now = True
             rejected += 1
             if h_abs < 1e-14:
@@ -297,7 +304,8 @@ def _integrate(rhs, P, y0, t_out, rtol, atol, max_steps, A, B, C, E3, E5):
 @nb.njit(cache=True)
 def _states(theta, theta_d, P):
     n = theta.shape[0]
-    q = np.empty((n, 9)); qd = np.empty((n, 9))
+    q = np.empty((n, 9))
+    qd = np.empty((n, 9))
     for k in range(n):
         qk, qt, _, _, _, _, _, _ = _pose(theta[k], P)
         q[k] = qk
@@ -306,6 +314,7 @@ def _states(theta, theta_d, P):
 
 
 # --------------------------------------------------------------------- mapping a Mechanism
+
 
 def _parameters(mech: Mechanism, effort: float) -> np.ndarray:
     """The kernel's parameter vector from a compiled four-bar; UnsupportedError where it is not one."""
@@ -346,6 +355,7 @@ def _parameters(mech: Mechanism, effort: float) -> np.ndarray:
 
     def glob(j):
         return np.array(j.s_i if j.i == GROUND else j.s_j, float)
+
     O2, O4 = glob(o2), glob(o4)
     s1o, s1a = local(o2, crank), local(ja, crank)
     s2a, s2b = local(ja, coupler), local(jb, coupler)
@@ -360,15 +370,25 @@ def _parameters(mech: Mechanism, effort: float) -> np.ndarray:
     cg = np.concatenate([np.array(mech.bodies[k].cg or (0.0, 0.0), float) for k in bodies])
     m = [mech.bodies[k].mass for k in bodies]
     J = [mech.bodies[k].inertia for k in bodies]
-    P = np.concatenate([[d.offset], O2, O4, s1o, s1a, s2a, s2b, s3o, s3b, [sigma], cg, m, J,
-                        list(mech.gravity), [float(effort)]])
+    P = np.concatenate(
+        [[d.offset], O2, O4, s1o, s1a, s2a, s2b, s3o, s3b, [sigma], cg, m, J, list(mech.gravity), [float(effort)]]
+    )
     order = np.concatenate([np.arange(3 * k, 3 * k + 3) for k in bodies])
     return P, order
 
 
-def simulate_four_bar_fast(mech: Mechanism, t_end: float, *, theta0: float | None = None, theta_d0: float = 0.0,
-                           effort: float = 0.0, rtol: float = 1e-10, atol: float = 1e-12, t_eval=None,
-                           max_steps: int = 1_000_000) -> FastResult:
+def simulate_four_bar_fast(
+    mech: Mechanism,
+    t_end: float,
+    *,
+    theta0: float | None = None,
+    theta_d0: float = 0.0,
+    effort: float = 0.0,
+    rtol: float = 1e-10,
+    atol: float = 1e-12,
+    t_eval=None,
+    max_steps: int = 1_000_000,
+) -> FastResult:
     """Simulate a driven four-bar in its crank angle with a compiled kernel and compiled DOP853.
 
     Same equation, arguments and defaults as :func:`~kinematica.dynamics.simulate.simulate_one_dof`
@@ -382,11 +402,13 @@ def simulate_four_bar_fast(mech: Mechanism, t_end: float, *, theta0: float | Non
     t_out = np.array([0.0, float(t_end)]) if t_eval is None else np.asarray(t_eval, dtype=float)
     if np.any(np.diff(t_out) < 0) or t_out[0] < 0:
         raise ValueError("t_eval must be increasing and non-negative")
-    Y, k, steps, rej, nfev, status = _integrate(_rhs, P, np.array([th0, float(theta_d0)]), t_out, float(rtol),
-                                                float(atol), int(max_steps), _A, _B, _C, _E3, _E5)
+    Y, k, steps, rej, nfev, status = _integrate(
+        _rhs, P, np.array([th0, float(theta_d0)]), t_out, float(rtol), float(atol), int(max_steps), _A, _B, _C, _E3, _E5
+    )
     Y = Y[:k]
     qk, qdk = _states(Y[:, 0].copy(), Y[:, 1].copy(), P)
-    q = np.empty_like(qk); qd = np.empty_like(qdk)
+    q = np.empty_like(qk)
+    qd = np.empty_like(qdk)
     q[:, order] = qk
     qd[:, order] = qdk
     return FastResult(t_out[:k], Y[:, 0], Y[:, 1], q, qd, int(steps), int(rej), int(nfev), int(status))
@@ -394,13 +416,16 @@ def simulate_four_bar_fast(mech: Mechanism, t_end: float, *, theta0: float | Non
 
 # --------------------------------------------------------------------- tabulated (any one-dof mechanism)
 
+
 @nb.njit(cache=True)
 def _fourier3(x, T):
     """Evaluate three real Fourier series at ``x``: T rows 0..5 = (cos, sin) coefficients of I, C, Q."""
     m = T.shape[1]
     c1, s1 = math.cos(x), math.sin(x)
     ck, sk = 1.0, 0.0
-    fi = 0.0; fc = 0.0; fq = 0.0
+    fi = 0.0
+    fc = 0.0
+    fq = 0.0
     for k in range(m):
         fi += T[0, k] * ck + T[1, k] * sk
         fc += T[2, k] * ck + T[3, k] * sk
@@ -440,8 +465,15 @@ class Tabulation:
     max_error: float  # relative, at the midpoints between samples
 
 
-def tabulate(mech: Mechanism, *, period: float = 2 * math.pi, tol: float = 1e-12, n_min: int = 64,
-             n_max: int = 8192, kinematics: str = "auto") -> Tabulation:
+def tabulate(
+    mech: Mechanism,
+    *,
+    period: float = 2 * math.pi,
+    tol: float = 1e-12,
+    n_min: int = 64,
+    n_max: int = 8192,
+    kinematics: str = "auto",
+) -> Tabulation:
     """Tabulate the Eksergian coefficients of a one-driver mechanism whose motion repeats every
     ``period`` (rad) of the driver; the number of samples is doubled until the series reproduces
     the midpoints to ``tol`` (relative).  Forces must depend on the pose only (gravity, springs,
@@ -457,8 +489,11 @@ def tabulate(mech: Mechanism, *, period: float = 2 * math.pi, tol: float = 1e-12
     if period != 2 * math.pi:  # the compiled series is evaluated in theta - theta0
         raise UnsupportedError("a period other than 2 pi is not supported yet")
     for ld in mech.loads:
-        if isinstance(ld, JointFriction) or (isinstance(ld, SpringDamper) and ld.damping != 0) or \
-                (isinstance(ld, BodyTorque) and ld.function is not None):
+        if (
+            isinstance(ld, JointFriction)
+            or (isinstance(ld, SpringDamper) and ld.damping != 0)
+            or (isinstance(ld, BodyTorque) and ld.function is not None)
+        ):
             raise UnsupportedError(f"the tabulated path takes pose-dependent loads only; {ld.name!r} is not")
     free = replace(mech, drivers=())
     th0 = float(mech.sketch_driver_values()[0])
@@ -493,9 +528,20 @@ def tabulate(mech: Mechanism, *, period: float = 2 * math.pi, tol: float = 1e-12
     return Tabulation(th0, period, T, n, err)
 
 
-def simulate_tabulated(mech: Mechanism, t_end: float, *, effort: float = 0.0, theta0: float | None = None,
-                       theta_d0: float = 0.0, rtol: float = 1e-10, atol: float = 1e-12, t_eval=None,
-                       table: Tabulation | None = None, max_steps: int = 1_000_000, **tab_options) -> FastResult:
+def simulate_tabulated(
+    mech: Mechanism,
+    t_end: float,
+    *,
+    effort: float = 0.0,
+    theta0: float | None = None,
+    theta_d0: float = 0.0,
+    rtol: float = 1e-10,
+    atol: float = 1e-12,
+    t_eval=None,
+    table: Tabulation | None = None,
+    max_steps: int = 1_000_000,
+    **tab_options,
+) -> FastResult:
     """Eksergian's equation with the coefficients from :func:`tabulate` (Fourier series, compiled)
     and the compiled DOP853: any one-driver mechanism with pose-dependent loads whose motion
     repeats every turn of the driver.  ``q``/``qd`` of the result are not rebuilt (None);
@@ -508,8 +554,20 @@ def simulate_tabulated(mech: Mechanism, t_end: float, *, effort: float = 0.0, th
     T[6, 0], T[6, 1] = float(effort), tab.theta0
     th0 = float(mech.sketch_driver_values()[0] if theta0 is None else theta0)
     t_out = np.array([0.0, float(t_end)]) if t_eval is None else np.asarray(t_eval, dtype=float)
-    Y, k, steps, rej, nfev, status = _integrate(_rhs_tab, T, np.array([th0, float(theta_d0)]), t_out, float(rtol),
-                                                float(atol), int(max_steps), _A, _B, _C, _E3, _E5)
+    Y, k, steps, rej, nfev, status = _integrate(
+        _rhs_tab,
+        T,
+        np.array([th0, float(theta_d0)]),
+        t_out,
+        float(rtol),
+        float(atol),
+        int(max_steps),
+        _A,
+        _B,
+        _C,
+        _E3,
+        _E5,
+    )
     return FastResult(t_out[:k], Y[:k, 0], Y[:k, 1], None, None, int(steps), int(rej), int(nfev), int(status))
 
 

@@ -30,8 +30,8 @@ from __future__ import annotations
 
 import inspect
 import math
-from dataclasses import dataclass, field, replace
-from typing import Callable
+from collections.abc import Callable
+from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy.integrate import BDF, DOP853, LSODA, RK45, Radau
@@ -54,6 +54,7 @@ class SimulationError(KinematicaError, RuntimeError):
 
 
 # --------------------------------------------------------------------- events
+
 
 @dataclass(frozen=True)
 class Event:
@@ -103,10 +104,12 @@ def _joint_angle_fn(mech: Mechanism, joint: str):
     if isinstance(el, Revolute):
         return lambda t, q, qd: ang(el.j, q) - ang(el.i, q), el
     if isinstance(el, Prismatic):
+
         def travel(t, q, qd):
             st = C.BodyStates(q)
             d = st.point(el.j, el.s_j) - st.point(el.i, el.s_i)
             return float(C.dot(st.A(el.i, el.axis), d))
+
         return travel, el
     raise SimulationError(f"joint limits apply to revolute and prismatic joints; {joint!r} is a {type(el).__name__}")
 
@@ -131,8 +134,7 @@ def joint_limit(mech: Mechanism, joint: str, lower=None, upper=None, *, terminal
     return out
 
 
-def position_reached(mech: Mechanism, point: str, axis: str, value: float, *, terminal=True,
-                     direction=0.0) -> Event:
+def position_reached(mech: Mechanism, point: str, axis: str, value: float, *, terminal=True, direction=0.0) -> Event:
     """An event when a named point's ``axis`` ("x" or "y") coordinate reaches ``value`` (m)."""
     p = mech.point(point)
     k = {"x": 0, "y": 1}.get(axis)
@@ -142,6 +144,7 @@ def position_reached(mech: Mechanism, point: str, axis: str, value: float, *, te
     def f(t, q, qd):
         st = C.BodyStates(q)
         return float(st.point(p.body, p.local)[k] - value)
+
     return Event(f, f"{point}.{axis} = {value:g}", terminal, direction)
 
 
@@ -153,6 +156,7 @@ def angle_reached(mech: Mechanism, body: str, angle: float, *, terminal=True, di
 
 
 # --------------------------------------------------------------------- result
+
 
 @dataclass(frozen=True)
 class SimulationResult:
@@ -235,10 +239,17 @@ class SimulationResult:
         of a body's reference point and rotation, each shape (n,)."""
         b = self.mechanism.body_index(name)
         k = 3 * b
-        return {"x": self.q[:, k], "y": self.q[:, k + 1],
-                "angle": self.q[:, k + 2] + self.mechanism.bodies[b].reference_angle,
-                "vx": self.qd[:, k], "vy": self.qd[:, k + 1], "omega": self.qd[:, k + 2],
-                "ax": self.qdd[:, k], "ay": self.qdd[:, k + 1], "alpha": self.qdd[:, k + 2]}
+        return {
+            "x": self.q[:, k],
+            "y": self.q[:, k + 1],
+            "angle": self.q[:, k + 2] + self.mechanism.bodies[b].reference_angle,
+            "vx": self.qd[:, k],
+            "vy": self.qd[:, k + 1],
+            "omega": self.qd[:, k + 2],
+            "ax": self.qdd[:, k],
+            "ay": self.qdd[:, k + 1],
+            "alpha": self.qdd[:, k + 2],
+        }
 
     def joint_force(self, name: str) -> np.ndarray:
         """Force on a joint's first link from its second, N, shape (n, 2) (the first pair of a compound pin)."""
@@ -246,7 +257,7 @@ class SimulationResult:
         for e in self.mechanism.joints:
             if e.name == name:
                 if isinstance(e, Revolute):
-                    return -self.multipliers[:, r0:r0 + 2]
+                    return -self.multipliers[:, r0 : r0 + 2]
                 normal_local = np.array([-e.axis[1], e.axis[0]])
                 phi = np.zeros(len(self.t)) if e.i == GROUND else self.q[:, 3 * e.i + 2]
                 nrm = C.rotate(np.cos(phi), np.sin(phi), normal_local)
@@ -260,8 +271,15 @@ class SimulationResult:
         cols = {"t [s]": self.t}
         for b in mech.bodies:
             s = self.body_state(b.name)
-            cols.update({f"{b.name}.x [m]": s["x"], f"{b.name}.y [m]": s["y"], f"{b.name}.angle [rad]": s["angle"],
-                         f"{b.name}.omega [rad/s]": s["omega"], f"{b.name}.alpha [rad/s^2]": s["alpha"]})
+            cols.update(
+                {
+                    f"{b.name}.x [m]": s["x"],
+                    f"{b.name}.y [m]": s["y"],
+                    f"{b.name}.angle [rad]": s["angle"],
+                    f"{b.name}.omega [rad/s]": s["omega"],
+                    f"{b.name}.alpha [rad/s^2]": s["alpha"],
+                }
+            )
         for name, e in self.efforts.items():
             cols[f"{name}.effort"] = e
         cols["kinetic_energy [J]"] = self.kinetic_energy
@@ -271,6 +289,7 @@ class SimulationResult:
 
 
 # --------------------------------------------------------------------- the equations
+
 
 def _effort_function(spec, name):
     """Normalise an effort to ``f(t, q, qd) -> float``."""
@@ -287,8 +306,9 @@ def _effort_function(spec, name):
     try:
         v = float(spec)
     except (TypeError, ValueError):
-        raise SimulationError(f"the effort of driver {name!r} must be a number, f(t) or f(t, q, qd); "
-                              f"got {type(spec).__name__}") from None
+        raise SimulationError(
+            f"the effort of driver {name!r} must be a number, f(t) or f(t, q, qd); got {type(spec).__name__}"
+        ) from None
     return lambda t, q, qd: v
 
 
@@ -329,10 +349,10 @@ class _Equations:
     def minv(self, q):
         M = mass_matrix(self.mech, q)
         nb = self.mech.n_bodies
-        blocks = np.linalg.inv(np.stack([M[3 * k:3 * k + 3, 3 * k:3 * k + 3] for k in range(nb)]))
+        blocks = np.linalg.inv(np.stack([M[3 * k : 3 * k + 3, 3 * k : 3 * k + 3] for k in range(nb)]))
         Mi = np.zeros_like(M)
         for k in range(nb):
-            Mi[3 * k:3 * k + 3, 3 * k:3 * k + 3] = blocks[k]
+            Mi[3 * k : 3 * k + 3, 3 * k : 3 * k + 3] = blocks[k]
         return M, Mi
 
     def effort_forces(self, t, q, qd):
@@ -344,9 +364,9 @@ class _Equations:
             values[d.name] = u
             _, ji, jj, _, _ = C.element_rows(d, st, t)
             if d.i != GROUND:
-                Q[3 * d.i:3 * d.i + 3] += u * ji[0]
+                Q[3 * d.i : 3 * d.i + 3] += u * ji[0]
             if d.j != GROUND:
-                Q[3 * d.j:3 * d.j + 3] += u * jj[0]
+                Q[3 * d.j : 3 * d.j + 3] += u * jj[0]
         power = float(Q @ qd)
         return Q, values, power
 
@@ -362,7 +382,7 @@ class _Equations:
             m = len(gamma)
             K = np.block([[M, J.T], [J, np.zeros((m, m))]])
             x = np.linalg.solve(K, np.concatenate([F, gamma]))
-            return x[:len(q)], x[len(q):], (eff, p_in, float(p_ext), float(p_diss))
+            return x[: len(q)], x[len(q) :], (eff, p_in, float(p_ext), float(p_diss))
         S = J @ Mi @ J.T
         lam = _truncated_solve(S, J @ (Mi @ F) - gamma, self.rcond)
         f_diss = 0.0
@@ -410,8 +430,9 @@ class _Equations:
 def _row_names(cmech):
     rows = []
     for e in cmech.joints:
-        rows += {Revolute: [(e.name, "x"), (e.name, "y")],
-                 Prismatic: [(e.name, "rotation"), (e.name, "normal")]}.get(type(e), [(e.name, "normal")])
+        rows += {Revolute: [(e.name, "x"), (e.name, "y")], Prismatic: [(e.name, "rotation"), (e.name, "normal")]}.get(
+            type(e), [(e.name, "normal")]
+        )
     return rows + [(d.name, "driver") for d in cmech.drivers]
 
 
@@ -432,11 +453,30 @@ def _initial_state(eqs: _Equations, q0, qd0, t0, tol):
 
 # --------------------------------------------------------------------- the general path
 
-def simulate(mech: Mechanism, t_end: float, *, q0=None, qd0=None, t0: float = 0.0, efforts: dict | None = None,
-             prescribed=(), method: str = "DOP853", rtol: float = 1e-10, atol: float = 1e-12,
-             events=(), t_eval=None, max_step: float = math.inf, first_step=None,
-             stabilisation: str = "projection", projection_tol: float = 1e-13, rcond: float = 1e-13,
-             singular_tol: float = 1e-3, max_steps: int = 1_000_000, progress=None) -> SimulationResult:
+
+def simulate(
+    mech: Mechanism,
+    t_end: float,
+    *,
+    q0=None,
+    qd0=None,
+    t0: float = 0.0,
+    efforts: dict | None = None,
+    prescribed=(),
+    method: str = "DOP853",
+    rtol: float = 1e-10,
+    atol: float = 1e-12,
+    events=(),
+    t_eval=None,
+    max_step: float = math.inf,
+    first_step=None,
+    stabilisation: str = "projection",
+    projection_tol: float = 1e-13,
+    rcond: float = 1e-13,
+    singular_tol: float = 1e-3,
+    max_steps: int = 1_000_000,
+    progress=None,
+) -> SimulationResult:
     """Simulate the motion of a mechanism under given efforts (direct dynamics).
 
     Parameters
@@ -511,8 +551,16 @@ def simulate(mech: Mechanism, t_end: float, *, q0=None, qd0=None, t0: float = 0.
         qdd, _, _ = eqs.accelerations(t, qs, qds, naive)
         return np.concatenate([qds, qdd])
 
-    solver = METHODS[method](fun, t0, np.concatenate([q, qd]), t_end, rtol=rtol, atol=atol, max_step=max_step,
-                             **({"first_step": first_step} if first_step else {}))
+    solver = METHODS[method](
+        fun,
+        t0,
+        np.concatenate([q, qd]),
+        t_end,
+        rtol=rtol,
+        atol=atol,
+        max_step=max_step,
+        **({"first_step": first_step} if first_step else {}),
+    )
     times, states = [t0], [np.concatenate([q, qd])]
     ev_prev = [float(e.function(t0, q, qd)) for e in events]
     records = []
@@ -523,7 +571,8 @@ def simulate(mech: Mechanism, t_end: float, *, q0=None, qd0=None, t0: float = 0.
     t_eval = None if t_eval is None else np.asarray(t_eval, dtype=float)
     out_t, out_y = [], []
     if t_eval is not None and len(t_eval) and t_eval[0] <= t0:
-        out_t.append(t0); out_y.append(states[0])
+        out_t.append(t0)
+        out_y.append(states[0])
     n_steps = 0
     while solver.status == "running":
         if n_steps >= max_steps:
@@ -570,7 +619,8 @@ def simulate(mech: Mechanism, t_end: float, *, q0=None, qd0=None, t0: float = 0.
                 if not naive:
                     qe, qde, _, _ = eqs.project(ye[:nq], ye[nq:], te, projection_tol)
                     ye = np.concatenate([qe, qde])
-                out_t.append(te); out_y.append(ye)
+                out_t.append(te)
+                out_y.append(ye)
         if stop_at is not None:
             t_new, y = stop_at[0], stop_at[1]
             status, message = STOPPED_BY_EVENT, f"stopped by the event {stop_at[2]!r} at t = {t_new:.9g} s"
@@ -581,7 +631,8 @@ def simulate(mech: Mechanism, t_end: float, *, q0=None, qd0=None, t0: float = 0.
             if sp < singular_tol:
                 passages.append(tp)
         sing.append(s_new)
-        times.append(t_new); states.append(y)
+        times.append(t_new)
+        states.append(y)
         dense_prev = dense
         if stop_at is not None:
             break
@@ -594,9 +645,11 @@ def simulate(mech: Mechanism, t_end: float, *, q0=None, qd0=None, t0: float = 0.
 
 def _refine_passage(eqs, ta, tb, tm, dense_a, dense_b):
     """Time of least ``sigma_min/sigma_max`` on the two steps around a dip (golden-section search)."""
+
     def sval(s):
         d = dense_a if s <= tm else dense_b
-        return eqs.singularity(d(s)[:eqs.mech.nq], s)
+        return eqs.singularity(d(s)[: eqs.mech.nq], s)
+
     from scipy.optimize import minimize_scalar
 
     r = minimize_scalar(sval, bounds=(ta, tb), method="bounded", options={"xatol": 1e-12})
@@ -608,9 +661,14 @@ def _finish(eqs, mech, t, Y, records, passages, status, message, method, n_steps
     n = len(t)
     q, qd = Y[:, :nq], Y[:, nq:]
     m = eqs.cmech.n_equations
-    qdd = np.zeros((n, nq)); lam = np.zeros((n, m))
-    pv = np.zeros(n); vv = np.zeros(n); sing = np.zeros(n)
-    p_in = np.zeros(n); p_ext = np.zeros(n); p_diss = np.zeros(n)
+    qdd = np.zeros((n, nq))
+    lam = np.zeros((n, m))
+    pv = np.zeros(n)
+    vv = np.zeros(n)
+    sing = np.zeros(n)
+    p_in = np.zeros(n)
+    p_ext = np.zeros(n)
+    p_diss = np.zeros(n)
     eff = {d.name: np.zeros(n) for d in eqs.free}
     for k in range(n):
         qdd[k], lam[k], (ev, p_in[k], p_ext[k], p_diss[k]) = eqs.accelerations(t[k], q[k], qd[k], naive)
@@ -623,11 +681,35 @@ def _finish(eqs, mech, t, Y, records, passages, status, message, method, n_steps
     T, V = energies(mech, q, qd)
     if passages:
         message += "; passed through " + ", ".join(f"a singular position at t = {p:.6g} s" for p in passages)
-    return SimulationResult(mech, t, q, qd, qdd, lam, _row_names(eqs.cmech), pv, vv, T, V, p_in, p_ext, p_diss,
-                            eff, records, passages, sing, status, message, method, n_steps, eqs.nfev)
+    return SimulationResult(
+        mech,
+        t,
+        q,
+        qd,
+        qdd,
+        lam,
+        _row_names(eqs.cmech),
+        pv,
+        vv,
+        T,
+        V,
+        p_in,
+        p_ext,
+        p_diss,
+        eff,
+        records,
+        passages,
+        sing,
+        status,
+        message,
+        method,
+        n_steps,
+        eqs.nfev,
+    )
 
 
 # --------------------------------------------------------------------- minimal coordinates
+
 
 @dataclass(frozen=True)
 class OneDofResult:
@@ -676,20 +758,33 @@ def sweep_coefficients(mech: Mechanism, method: str = "auto"):
     from ..kinematics.sweep import solve_positions
 
     if len(mech.drivers) != 1:
-        raise SimulationError(f"the minimal-coordinate path needs exactly one driver; {mech.name!r} has "
-                              f"{len(mech.drivers)}")
+        raise SimulationError(
+            f"the minimal-coordinate path needs exactly one driver; {mech.name!r} has {len(mech.drivers)}"
+        )
 
     def coefficients(theta):
         r = solve_positions(mech, [float(theta)], method=method)
         if not np.all(np.isfinite(r.q)):
             raise SimulationError(f"{mech.name!r} cannot be assembled at driver value {float(theta):.9g}")
         return r.q[0], r.qd[0], r.qdd[0]
+
     return coefficients
 
 
-def simulate_one_dof(mech: Mechanism, t_end: float, *, theta0: float | None = None, theta_d0: float = 0.0,
-                     effort=0.0, coefficients=None, method: str = "DOP853", rtol: float = 1e-10,
-                     atol: float = 1e-12, t_eval=None, kinematics: str = "auto") -> OneDofResult:
+def simulate_one_dof(
+    mech: Mechanism,
+    t_end: float,
+    *,
+    theta0: float | None = None,
+    theta_d0: float = 0.0,
+    effort=0.0,
+    coefficients=None,
+    method: str = "DOP853",
+    rtol: float = 1e-10,
+    atol: float = 1e-12,
+    t_eval=None,
+    kinematics: str = "auto",
+) -> OneDofResult:
     """Simulate a one-degree-of-freedom mechanism in its driver coordinate (Eksergian's equation).
 
     ``I(theta) theta'' + 1/2 I'(theta) theta'^2 = Q_theta`` with ``I = q_theta^T M q_theta``
@@ -740,23 +835,34 @@ def simulate_one_dof(mech: Mechanism, t_end: float, *, theta0: float | None = No
         Qa, _, _ = applied_forces(free, q, qd, t)
         F = Qa + quadratic_velocity_forces(free, q, qd)
         inertia = qt @ M @ qt
-        rhs = qt @ F + u(t, q, qd) - (qt @ M @ qtt) * thd ** 2
+        rhs = qt @ F + u(t, q, qd) - (qt @ M @ qtt) * thd**2
         return rhs / inertia, q, qd, inertia
 
     def fun(t, y):
         return [y[1], parts(t, y[0], y[1])[0]]
 
-    sol = solve_ivp(fun, (0.0, t_end), [th0, float(theta_d0)], method=method, rtol=rtol, atol=atol,
-                    t_eval=t_eval)
+    sol = solve_ivp(fun, (0.0, t_end), [th0, float(theta_d0)], method=method, rtol=rtol, atol=atol, t_eval=t_eval)
     n = len(sol.t)
     qs, qds, thdd, inert = np.zeros((n, mech.nq)), np.zeros((n, mech.nq)), np.zeros(n), np.zeros(n)
     for k in range(n):
         thdd[k], qs[k], qds[k], inert[k] = parts(sol.t[k], sol.y[0, k], sol.y[1, k])
-    return OneDofResult(mech, d.name, sol.t, sol.y[0], sol.y[1], thdd, qs, qds, inert,
-                        FINISHED if sol.status == 0 else FAILED, sol.message)
+    return OneDofResult(
+        mech,
+        d.name,
+        sol.t,
+        sol.y[0],
+        sol.y[1],
+        thdd,
+        qs,
+        qds,
+        inert,
+        FINISHED if sol.status == 0 else FAILED,
+        sol.message,
+    )
 
 
 # --------------------------------------------------------------------- energy and flywheels
+
 
 def equivalent_inertia(res) -> np.ndarray:
     """Equivalent (reduced) inertia of a one-driver mechanism over a kinematic sweep.
@@ -804,7 +910,9 @@ class FlywheelSizing:
     theta_min_speed: float
 
 
-def flywheel(forces, coefficient: float, *, driver: str | None = None, mean_speed: float | None = None) -> FlywheelSizing:
+def flywheel(
+    forces, coefficient: float, *, driver: str | None = None, mean_speed: float | None = None
+) -> FlywheelSizing:
     """Size a flywheel from an inverse-dynamics result over one cycle.
 
     Parameters
@@ -839,5 +947,12 @@ def flywheel(forces, coefficient: float, *, driver: str | None = None, mean_spee
     excess = mean_tau * (theta - theta[0]) - work
     w = float(np.mean(np.abs(res.input_rates[:, k])) if mean_speed is None else mean_speed)
     dE = float(np.max(excess) - np.min(excess))
-    return FlywheelSizing(float(mean_tau), dE, w, float(coefficient), dE / (coefficient * w * w),
-                          float(theta[np.argmax(excess)]), float(theta[np.argmin(excess)]))
+    return FlywheelSizing(
+        float(mean_tau),
+        dE,
+        w,
+        float(coefficient),
+        dE / (coefficient * w * w),
+        float(theta[np.argmax(excess)]),
+        float(theta[np.argmin(excess)]),
+    )

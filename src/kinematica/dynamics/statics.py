@@ -37,11 +37,22 @@ def _massless(mech: Mechanism) -> Mechanism:
     if not missing:
         return mech
     if any(mech.gravity) and any(b.mass is None for b in missing):
-        raise ModelError([Problem(("bodies", b.name, "mass"), "a static analysis under gravity needs the mass of "
-                                                               "every moving body") for b in missing if b.mass is None],
-                         mech.source)
-    bodies = tuple(dataclasses.replace(b, mass=b.mass if b.mass is not None else 0.0,
-                                       inertia=b.inertia if b.inertia is not None else 0.0) for b in mech.bodies)
+        raise ModelError(
+            [
+                Problem(
+                    ("bodies", b.name, "mass"), "a static analysis under gravity needs the mass of every moving body"
+                )
+                for b in missing
+                if b.mass is None
+            ],
+            mech.source,
+        )
+    bodies = tuple(
+        dataclasses.replace(
+            b, mass=b.mass if b.mass is not None else 0.0, inertia=b.inertia if b.inertia is not None else 0.0
+        )
+        for b in mech.bodies
+    )
     return dataclasses.replace(mech, bodies=bodies)
 
 
@@ -50,8 +61,9 @@ def at_rest(res: KinematicResult) -> KinematicResult:
     z = np.zeros_like(res.qd)
     zi = np.zeros_like(res.input_rates)
     z[~np.isfinite(res.q)] = np.nan
-    return dataclasses.replace(res, mechanism=_massless(res.mechanism), qd=z, qdd=z.copy(), input_rates=zi,
-                               input_rates2=zi.copy())
+    return dataclasses.replace(
+        res, mechanism=_massless(res.mechanism), qd=z, qdd=z.copy(), input_rates=zi, input_rates2=zi.copy()
+    )
 
 
 def solve_at_inputs(mech: Mechanism, values, *, method: str = "auto", assembly: dict | None = None) -> KinematicResult:

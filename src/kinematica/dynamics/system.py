@@ -15,9 +15,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ModelError, Problem
-from ..model.mechanism import (GROUND, BodyTorque, JointDamper, Mechanism, PointForce, Revolute,
-                               SpringDamper)
 from ..kinematics.constraints import cross, perp, rotate
+from ..model.mechanism import GROUND, BodyTorque, JointDamper, Mechanism, PointForce, Revolute, SpringDamper
 
 
 def check_masses(mech: Mechanism):
@@ -27,8 +26,12 @@ def check_masses(mech: Mechanism):
         if b.mass is None:
             probs.append(Problem(("bodies", b.name, "mass"), "dynamics needs the mass of every moving body"))
         if b.inertia is None:
-            probs.append(Problem(("bodies", b.name, "inertia"),
-                                 "dynamics needs the moment of inertia (about the centre of mass) of every moving body"))
+            probs.append(
+                Problem(
+                    ("bodies", b.name, "inertia"),
+                    "dynamics needs the moment of inertia (about the centre of mass) of every moving body",
+                )
+            )
     if probs:
         raise ModelError(probs, mech.source)
 
@@ -73,12 +76,12 @@ def cg_kinematics(mech: Mechanism, q, qd, qdd=None):
         k = 3 * b.index
         c, s = _phi_c_s(q, b.index)
         Ar = rotate(c, s, _cg(b))
-        w = qd[..., k + 2: k + 3]
-        ps.append(q[..., k:k + 2] + Ar)
-        vs.append(qd[..., k:k + 2] + w * perp(Ar))
+        w = qd[..., k + 2 : k + 3]
+        ps.append(q[..., k : k + 2] + Ar)
+        vs.append(qd[..., k : k + 2] + w * perp(Ar))
         if qdd is not None:
-            al = qdd[..., k + 2: k + 3]
-            accs.append(qdd[..., k:k + 2] + al * perp(Ar) - w * w * Ar)
+            al = qdd[..., k + 2 : k + 3]
+            accs.append(qdd[..., k : k + 2] + al * perp(Ar) - w * w * Ar)
     stack = lambda xs: np.stack(xs, axis=-2)  # noqa: E731
     return stack(ps), stack(vs), (stack(accs) if qdd is not None else None)
 
@@ -91,8 +94,8 @@ def quadratic_velocity_forces(mech: Mechanism, q, qd):
         k = 3 * b.index
         c, s = _phi_c_s(q, b.index)
         Ar = rotate(c, s, _cg(b))
-        w2 = qd[..., k + 2: k + 3] ** 2
-        Qv[..., k:k + 2] = b.mass * w2 * Ar
+        w2 = qd[..., k + 2 : k + 3] ** 2
+        Qv[..., k : k + 2] = b.mass * w2 * Ar
     return Qv
 
 
@@ -105,7 +108,7 @@ def _point(q, qd, b, local):
     k = 3 * b
     c, s = _phi_c_s(q, b)
     As = rotate(c, s, local)
-    return q[..., k:k + 2] + As, qd[..., k:k + 2] + qd[..., k + 2:k + 3] * perp(As), As
+    return q[..., k : k + 2] + As, qd[..., k : k + 2] + qd[..., k + 2 : k + 3] * perp(As), As
 
 
 def _add_point_force(Q, b, As, F, frame=None, p=None):
@@ -116,7 +119,7 @@ def _add_point_force(Q, b, As, F, frame=None, p=None):
             frame[..., 2] += cross(np.broadcast_to(p, np.shape(F)), F)
         return
     k = 3 * b
-    Q[..., k:k + 2] += F
+    Q[..., k : k + 2] += F
     Q[..., k + 2] += cross(As, F)
 
 
@@ -159,7 +162,7 @@ def applied_forces(mech: Mechanism, q, qd, t, frame_out=None):
             c, s = _phi_c_s(q, b.index)
             Ar = rotate(c, s, _cg(b))
             F = b.mass * g
-            Q[..., k:k + 2] += F
+            Q[..., k : k + 2] += F
             Q[..., k + 2] += cross(Ar, np.broadcast_to(F, Ar.shape))
     for ld in mech.loads:
         if isinstance(ld, PointForce):
@@ -187,7 +190,7 @@ def applied_forces(mech: Mechanism, q, qd, t, frame_out=None):
             f = ld.stiffness * (L - ld.free_length) + ld.damping * Ld  # tension
             _add_point_force(Q, ld.body_a, Aa, f[..., None] * e, frame_out, pa)
             _add_point_force(Q, ld.body_b, Ab, -f[..., None] * e, frame_out, pb)
-            p_diss += ld.damping * Ld ** 2
+            p_diss += ld.damping * Ld**2
         elif isinstance(ld, JointDamper):
             el = _joint(mech, ld.joint)
             if isinstance(el, Revolute):
@@ -202,7 +205,7 @@ def applied_forces(mech: Mechanism, q, qd, t, frame_out=None):
                 F = -ld.coefficient * vrel[..., None] * u
                 _add_point_force(Q, el.j, Aj, F, frame_out, pj)
                 _add_point_force(Q, el.i, Ai, -F, frame_out, pj)
-                p_diss += ld.coefficient * vrel ** 2
+                p_diss += ld.coefficient * vrel**2
     return Q, p_ext, p_diss
 
 

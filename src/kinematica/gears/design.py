@@ -54,8 +54,17 @@ def _check(target, teeth_range, min_teeth):
 
 
 def _ranked(cands, n):
-    cands = [Candidate(c.kind, tuple(int(z) for z in c.teeth), float(c.ratio), float(c.error), float(c.signed_ratio),
-                       None if c.centre_distance is None else float(c.centre_distance)) for c in cands]
+    cands = [
+        Candidate(
+            c.kind,
+            tuple(int(z) for z in c.teeth),
+            float(c.ratio),
+            float(c.error),
+            float(c.signed_ratio),
+            None if c.centre_distance is None else float(c.centre_distance),
+        )
+        for c in cands
+    ]
     cands.sort(key=lambda c: (round(abs(c.error), 14), sum(c.teeth)))
     return cands[:n]
 
@@ -90,8 +99,9 @@ def design_simple(target: float, teeth=(12, 100), *, min_teeth=12, n=10, module=
     return _ranked(list({c.teeth: c for c in out}.values()), n)
 
 
-def design_compound(target: float, teeth=(12, 80), *, stages=2, min_teeth=12, n=10, reverted=False, module=None,
-                    modules=None):
+def design_compound(
+    target: float, teeth=(12, 80), *, stages=2, min_teeth=12, n=10, reverted=False, module=None, modules=None
+):
     """Compound (or reverted) train of *stages* stages: ``Π z_driven / z_driver ≈ target``.
 
     For two stages the search is exhaustive (each first-stage ratio is
@@ -128,8 +138,9 @@ def design_compound(target: float, teeth=(12, 80), *, stages=2, min_teeth=12, n=
                 r = (zb / za) * (zd / zc)
                 if abs(r / target - 1) < 0.05:
                     a = m1 * (za + zb) / 2 if (module or modules) else None
-                    out.append(Candidate("reverted", (int(za), int(zb), int(zc), int(zd)), r, r / target - 1, r and 1 / r,
-                                         a))
+                    out.append(
+                        Candidate("reverted", (int(za), int(zb), int(zc), int(zd)), r, r / target - 1, r and 1 / r, a)
+                    )
         if not out:
             raise DesignError("gear design", f"no reverted train within 5% of {target:g} in teeth {lo}..{hi}")
         return _ranked(out, n)
@@ -159,8 +170,18 @@ def design_compound(target: float, teeth=(12, 80), *, stages=2, min_teeth=12, n=
     return uniq[:n]
 
 
-def design_planetary(target: float, teeth=(12, 120), *, n_planets=3, min_teeth=12, n=10, module=None,
-                     input="sun", output="arm", fixed="ring"):
+def design_planetary(
+    target: float,
+    teeth=(12, 120),
+    *,
+    n_planets=3,
+    min_teeth=12,
+    n=10,
+    module=None,
+    input="sun",
+    output="arm",
+    fixed="ring",
+):
     """Simple planetary sets (sun, planets, ring) for a speed ratio ``ω_input / ω_output ≈ target``.
 
     Only sets that assemble are returned: ``z_r = z_s + 2 z_p``, ``(z_s + z_r)/n``
@@ -183,8 +204,16 @@ def design_planetary(target: float, teeth=(12, 120), *, n_planets=3, min_teeth=1
             if abs(sp[output]) < 1e-12:
                 continue
             r = 1.0 / sp[output]
-            out.append(Candidate("planetary", (zs, zp, zr), abs(r), abs(r) / target - 1, sp[output],
-                                 pt.centre_distances()[0] if module else None))
+            out.append(
+                Candidate(
+                    "planetary",
+                    (zs, zp, zr),
+                    abs(r),
+                    abs(r) / target - 1,
+                    sp[output],
+                    pt.centre_distances()[0] if module else None,
+                )
+            )
     if not out:
         raise DesignError("gear design", f"no planetary set with {n_planets} planets assembles in teeth {lo}..{hi}")
     return _ranked(out, n)

@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Literal, Optional, Union
+from typing import Literal, Union
 
 import pydantic
 from pydantic import BaseModel, ConfigDict, Field
@@ -64,20 +64,20 @@ class RackSpec(_Spec):
 
 class GearSpec(_Spec):
     teeth: int
-    module: Optional[Quantity] = None
-    diametral_pitch: Optional[float] = Field(None, description="teeth per inch (instead of module)")
-    pressure_angle: Optional[Quantity] = None
-    rack: Optional[str] = Field(None, description="name of an entry of racks")
+    module: Quantity | None = None
+    diametral_pitch: float | None = Field(None, description="teeth per inch (instead of module)")
+    pressure_angle: Quantity | None = None
+    rack: str | None = Field(None, description="name of an entry of racks")
     shift: float = 0.0
     internal: bool = False
     helix_angle: Quantity = 0.0
     thickness_allowance: Quantity = 0.0
-    face_width: Optional[Quantity] = None
+    face_width: Quantity | None = None
 
 
 class PairSpec(_Spec):
     gears: tuple[str, str]
-    centre_distance: Optional[Quantity] = None
+    centre_distance: Quantity | None = None
     tips: Literal["clearance", "as_cut"] = "clearance"
     check: bool = True
 
@@ -85,20 +85,20 @@ class PairSpec(_Spec):
 class TrainGearSpec(_Spec):
     teeth: float
     shaft: str
-    module: Optional[Quantity] = None
+    module: Quantity | None = None
 
 
 class MeshSpec(_Spec):
     gears: tuple[str, str]
     kind: Literal["external", "internal", "belt", "crossed_belt", "chain"] = "external"
-    ratio: Optional[float] = None
+    ratio: float | None = None
 
 
 class TrainSpec(_Spec):
     gears: dict[str, TrainGearSpec]
     meshes: list[MeshSpec]
     input: str
-    output: Optional[str] = None
+    output: str | None = None
     speed: Quantity = 1.0
 
 
@@ -106,10 +106,10 @@ class PlanetarySpec(_Spec):
     sun: int
     planet: int
     ring: int
-    planet_last: Optional[int] = None
+    planet_last: int | None = None
     ring_mesh: Literal["internal", "external"] = "internal"
     n_planets: int = 1
-    module: Optional[Quantity] = None
+    module: Quantity | None = None
     speeds: dict[Literal["sun", "ring", "arm", "planet"], Quantity]
 
 
@@ -186,7 +186,9 @@ def _compile(spec: GearFileSpec, problems: list) -> GearSet:
 
     def q(v, kind, loc):
         try:
-            return parse_quantity(v, kind, getattr(u, kind) if kind in ("length", "angle", "angular_velocity") else None)
+            return parse_quantity(
+                v, kind, getattr(u, kind) if kind in ("length", "angle", "angular_velocity") else None
+            )
         except UnitError as exc:
             problems.append((loc, str(exc)))
             return math.nan
@@ -196,8 +198,9 @@ def _compile(spec: GearFileSpec, problems: list) -> GearSet:
     racks = {}
     for n, r in spec.racks.items():
         try:
-            racks[n] = BasicRack(q(r.pressure_angle, "angle", ("racks", n, "pressure_angle")), r.addendum, r.dedendum,
-                                 r.root_radius, n)
+            racks[n] = BasicRack(
+                q(r.pressure_angle, "angle", ("racks", n, "pressure_angle")), r.addendum, r.dedendum, r.root_radius, n
+            )
         except GearError as exc:
             problems += [(("racks", n), p) for p in exc.problems]
     for n, g in spec.gears.items():
@@ -222,10 +225,18 @@ def _compile(spec: GearFileSpec, problems: list) -> GearSet:
             rack = BasicRack()
         try:
             fw = None if g.face_width is None else q(g.face_width, "length", (*loc, "face_width"))
-            out.gears[n] = InvoluteGear(g.teeth, m, rack, g.shift, g.internal,
-                                        q(g.helix_angle, "angle", (*loc, "helix_angle")),
-                                        q(g.thickness_allowance, "length", (*loc, "thickness_allowance")),
-                                        None, fw, n)
+            out.gears[n] = InvoluteGear(
+                g.teeth,
+                m,
+                rack,
+                g.shift,
+                g.internal,
+                q(g.helix_angle, "angle", (*loc, "helix_angle")),
+                q(g.thickness_allowance, "length", (*loc, "thickness_allowance")),
+                None,
+                fw,
+                n,
+            )
         except GearError as exc:
             problems += [(loc, p) for p in exc.problems]
     for n, p in spec.pairs.items():
@@ -246,11 +257,18 @@ def _compile(spec: GearFileSpec, problems: list) -> GearSet:
     for n, t in spec.trains.items():
         loc = ("trains", n)
         try:
-            gears = [TrainGear(k, g.teeth, g.shaft, None if g.module is None else q(g.module, "length",
-                                                                                      (*loc, "gears", k, "module")))
-                     for k, g in t.gears.items()]
-            tr = GearTrain(gears, [Mesh(m.gears[0], m.gears[1], m.kind, m.ratio) for m in t.meshes], t.input,
-                           t.output, n)
+            gears = [
+                TrainGear(
+                    k,
+                    g.teeth,
+                    g.shaft,
+                    None if g.module is None else q(g.module, "length", (*loc, "gears", k, "module")),
+                )
+                for k, g in t.gears.items()
+            ]
+            tr = GearTrain(
+                gears, [Mesh(m.gears[0], m.gears[1], m.kind, m.ratio) for m in t.meshes], t.input, t.output, n
+            )
             tr.solve(1.0)
             out.trains[n] = (tr, q(t.speed, "angular_velocity", (*loc, "speed")))
         except GearError as exc:
@@ -311,8 +329,9 @@ def gear_set_from_data(data, source=None, lines=None) -> GearSet:
         probs = [_suggest(p) for p in _problems_from_validation(exc, data, lines)]
         # the later stages (units, ranges, references) of what the schema accepted, at once
         seen = {(p.location, p.message) for p in probs}
-        later = locate_problems(_later_stage_problems(data, exc, GearFileSpec, _compile_or_raise, (ModelError,)),
-                                data, lines)
+        later = locate_problems(
+            _later_stage_problems(data, exc, GearFileSpec, _compile_or_raise, (ModelError,)), data, lines
+        )
         probs += [p for p in later if (p.location, p.message) not in seen]
         raise GearFileError("gear file", [p.format(source) for p in drop_echoes(probs)]) from None
     raw = []

@@ -34,6 +34,7 @@ INCH = 0.0254
 
 # --------------------------------------------------------------------------- involute function
 
+
 def involute(alpha):
     """The involute function ``inv α = tan α − α``.
 
@@ -50,8 +51,22 @@ def involute(alpha):
     a = np.asarray(alpha, dtype=float)
     small = np.abs(a) < 0.1
     a2 = a * a
-    series = a * a2 * (1 / 3 + a2 * (2 / 15 + a2 * (17 / 315 + a2 * (62 / 2835 + a2 * (
-        1382 / 155925 + a2 * (21844 / 6081075 + a2 * 929569 / 638512875))))))
+    series = (
+        a
+        * a2
+        * (
+            1 / 3
+            + a2
+            * (
+                2 / 15
+                + a2
+                * (
+                    17 / 315
+                    + a2 * (62 / 2835 + a2 * (1382 / 155925 + a2 * (21844 / 6081075 + a2 * 929569 / 638512875)))
+                )
+            )
+        )
+    )
     out = np.where(small, series, np.tan(a) - a)
     return float(out) if out.ndim == 0 else out
 
@@ -77,7 +92,7 @@ def inverse_involute(value, *, tol=1e-15, max_iter=50):
         raise GearGeometryError("inverse involute", f"needs finite values ≥ 0, got {value!r}")
     c = np.cbrt(3 * v)
     a = np.minimum(c - 0.4 * v, np.pi / 2 - 1e-9)
-    a = np.where(v > 1.0, np.pi / 2 - 1 / (v + np.pi / 2), a)      # tan α ≈ v + π/2 for large v
+    a = np.where(v > 1.0, np.pi / 2 - 1 / (v + np.pi / 2), a)  # tan α ≈ v + π/2 for large v
     for _ in range(max_iter):
         t = np.tan(a)
         f = involute(a) - v
@@ -95,10 +110,65 @@ def inverse_involute(value, *, tol=1e-15, max_iter=50):
 
 #: ISO 54 modules, mm: series I (preferred) and series II
 MODULES_MM = {
-    "I": (0.1, 0.12, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5, 0.6, 0.8, 1, 1.25, 1.5, 2, 2.5, 3, 4, 5, 6, 8, 10,
-          12, 16, 20, 25, 32, 40, 50),
-    "II": (0.11, 0.14, 0.18, 0.22, 0.28, 0.35, 0.45, 0.55, 0.7, 0.9, 1.125, 1.375, 1.75, 2.25, 2.75, 3.5,
-           4.5, 5.5, 7, 9, 11, 14, 18, 22, 28, 36, 45),
+    "I": (
+        0.1,
+        0.12,
+        0.15,
+        0.2,
+        0.25,
+        0.3,
+        0.4,
+        0.5,
+        0.6,
+        0.8,
+        1,
+        1.25,
+        1.5,
+        2,
+        2.5,
+        3,
+        4,
+        5,
+        6,
+        8,
+        10,
+        12,
+        16,
+        20,
+        25,
+        32,
+        40,
+        50,
+    ),
+    "II": (
+        0.11,
+        0.14,
+        0.18,
+        0.22,
+        0.28,
+        0.35,
+        0.45,
+        0.55,
+        0.7,
+        0.9,
+        1.125,
+        1.375,
+        1.75,
+        2.25,
+        2.75,
+        3.5,
+        4.5,
+        5.5,
+        7,
+        9,
+        11,
+        14,
+        18,
+        22,
+        28,
+        36,
+        45,
+    ),
 }
 
 #: diametral pitches, teeth per inch of pitch diameter (AGMA): coarse and fine
@@ -139,6 +209,7 @@ def module_from_diametral_pitch(pitch: float) -> float:
 
 # --------------------------------------------------------------------------- the cutting tool
 
+
 @dataclass(frozen=True)
 class BasicRack:
     """The basic rack that defines (and, as the cutter, generates) the teeth.
@@ -172,25 +243,36 @@ class BasicRack:
         if not self.addendum > 0:
             p.append(f"the addendum coefficient must be positive, got {self.addendum:g}")
         if self.dedendum < self.addendum:
-            p.append(f"the dedendum coefficient ({self.dedendum:g}) must be at least the addendum coefficient "
-                     f"({self.addendum:g}) so the mate's tip clears the root")
+            p.append(
+                f"the dedendum coefficient ({self.dedendum:g}) must be at least the addendum coefficient "
+                f"({self.addendum:g}) so the mate's tip clears the root"
+            )
         if self.root_radius < 0:
             p.append(f"the root radius coefficient must be ≥ 0, got {self.root_radius:g}")
         if p:
             raise GearGeometryError(f"basic rack {self.name!r}", p)
         if self.tip_half_width() < -1e-12:
-            raise GearGeometryError(f"basic rack {self.name!r}", [
-                f"the cutter tooth tip is too narrow for a tip radius of {self.root_radius:g} module "
-                f"(pressure angle {math.degrees(self.pressure_angle):g} deg, height {self.dedendum:g})"])
+            raise GearGeometryError(
+                f"basic rack {self.name!r}",
+                [
+                    f"the cutter tooth tip is too narrow for a tip radius of {self.root_radius:g} module "
+                    f"(pressure angle {math.degrees(self.pressure_angle):g} deg, height {self.dedendum:g})"
+                ],
+            )
 
     @classmethod
-    def sharp(cls, pressure_angle_deg: float, addendum: float = 1.0, name: str | None = None) -> "BasicRack":
+    def sharp(cls, pressure_angle_deg: float, addendum: float = 1.0, name: str | None = None) -> BasicRack:
         """A full-depth sharp rack: straight flanks up to ``addendum``, no clearance, no tip radius."""
-        return cls(math.radians(pressure_angle_deg), addendum, addendum, 0.0,
-                   name or f"sharp {pressure_angle_deg:g} deg, h_a* = {addendum:g}")
+        return cls(
+            math.radians(pressure_angle_deg),
+            addendum,
+            addendum,
+            0.0,
+            name or f"sharp {pressure_angle_deg:g} deg, h_a* = {addendum:g}",
+        )
 
     @classmethod
-    def stub(cls, pressure_angle_deg: float = 20.0) -> "BasicRack":
+    def stub(cls, pressure_angle_deg: float = 20.0) -> BasicRack:
         """The 20° stub tooth: addendum 0.8, dedendum 1.0, the cutter's straight flank up to 0.8."""
         a = math.radians(pressure_angle_deg)
         return cls(a, 0.8, 1.0, 0.2 / (1 - math.sin(a)), f"stub {pressure_angle_deg:g} deg")
@@ -211,7 +293,7 @@ class BasicRack:
     def tip_half_width(self) -> float:
         """Half width of the cutter tooth's flat tip, modules (negative: too narrow for the radius)."""
         a = self.pressure_angle
-        w_tip = math.pi / 4 - self.dedendum * math.tan(a)            # half width at the tip line
+        w_tip = math.pi / 4 - self.dedendum * math.tan(a)  # half width at the tip line
         # the tip circle, tangent to tip line and flank, leaves this much flat
         return w_tip - self.root_radius * (1 - math.sin(a)) / math.cos(a)
 
@@ -287,6 +369,7 @@ def max_gear_teeth(pinion_teeth: int, rack: BasicRack = ISO_53_A) -> float:
 
 # --------------------------------------------------------------------------- one gear
 
+
 @dataclass(frozen=True)
 class InvoluteGear:
     """An involute spur (or helical) gear, external or internal.
@@ -340,17 +423,21 @@ class InvoluteGear:
         object.__setattr__(self, "teeth", int(self.teeth))
         p = []
         if self.internal and self.tip_radius < self.base_radius:
-            p.append(f"the internal gear's tip circle (radius {self.tip_radius / MM:.4g} mm) lies inside its base "
-                     f"circle ({self.base_radius / MM:.4g} mm): its tips would have no involute; use more teeth or "
-                     "a larger (positive) shift")
+            p.append(
+                f"the internal gear's tip circle (radius {self.tip_radius / MM:.4g} mm) lies inside its base "
+                f"circle ({self.base_radius / MM:.4g} mm): its tips would have no involute; use more teeth or "
+                "a larger (positive) shift"
+            )
         if self.tip_thickness <= 0:
-            p.append(f"the teeth are pointed before the tip circle (thickness at the tip "
-                     f"{self.tip_thickness / MM:.4g} mm); reduce the shift or the addendum")
+            p.append(
+                f"the teeth are pointed before the tip circle (thickness at the tip "
+                f"{self.tip_thickness / MM:.4g} mm); reduce the shift or the addendum"
+            )
         if p:
             raise GearGeometryError(f"gear {self.name!r} ({self.teeth} teeth, module {self.module / MM:g} mm)", p)
 
     @classmethod
-    def from_diametral_pitch(cls, teeth: int, pitch: float, **kw) -> "InvoluteGear":
+    def from_diametral_pitch(cls, teeth: int, pitch: float, **kw) -> InvoluteGear:
         """A gear of diametral pitch *pitch* (teeth per inch of pitch diameter)."""
         return cls(teeth, module_from_diametral_pitch(pitch), **kw)
 
@@ -448,15 +535,20 @@ class InvoluteGear:
         less the thickness allowance.
         """
         sgn = -1.0 if self.internal else 1.0
-        return self.transverse_module * (math.pi / 2 + sgn * 2 * self.shift * math.tan(self.rack.pressure_angle)) \
+        return (
+            self.transverse_module * (math.pi / 2 + sgn * 2 * self.shift * math.tan(self.rack.pressure_angle))
             - self.thickness_allowance
+        )
 
     def pressure_angle_at(self, radius):
         """Transverse pressure angle of the involute at *radius* (m, ≥ r_b), rad, ``arccos(r_b / r)``."""
         r = np.asarray(radius, dtype=float)
         if np.any(r < self.base_radius * (1 - 1e-12)):
-            raise GearGeometryError(f"gear {self.name!r}", f"radius {np.min(r):.6g} m is inside the base circle "
-                                    f"({self.base_radius:.6g} m): there is no involute there")
+            raise GearGeometryError(
+                f"gear {self.name!r}",
+                f"radius {np.min(r):.6g} m is inside the base circle "
+                f"({self.base_radius:.6g} m): there is no involute there",
+            )
         out = np.arccos(np.clip(self.base_radius / r, -1, 1))
         return float(out) if out.ndim == 0 else out
 
@@ -480,8 +572,11 @@ class InvoluteGear:
         r = np.asarray(radius, dtype=float)
         ar = self.pressure_angle_at(r)
         sgn = -1.0 if self.internal else 1.0
-        out = 2 * r * (self.tooth_thickness / (2 * self.pitch_radius)
-                       + sgn * (involute(self.pressure_angle) - involute(ar)))
+        out = (
+            2
+            * r
+            * (self.tooth_thickness / (2 * self.pitch_radius) + sgn * (involute(self.pressure_angle) - involute(ar)))
+        )
         return float(out) if np.ndim(out) == 0 else out
 
     def half_angle_at(self, radius):
@@ -506,26 +601,39 @@ class InvoluteGear:
         out = []
         if self.undercut():
             xmin = self.rack.min_shift_no_undercut(self.teeth, self.helix_angle)
-            out.append(f"gear {self.name!r}: {self.teeth} teeth cut by the {self.rack.name} rack "
-                       f"(pressure angle {math.degrees(self.rack.pressure_angle):g} deg) are undercut: it needs at "
-                       f"least {self.rack.min_teeth_no_undercut(self.shift, helix_angle=self.helix_angle)} teeth, "
-                       f"or a profile shift x ≥ {xmin:.4f} (has {self.shift:g})")
+            out.append(
+                f"gear {self.name!r}: {self.teeth} teeth cut by the {self.rack.name} rack "
+                f"(pressure angle {math.degrees(self.rack.pressure_angle):g} deg) are undercut: it needs at "
+                f"least {self.rack.min_teeth_no_undercut(self.shift, helix_angle=self.helix_angle)} teeth, "
+                f"or a profile shift x ≥ {xmin:.4f} (has {self.shift:g})"
+            )
         return out
 
     def summary(self) -> dict:
         """The gear's geometry as a flat dict of floats (SI)."""
         return {
-            "teeth": self.teeth, "module": self.module, "transverse_module": self.transverse_module,
-            "pressure_angle": self.pressure_angle, "helix_angle": self.helix_angle, "shift": self.shift,
-            "pitch_radius": self.pitch_radius, "base_radius": self.base_radius, "tip_radius": self.tip_radius,
-            "root_radius": self.root_radius, "addendum": self.addendum, "dedendum": self.dedendum,
-            "circular_pitch": self.circular_pitch, "base_pitch": self.base_pitch,
-            "tooth_thickness": self.tooth_thickness, "tip_thickness": self.tip_thickness,
+            "teeth": self.teeth,
+            "module": self.module,
+            "transverse_module": self.transverse_module,
+            "pressure_angle": self.pressure_angle,
+            "helix_angle": self.helix_angle,
+            "shift": self.shift,
+            "pitch_radius": self.pitch_radius,
+            "base_radius": self.base_radius,
+            "tip_radius": self.tip_radius,
+            "root_radius": self.root_radius,
+            "addendum": self.addendum,
+            "dedendum": self.dedendum,
+            "circular_pitch": self.circular_pitch,
+            "base_pitch": self.base_pitch,
+            "tooth_thickness": self.tooth_thickness,
+            "tip_thickness": self.tip_thickness,
             "internal": self.internal,
         }
 
 
 # --------------------------------------------------------------------------- a pair
+
 
 @dataclass(frozen=True)
 class GearPair:
@@ -559,12 +667,16 @@ class GearPair:
         if not math.isclose(a.module, b.module, rel_tol=1e-9):
             p.append(f"the modules differ ({a.module / MM:g} mm and {b.module / MM:g} mm): they cannot mesh")
         if not math.isclose(a.rack.pressure_angle, b.rack.pressure_angle, rel_tol=1e-9):
-            p.append(f"the pressure angles differ ({math.degrees(a.rack.pressure_angle):g} and "
-                     f"{math.degrees(b.rack.pressure_angle):g} deg): they cannot mesh")
+            p.append(
+                f"the pressure angles differ ({math.degrees(a.rack.pressure_angle):g} and "
+                f"{math.degrees(b.rack.pressure_angle):g} deg): they cannot mesh"
+            )
         want = a.helix_angle if b.internal else -a.helix_angle
         if not math.isclose(b.helix_angle, want, abs_tol=1e-12):
-            p.append(f"helix angles {math.degrees(a.helix_angle):g} and {math.degrees(b.helix_angle):g} deg do not "
-                     f"mesh on parallel axes ({'equal' if b.internal else 'opposite'} hands are needed)")
+            p.append(
+                f"helix angles {math.degrees(a.helix_angle):g} and {math.degrees(b.helix_angle):g} deg do not "
+                f"mesh on parallel axes ({'equal' if b.internal else 'opposite'} hands are needed)"
+            )
         if b.internal and b.teeth <= a.teeth:
             p.append(f"the internal gear needs more teeth than the pinion ({b.teeth} ≤ {a.teeth})")
         if self.tips not in ("clearance", "as_cut"):
@@ -574,9 +686,13 @@ class GearPair:
         if self.centre_distance is not None:
             a, aw = self.centre_distance, self.operating_centre_distance
             if (a < aw * (1 - 1e-12)) if not self.internal else (a > aw * (1 + 1e-12)):
-                raise InterferenceError(f"gear pair {self.name!r}", [
-                    f"at a centre distance of {a / MM:.6g} mm the teeth jam: the tightest mesh (zero backlash) is at "
-                    f"{aw / MM:.6g} mm ({'larger' if not self.internal else 'smaller'} distances give backlash)"])
+                raise InterferenceError(
+                    f"gear pair {self.name!r}",
+                    [
+                        f"at a centre distance of {a / MM:.6g} mm the teeth jam: the tightest mesh (zero backlash) is at "
+                        f"{aw / MM:.6g} mm ({'larger' if not self.internal else 'smaller'} distances give backlash)"
+                    ],
+                )
 
     @property
     def internal(self) -> bool:
@@ -608,17 +724,21 @@ class GearPair:
         # zero backlash: s1(r1w) + s2(r2w) = p_w (external), s1(r1w) = e2(r2w) (internal)
         if not self.internal:
             val = involute(at) + (a.tooth_thickness + b.tooth_thickness - a.circular_pitch) / (
-                2 * (a.pitch_radius + b.pitch_radius))
+                2 * (a.pitch_radius + b.pitch_radius)
+            )
         else:
-            e2 = b.circular_pitch - b.tooth_thickness              # ring space at the reference circle
+            e2 = b.circular_pitch - b.tooth_thickness  # ring space at the reference circle
             val = involute(at) + (e2 - a.tooth_thickness) / (2 * (b.pitch_radius - a.pitch_radius))
         return inverse_involute(val)
 
     @property
     def operating_centre_distance(self) -> float:
         """Zero-backlash centre distance ``a_w = a cos α_t / cos α_w``, m."""
-        return self.standard_centre_distance * math.cos(self.pinion.pressure_angle) / math.cos(
-            self.operating_pressure_angle_tight)
+        return (
+            self.standard_centre_distance
+            * math.cos(self.pinion.pressure_angle)
+            / math.cos(self.operating_pressure_angle_tight)
+        )
 
     @property
     def working_centre_distance(self) -> float:
@@ -674,15 +794,22 @@ class GearPair:
         ra1, ra2 = self.tip_radii()
         rb1, rb2 = a.base_radius, b.base_radius
         t1t2 = aw * math.sin(alw)
-        g1 = math.sqrt(max(ra1 ** 2 - rb1 ** 2, 0.0))         # from T1 to the pinion's tip point
-        g2 = math.sqrt(max(ra2 ** 2 - rb2 ** 2, 0.0))         # from T2 to the gear's tip point
-        t1p = rb1 * math.tan(alw)                              # T1 to the pitch point
+        g1 = math.sqrt(max(ra1**2 - rb1**2, 0.0))  # from T1 to the pinion's tip point
+        g2 = math.sqrt(max(ra2**2 - rb2**2, 0.0))  # from T2 to the gear's tip point
+        t1p = rb1 * math.tan(alw)  # T1 to the pitch point
         if not self.internal:
             start, end = t1t2 - g2, g1
         else:
             start, end = g2 - t1t2, g1
-        return {"T1T2": t1t2, "start": start, "end": end, "length": end - start,
-                "approach": t1p - start, "recess": end - t1p, "T1P": t1p}
+        return {
+            "T1T2": t1t2,
+            "start": start,
+            "end": end,
+            "length": end - start,
+            "approach": t1p - start,
+            "recess": end - t1p,
+            "T1P": t1p,
+        }
 
     @property
     def contact_ratio(self) -> float:
@@ -717,7 +844,7 @@ class GearPair:
         r1w, r2w = self.working_pitch_radii()
         pw = 2 * math.pi * r1w / a.teeth
         s1 = a.thickness_at(r1w)
-        s2 = b.thickness_at(r2w)                               # arcs of equal length roll on each other
+        s2 = b.thickness_at(r2w)  # arcs of equal length roll on each other
         return pw - s1 - s2
 
     @property
@@ -730,7 +857,7 @@ class GearPair:
         from scipy.optimize import brentq
 
         a0 = self.operating_centre_distance
-        sgn = -1.0 if self.internal else 1.0                   # an internal pair opens when brought closer
+        sgn = -1.0 if self.internal else 1.0  # an internal pair opens when brought closer
 
         def f(aw):
             return replace(self, centre_distance=aw).backlash - backlash
@@ -751,16 +878,22 @@ class GearPair:
         if self.backlash < -1e-12:
             out.append(f"the teeth jam (backlash {self.backlash / MM:.4g} mm < 0)")
         if loa["start"] < -1e-12:
-            out.append(f"involute interference: the tip of {b.name!r} (radius {ra2 / MM:.5g} mm) reaches past the "
-                       f"tangency point of the line of action on the base circle of {a.name!r} by "
-                       f"{-loa['start'] / MM:.4g} mm; use fewer teeth on {b.name!r}, more on {a.name!r}, a "
-                       "positive shift on the pinion or a shorter addendum")
+            out.append(
+                f"involute interference: the tip of {b.name!r} (radius {ra2 / MM:.5g} mm) reaches past the "
+                f"tangency point of the line of action on the base circle of {a.name!r} by "
+                f"{-loa['start'] / MM:.4g} mm; use fewer teeth on {b.name!r}, more on {a.name!r}, a "
+                "positive shift on the pinion or a shorter addendum"
+            )
         if loa["end"] > loa["T1T2"] + 1e-12 and not self.internal:
-            out.append(f"involute interference: the tip of {a.name!r} reaches past the tangency point on the base "
-                       f"circle of {b.name!r} by {(loa['end'] - loa['T1T2']) / MM:.4g} mm")
+            out.append(
+                f"involute interference: the tip of {a.name!r} reaches past the tangency point on the base "
+                f"circle of {b.name!r} by {(loa['end'] - loa['T1T2']) / MM:.4g} mm"
+            )
         if self.internal and b.teeth - a.teeth < 10 and b.rack.addendum >= 1:
-            out.append(f"tip interference is likely: the internal gear has only {b.teeth - a.teeth} teeth more than "
-                       "the pinion (keep the difference at 10 or more for full-depth teeth, or shift the profiles)")
+            out.append(
+                f"tip interference is likely: the internal gear has only {b.teeth - a.teeth} teeth more than "
+                "the pinion (keep the difference at 10 or more for full-depth teeth, or shift the profiles)"
+            )
         for g, r in ((a, ra1), (b, ra2)):
             if r != g.tip_radius:
                 try:
@@ -773,7 +906,7 @@ class GearPair:
             out.append(f"the contact ratio is {self.contact_ratio:.4f} < 1: contact is lost between teeth")
         return out
 
-    def check(self) -> "GearPair":
+    def check(self) -> GearPair:
         """Raise :class:`InterferenceError` listing every problem; return the pair otherwise."""
         p = self.problems()
         if p:
@@ -786,22 +919,38 @@ class GearPair:
         loa = self.line_of_action()
         r1w, r2w = self.working_pitch_radii()
         return {
-            "ratio": self.ratio, "standard_centre_distance": self.standard_centre_distance,
+            "ratio": self.ratio,
+            "standard_centre_distance": self.standard_centre_distance,
             "operating_centre_distance": self.operating_centre_distance,
             "working_centre_distance": self.working_centre_distance,
             "working_pressure_angle": self.working_pressure_angle,
             "centre_distance_modification": self.centre_distance_modification,
-            "working_pitch_radius_1": r1w, "working_pitch_radius_2": r2w,
-            "tip_radius_1": ra1, "tip_radius_2": ra2, "path_of_contact": loa["length"],
-            "approach": loa["approach"], "recess": loa["recess"],
-            "contact_ratio": self.contact_ratio, "overlap_ratio": self.overlap_ratio,
-            "backlash": self.backlash, "normal_backlash": self.normal_backlash,
+            "working_pitch_radius_1": r1w,
+            "working_pitch_radius_2": r2w,
+            "tip_radius_1": ra1,
+            "tip_radius_2": ra2,
+            "path_of_contact": loa["length"],
+            "approach": loa["approach"],
+            "recess": loa["recess"],
+            "contact_ratio": self.contact_ratio,
+            "overlap_ratio": self.overlap_ratio,
+            "backlash": self.backlash,
+            "normal_backlash": self.normal_backlash,
         }
 
 
-def spur_pair(z1: int, z2: int, module: float, *, pressure_angle_deg: float = 20.0, shifts=(0.0, 0.0),
-              internal: bool = False, rack: BasicRack | None = None, centre_distance: float | None = None,
-              tips: str = "clearance") -> GearPair:
+def spur_pair(
+    z1: int,
+    z2: int,
+    module: float,
+    *,
+    pressure_angle_deg: float = 20.0,
+    shifts=(0.0, 0.0),
+    internal: bool = False,
+    rack: BasicRack | None = None,
+    centre_distance: float | None = None,
+    tips: str = "clearance",
+) -> GearPair:
     """A spur pair from tooth counts, module (m) and shifts; the second gear internal if asked."""
     rack = rack or BasicRack(math.radians(pressure_angle_deg), name=f"ISO 53 {pressure_angle_deg:g} deg")
     g1 = InvoluteGear(z1, module, rack, shifts[0], name="pinion")

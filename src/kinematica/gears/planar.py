@@ -31,11 +31,12 @@ def _ang(x) -> float:
     return parse_quantity(x, "angle")
 
 
-def planetary_data(sun=32, planet=20, ring=72, *, module="2 mm", arm_speed="18 rpm", fixed="ring",
-                   n_planets=1, name="planetary train") -> dict:
+def planetary_data(
+    sun=32, planet=20, ring=72, *, module="2 mm", arm_speed="18 rpm", fixed="ring", n_planets=1, name="planetary train"
+) -> dict:
     """The mechanism-file data (a dict, lengths in mm) of :func:`planetary_train`."""
     PlanetaryTrain(sun, planet, ring, n_planets=n_planets, module=_len(module)).check()
-    m = _len(module) * 1e3                                         # mm
+    m = _len(module) * 1e3  # mm
     rs, rp, rr = sun * m / 2, planet * m / 2, ring * m / 2
     a = rs + rp
     if fixed not in ("ring", "sun"):
@@ -54,14 +55,31 @@ def planetary_data(sun=32, planet=20, ring=72, *, module="2 mm", arm_speed="18 r
         pl = f"planet{k + 1}" if n_planets > 1 else "planet"
         bodies[pl] = {"line": [f"P{k + 1}" if n_planets > 1 else "P", f"mark_{pl}"]}
         joints[f"P{k + 1}" if n_planets > 1 else "P"] = {"type": "revolute", "links": ["arm", pl], "at": list(c)}
-        joints[f"sun_{pl}"] = {"type": "gear", "links": [sun_link, pl], "centres": [[0.0, 0.0], list(c)],
-                               "radii": [rs, rp], "mesh": "external"}
-        joints[f"{pl}_ring"] = {"type": "gear", "links": [pl, ring_link], "centres": [list(c), [0.0, 0.0]],
-                                "radii": [rp, rr], "mesh": "internal"}
-    points = {f"mark_{pl}": {"body": pl, "at": [c[0] + rp * math.cos(ang), c[1] + rp * math.sin(ang)]}
-              for pl, c, ang in [(f"planet{k + 1}" if n_planets > 1 else "planet",
-                                  [a * math.cos(2 * math.pi * k / n_planets), a * math.sin(2 * math.pi * k / n_planets)],
-                                  2 * math.pi * k / n_planets) for k in range(n_planets)]}
+        joints[f"sun_{pl}"] = {
+            "type": "gear",
+            "links": [sun_link, pl],
+            "centres": [[0.0, 0.0], list(c)],
+            "radii": [rs, rp],
+            "mesh": "external",
+        }
+        joints[f"{pl}_ring"] = {
+            "type": "gear",
+            "links": [pl, ring_link],
+            "centres": [list(c), [0.0, 0.0]],
+            "radii": [rp, rr],
+            "mesh": "internal",
+        }
+    points = {
+        f"mark_{pl}": {"body": pl, "at": [c[0] + rp * math.cos(ang), c[1] + rp * math.sin(ang)]}
+        for pl, c, ang in [
+            (
+                f"planet{k + 1}" if n_planets > 1 else "planet",
+                [a * math.cos(2 * math.pi * k / n_planets), a * math.sin(2 * math.pi * k / n_planets)],
+                2 * math.pi * k / n_planets,
+            )
+            for k in range(n_planets)
+        ]
+    }
     points[f"mark_{moving}"] = {"body": moving, "at": [rs if moving == "sun" else rr, 0.0]}
     bodies[moving] = {"line": [f"O_{moving}", f"mark_{moving}"]}
     bodies["arm"] = {"line": ["O_arm", "P1" if n_planets > 1 else "P"]}
@@ -69,14 +87,21 @@ def planetary_data(sun=32, planet=20, ring=72, *, module="2 mm", arm_speed="18 r
     return {
         "name": name,
         "description": f"planetary train: sun {sun}, planets {planet} (x{n_planets}), ring {ring}, "
-                       f"module {m:g} mm, {fixed} fixed, arm driven",
+        f"module {m:g} mm, {fixed} fixed, arm driven",
         "units": {"length": "mm", "angle": "deg"},
         "bodies": bodies,
         "joints": joints,
         "points": points,
-        "drivers": {"arm": {"type": "angle", "joint": "O_arm",
-                            "motion": {"type": "constant_speed",
-                                       "speed": arm_speed if isinstance(arm_speed, str) else f"{w!r} rad/s"}}},
+        "drivers": {
+            "arm": {
+                "type": "angle",
+                "joint": "O_arm",
+                "motion": {
+                    "type": "constant_speed",
+                    "speed": arm_speed if isinstance(arm_speed, str) else f"{w!r} rad/s",
+                },
+            }
+        },
         "analysis": {"method": "newton", "steps": 181},
     }
 
@@ -106,9 +131,19 @@ def planetary_train(sun=32, planet=20, ring=72, **kw) -> Mechanism:
     return compile_mechanism(MechanismSpec.model_validate(planetary_data(sun, planet, ring, **kw)))
 
 
-def geared_five_bar_data(*, ground="60 mm", r2="24 mm", link3="70 mm", link4="60 mm", crank2="20 mm",
-                         crank5="20 mm", theta2="60 deg", theta5="120 deg", speed="60 rpm",
-                         name="geared five-bar") -> dict:
+def geared_five_bar_data(
+    *,
+    ground="60 mm",
+    r2="24 mm",
+    link3="70 mm",
+    link4="60 mm",
+    crank2="20 mm",
+    crank5="20 mm",
+    theta2="60 deg",
+    theta5="120 deg",
+    speed="60 rpm",
+    name="geared five-bar",
+) -> dict:
     """Mechanism-file data of :func:`geared_five_bar` (written in mm and deg).
 
     Lengths are m (or strings such as ``"60 mm"``), angles rad (or ``"60 deg"``), the speed rad/s
@@ -116,8 +151,9 @@ def geared_five_bar_data(*, ground="60 mm", r2="24 mm", link3="70 mm", link4="60
     """
     g, r2_, l3, l4, c2, c5 = map(_len, (ground, r2, link3, link4, crank2, crank5))
     if not 0 < r2_ < g:
-        raise GearGeometryError(name, f"the pitch radius r2 must be between 0 and the ground length "
-                                      f"({g:.6g} m), got {r2_:.6g} m")
+        raise GearGeometryError(
+            name, f"the pitch radius r2 must be between 0 and the ground length ({g:.6g} m), got {r2_:.6g} m"
+        )
     mm = [from_si(v, "length", "mm") for v in (g, r2_, l3, l4, c2, c5)]
     ground, r2, link3, link4, crank2, crank5 = (float(f"{v:.15g}") for v in mm)
     r5 = ground - r2
@@ -127,11 +163,12 @@ def geared_five_bar_data(*, ground="60 mm", r2="24 mm", link3="70 mm", link4="60
     B = (O5[0] + crank5 * math.cos(t5), O5[1] + crank5 * math.sin(t5))
     dx, dy = B[0] - A[0], B[1] - A[1]
     d2 = dx * dx + dy * dy
-    aa = 0.5 + (link3 ** 2 - link4 ** 2) / (2 * d2)
-    h2 = link3 ** 2 / d2 - aa * aa
+    aa = 0.5 + (link3**2 - link4**2) / (2 * d2)
+    h2 = link3**2 / d2 - aa * aa
     if h2 < 0:
-        raise GearGeometryError(name, "the five-bar cannot be assembled in the sketch position: links 3 and 4 "
-                                      "do not reach")
+        raise GearGeometryError(
+            name, "the five-bar cannot be assembled in the sketch position: links 3 and 4 do not reach"
+        )
     h = math.sqrt(h2)
     C = (A[0] + aa * dx - h * dy, A[1] + aa * dy + h * dx)
     return {
@@ -145,12 +182,24 @@ def geared_five_bar_data(*, ground="60 mm", r2="24 mm", link3="70 mm", link4="60
             "A": {"type": "revolute", "links": ["crank2", "link3"], "at": list(A)},
             "B": {"type": "revolute", "links": ["crank5", "link4"], "at": list(B)},
             "C": {"type": "revolute", "links": ["link3", "link4"], "at": list(C)},
-            "G": {"type": "gear", "links": ["crank2", "crank5"], "centres": [[*O2], [*O5]],
-                  "radii": [r2, r5], "mesh": "external"},
+            "G": {
+                "type": "gear",
+                "links": ["crank2", "crank5"],
+                "centres": [[*O2], [*O5]],
+                "radii": [r2, r5],
+                "mesh": "external",
+            },
         },
-        "drivers": {"crank2": {"type": "angle", "joint": "O2",
-                               "motion": {"type": "constant_speed",
-                                          "speed": speed if isinstance(speed, str) else f"{_speed(speed)!r} rad/s"}}},
+        "drivers": {
+            "crank2": {
+                "type": "angle",
+                "joint": "O2",
+                "motion": {
+                    "type": "constant_speed",
+                    "speed": speed if isinstance(speed, str) else f"{_speed(speed)!r} rad/s",
+                },
+            }
+        },
         "analysis": {"method": "newton", "steps": 181},
     }
 

@@ -33,7 +33,7 @@ from .involute import InvoluteGear, involute
 def _rack_frame(gear: InvoluteGear):
     """Tool data in the rack frame (origin at the pitch point at u = 0, y away from the gear), m."""
     m = gear.module
-    a = gear.pressure_angle                                    # transverse flank angle
+    a = gear.pressure_angle  # transverse flank angle
     rk = gear.rack
     x = gear.shift * m
     # the tool tooth fills the gear space: its width at the reference line is the gear space width
@@ -42,20 +42,19 @@ def _rack_frame(gear: InvoluteGear):
     rho = rk.root_radius * m
     # tool half-width at height y above the rolling line: w(y) = e/2 + y tan a (its reference line is at
     # y = x m, where it is pi m / 4 whatever the shift)
-    yc = x - hf + rho                                          # centre of the tip rounding (y < 0: toward gear)
-    half = e / 2 + yc * math.tan(a)                            # tool half-width at height yc
+    yc = x - hf + rho  # centre of the tip rounding (y < 0: toward gear)
+    half = e / 2 + yc * math.tan(a)  # tool half-width at height yc
     xc = half - rho / math.cos(a)
     if xc < -1e-12 * m:
         raise GearGeometryError(f"gear {gear.name!r}", "the cutter tip is too narrow for its tip radius")
-    return {"a": a, "e": e, "x": x, "rho": rho, "xc": max(xc, 0.0), "yc": yc,
-            "y_tangent": yc - rho * math.sin(a)}
+    return {"a": a, "e": e, "x": x, "rho": rho, "xc": max(xc, 0.0), "yc": yc, "y_tangent": yc - rho * math.sin(a)}
 
 
 def _to_gear(points, u, r, tooth_angle):
     """Rack-frame points at travel u (shape (..., 2)) to the gear frame with the tooth on +x."""
     X = points[..., 0] + u
-    Y = points[..., 1] + r                                     # fixed frame: centre at origin, P = (0, r)
-    phi = -u / r                                               # gear rotation
+    Y = points[..., 1] + r  # fixed frame: centre at origin, P = (0, r)
+    phi = -u / r  # gear rotation
     # undo the gear's rotation, then turn the space centre (+y at u = 0) to the tooth frame
     c, s = np.cos(-phi), np.sin(-phi)
     gx, gy = c * X - s * Y, s * X + c * Y
@@ -86,9 +85,9 @@ def flank_point(gear: InvoluteGear, u):
     # right flank of the tool tooth: x = e/2 + y tan a; outward unit normal (cos a, -sin a)
     A = np.array([T["e"] / 2, 0.0])
     n = np.array([math.cos(a), -math.sin(a)])
-    Pp = np.stack((-u, np.zeros_like(u)), axis=-1)             # pitch point in the rack frame
+    Pp = np.stack((-u, np.zeros_like(u)), axis=-1)  # pitch point in the rack frame
     d = (A - Pp) @ n
-    Q = Pp + d[:, None] * n                                    # foot of the normal through P
+    Q = Pp + d[:, None] * n  # foot of the normal through P
     return _to_gear(Q, u, r, _tooth_offset(gear))
 
 
@@ -105,7 +104,7 @@ def _fillet_point(gear, u):
     Pp = np.stack((-u, np.zeros_like(u)), axis=-1)
     d = C - Pp
     L = np.linalg.norm(d, axis=-1, keepdims=True)
-    E = C + rho * d / np.where(L == 0, 1, L)                   # the far point of the rounding on the normal
+    E = C + rho * d / np.where(L == 0, 1, L)  # the far point of the rounding on the normal
     return _to_gear(E, u, r, _tooth_offset(gear))
 
 
@@ -152,8 +151,10 @@ def generate_flank(gear: InvoluteGear, n_involute: int = 40, n_fillet: int = 20)
     ToothFlank
     """
     if gear.internal:
-        raise GearGeometryError(f"gear {gear.name!r}", "rack generation is for external gears; internal gears "
-                                "are drawn by tooth_outline from the ideal involute")
+        raise GearGeometryError(
+            f"gear {gear.name!r}",
+            "rack generation is for external gears; internal gears are drawn by tooth_outline from the ideal involute",
+        )
     T = _rack_frame(gear)
     a, r = T["a"], gear.pitch_radius
     ra = gear.tip_radius
@@ -165,8 +166,10 @@ def generate_flank(gear: InvoluteGear, n_involute: int = 40, n_fillet: int = 20)
     # The flank contact point moves along the line of action; the tool point touching is at height y:
     # y(u) = d * n_y with the travel; solve numerically for y = y_tangent.
     def height(u):
-        A = np.array([T["e"] / 2, 0.0]); n = np.array([math.cos(a), -math.sin(a)])
-        Pp = np.array([-u, 0.0]); d = (A - Pp) @ n
+        A = np.array([T["e"] / 2, 0.0])
+        n = np.array([math.cos(a), -math.sin(a)])
+        Pp = np.array([-u, 0.0])
+        d = (A - Pp) @ n
         return (Pp + d * n)[1]
 
     span = 4 * gear.module + r
@@ -175,10 +178,11 @@ def generate_flank(gear: InvoluteGear, n_involute: int = 40, n_fillet: int = 20)
     # where the radius is least
     from scipy.optimize import minimize_scalar
 
-    u_base = float(minimize_scalar(rad_flank, bounds=(u_tan - span, u_tan + span), method="bounded",
-                                   options={"xatol": 1e-14}).x)
+    u_base = float(
+        minimize_scalar(rad_flank, bounds=(u_tan - span, u_tan + span), method="bounded", options={"xatol": 1e-14}).x
+    )
     undercut = gear.undercut() or u_tan > u_base
-    lo = min(u_tan, u_base)                                    # undercut: the involute starts at the base circle
+    lo = min(u_tan, u_base)  # undercut: the involute starts at the base circle
     u_tip = _brent(lambda u: rad_flank(u) - ra, -span, lo) if rad_flank(lo) < ra else lo
     ui = np.linspace(lo, u_tip, n_involute)
     inv_pts = flank_point(gear, ui)
@@ -204,7 +208,7 @@ def tooth_outline(gear: InvoluteGear, n_involute: int = 30, n_fillet: int = 15, 
     z = gear.teeth
     if not gear.internal:
         fl = generate_flank(gear, n_involute, n_fillet)
-        half = np.concatenate([fl.fillet, fl.involute[1:]])          # root -> tip, on the +y side
+        half = np.concatenate([fl.fillet, fl.involute[1:]])  # root -> tip, on the +y side
         # trim: keep the tooth no wider than either curve at each radius (material removed by every tool pass)
         rr = np.hypot(half[:, 0], half[:, 1])
         order = np.argsort(rr, kind="stable")
@@ -258,14 +262,24 @@ def mesh_layout(pair, *, n_involute=30, n_fillet=15):
     # pinion tooth on +x toward the gear; the gear presents a space toward the pinion
     if pair.internal:
         c2 = (-aw, 0.0)
-        ang2 = math.pi / g2.teeth                                 # a ring space on +x
+        ang2 = math.pi / g2.teeth  # a ring space on +x
     else:
         c2 = (aw, 0.0)
-        ang2 = math.pi + math.pi / g2.teeth                       # a space facing -x
+        ang2 = math.pi + math.pi / g2.teeth  # a space facing -x
     out = []
     for g, o, c, ang in ((g1, o1, (0.0, 0.0), 0.0), (g2, o2, c2, ang2)):
-        out.append((placed(o, c, ang), {"pitch": g.pitch_radius, "base": g.base_radius, "tip": g.tip_radius,
-                                        "root": g.root_radius, "centre": c}))
+        out.append(
+            (
+                placed(o, c, ang),
+                {
+                    "pitch": g.pitch_radius,
+                    "base": g.base_radius,
+                    "tip": g.tip_radius,
+                    "root": g.root_radius,
+                    "centre": c,
+                },
+            )
+        )
     return out
 
 
@@ -282,14 +296,18 @@ def write_svg(path, outlines, *, circles=None, scale=1000.0, stroke=0.2):
     lo, hi = allp.min(axis=0), allp.max(axis=0)
     pad = 0.05 * float(np.max(hi - lo)) + 1
     w, h = hi - lo + 2 * pad
-    parts = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{w:.3f}mm" height="{h:.3f}mm" '
-             f'viewBox="{lo[0] - pad:.4f} {-hi[1] - pad:.4f} {w:.4f} {h:.4f}">']
+    parts = [
+        f'<svg xmlns="http://www.w3.org/2000/svg" width="{w:.3f}mm" height="{h:.3f}mm" '
+        f'viewBox="{lo[0] - pad:.4f} {-hi[1] - pad:.4f} {w:.4f} {h:.4f}">'
+    ]
     for o in outlines:
         d = " ".join(f"{x * scale:.5f},{-y * scale:.5f}" for x, y in o)
         parts.append(f'<polygon points="{d}" fill="none" stroke="black" stroke-width="{stroke}"/>')
     for c, r in circles or []:
-        parts.append(f'<circle cx="{c[0] * scale:.5f}" cy="{-c[1] * scale:.5f}" r="{r * scale:.5f}" fill="none" '
-                     f'stroke="grey" stroke-width="{stroke / 2}" stroke-dasharray="2,1"/>')
+        parts.append(
+            f'<circle cx="{c[0] * scale:.5f}" cy="{-c[1] * scale:.5f}" r="{r * scale:.5f}" fill="none" '
+            f'stroke="grey" stroke-width="{stroke / 2}" stroke-dasharray="2,1"/>'
+        )
     parts.append("</svg>")
     Path(path).write_text("\n".join(parts) + "\n", encoding="utf-8")
 
@@ -298,7 +316,7 @@ def write_dxf(path, outlines, *, circles=None, scale=1000.0):
     """Write outlines (m) to a DXF file in mm (closed LWPOLYLINEs; circles on layer REF), with ezdxf."""
     import ezdxf
 
-    doc = ezdxf.new("R2010", units=4)                             # 4 = millimetres
+    doc = ezdxf.new("R2010", units=4)  # 4 = millimetres
     msp = doc.modelspace()
     doc.layers.add("TEETH")
     doc.layers.add("REF", linetype="DASHED") if "DASHED" in doc.linetypes else doc.layers.add("REF")
@@ -324,7 +342,7 @@ def plot_mesh(pair, path=None, ax=None, *, title=None):
         fig, ax = plt.subplots(figsize=(7, 5))
     layout = mesh_layout(pair)
     for (o, c), col in zip(layout, ("tab:blue", "tab:orange")):
-        if c["tip"] < c["root"]:                                   # a ring: material outside the outline
+        if c["tip"] < c["root"]:  # a ring: material outside the outline
             th = np.linspace(0, 2 * np.pi, 721)
             rim = 1.15 * c["root"]
             ring = np.stack((c["centre"][0] + rim * np.cos(th), c["centre"][1] + rim * np.sin(th)), axis=-1)
@@ -335,8 +353,13 @@ def plot_mesh(pair, path=None, ax=None, *, title=None):
         ax.plot(np.append(o[:, 0], o[0, 0]) * 1e3, np.append(o[:, 1], o[0, 1]) * 1e3, color=col, lw=0.8)
         th = np.linspace(0, 2 * np.pi, 361)
         for key, ls in (("pitch", "--"), ("base", ":")):
-            ax.plot((c["centre"][0] + c[key] * np.cos(th)) * 1e3, (c["centre"][1] + c[key] * np.sin(th)) * 1e3,
-                    ls, color=col, lw=0.6)
+            ax.plot(
+                (c["centre"][0] + c[key] * np.cos(th)) * 1e3,
+                (c["centre"][1] + c[key] * np.sin(th)) * 1e3,
+                ls,
+                color=col,
+                lw=0.6,
+            )
     # line of action through the pitch point
     r1w, _ = pair.working_pitch_radii()
     aw = pair.working_pressure_angle
@@ -349,7 +372,8 @@ def plot_mesh(pair, path=None, ax=None, *, title=None):
     span = 1.6 * max(pair.pinion.tip_radius, 4 * pair.pinion.module)
     ax.set_xlim((r1w - span) * 1e3, (r1w + span) * 1e3)
     ax.set_ylim(-span * 0.8e3, span * 0.8e3)
-    ax.set_xlabel("x, mm"); ax.set_ylabel("y, mm")
+    ax.set_xlabel("x, mm")
+    ax.set_ylabel("y, mm")
     ax.set_title(title or f"{pair.pinion.teeth}/{pair.gear.teeth} teeth, ε_α = {pair.contact_ratio:.3f}")
     if path is not None and fig is not None:
         fig.savefig(path, dpi=150, bbox_inches="tight")
@@ -357,5 +381,16 @@ def plot_mesh(pair, path=None, ax=None, *, title=None):
     return fig
 
 
-__all__ = ["ToothFlank", "flank_point", "generate_flank", "ideal_involute_angle", "tooth_outline", "mesh_layout",
-           "placed", "write_svg", "write_dxf", "plot_mesh", "involute"]
+__all__ = [
+    "ToothFlank",
+    "flank_point",
+    "generate_flank",
+    "ideal_involute_angle",
+    "tooth_outline",
+    "mesh_layout",
+    "placed",
+    "write_svg",
+    "write_dxf",
+    "plot_mesh",
+    "involute",
+]

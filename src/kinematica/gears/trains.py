@@ -55,8 +55,10 @@ class Mesh:
     def factor(self, ga: TrainGear, gb: TrainGear) -> float:
         """``ω_b / ω_a`` with sign."""
         if self.kind not in ("external", "internal", "belt", "crossed_belt", "chain"):
-            raise TrainError("mesh", f"{self.a}–{self.b}: kind must be external, internal, belt, crossed_belt or "
-                             f"chain, got {self.kind!r}")
+            raise TrainError(
+                "mesh",
+                f"{self.a}–{self.b}: kind must be external, internal, belt, crossed_belt or chain, got {self.kind!r}",
+            )
         size = self.ratio if self.ratio is not None else ga.teeth / gb.teeth
         return -size if self.kind in ("external", "crossed_belt") else size
 
@@ -131,16 +133,21 @@ class GearTrain:
         for m in self.meshes:
             for n in (m.a, m.b):
                 if n not in byname:
-                    p.append(f"the mesh {m.a}–{m.b} names the gear {n!r}, which is not in the train "
-                             f"(gears: {', '.join(sorted(byname)) or 'none'})")
+                    p.append(
+                        f"the mesh {m.a}–{m.b} names the gear {n!r}, which is not in the train "
+                        f"(gears: {', '.join(sorted(byname)) or 'none'})"
+                    )
             if m.a in byname and m.b in byname and byname[m.a].shaft == byname[m.b].shaft:
                 p.append(f"the mesh {m.a}–{m.b} joins two gears on the same shaft {byname[m.a].shaft!r}")
             if m.kind not in ("external", "internal", "belt", "crossed_belt", "chain"):
-                p.append(f"the mesh {m.a}–{m.b}: kind must be external, internal, belt, crossed_belt or chain, "
-                         f"got {m.kind!r}")
+                p.append(
+                    f"the mesh {m.a}–{m.b}: kind must be external, internal, belt, crossed_belt or chain, "
+                    f"got {m.kind!r}"
+                )
             if m.ratio is not None and not m.ratio > 0:
-                p.append(f"the mesh {m.a}–{m.b}: a ratio must be positive (the kind gives the direction), "
-                         f"got {m.ratio!r}")
+                p.append(
+                    f"the mesh {m.a}–{m.b}: a ratio must be positive (the kind gives the direction), got {m.ratio!r}"
+                )
         shafts = {g.shaft for g in self.gears}
         if self.input not in shafts:
             p.append(f"the input shaft {self.input!r} carries no gear (shafts: {', '.join(sorted(shafts))})")
@@ -191,16 +198,19 @@ class GearTrain:
                         problems.append(
                             f"the meshes form a loop that does not close: through {' → '.join(via[sb]) or 'the input'} "
                             f"shaft {sb!r} turns at {speed[sb] / input_speed:.6g} × input, but the mesh {m.a}–{m.b} "
-                            f"makes it {want / input_speed:.6g} × input; the train would lock")
+                            f"makes it {want / input_speed:.6g} × input; the train would lock"
+                        )
                 else:
                     continue
                 pending.remove(m)
                 changed = True
         missing = [s for s in self.shafts if s not in speed]
         if missing:
-            problems.append(f"the shaft{'s' if len(missing) > 1 else ''} {', '.join(repr(s) for s in missing)} "
-                            f"{'are' if len(missing) > 1 else 'is'} not connected to the input {self.input!r} by "
-                            "any mesh: the train does not close")
+            problems.append(
+                f"the shaft{'s' if len(missing) > 1 else ''} {', '.join(repr(s) for s in missing)} "
+                f"{'are' if len(missing) > 1 else 'is'} not connected to the input {self.input!r} by "
+                "any mesh: the train does not close"
+            )
         if problems:
             raise TrainError(f"gear train {self.name!r}", problems)
         ratio = speed[self.output] / input_speed if self.output is not None else None
@@ -265,9 +275,13 @@ def reverted_centre_distance(stages, modules) -> float:
     ms = [modules] * len(stages) if np.isscalar(modules) else list(modules)
     ds = [m * (a + b) / 2 for (a, b), m in zip(stages, ms)]
     if not np.allclose(ds, ds[0], rtol=1e-9, atol=0):
-        raise TrainError("reverted train", "the stages have different centre distances (" +
-                         ", ".join(f"{d * 1e3:.6g} mm" for d in ds) + "): the output shaft is not coaxial with the "
-                         "input; a reverted train needs m₁(z₁ + z₂) = m₂(z₃ + z₄)")
+        raise TrainError(
+            "reverted train",
+            "the stages have different centre distances ("
+            + ", ".join(f"{d * 1e3:.6g} mm" for d in ds)
+            + "): the output shaft is not coaxial with the "
+            "input; a reverted train needs m₁(z₁ + z₂) = m₂(z₃ + z₄)",
+        )
     return float(ds[0])
 
 
@@ -368,8 +382,9 @@ class PlanetaryTrain:
             b.append(float(v))
         A, b = np.array(A), np.array(b)
         if abs(np.linalg.det(A)) < 1e-12:
-            raise PlanetaryAssemblyError(f"planetary train {self.name!r}", [
-                f"the speeds of {' and '.join(known)} do not determine the train"])
+            raise PlanetaryAssemblyError(
+                f"planetary train {self.name!r}", [f"the speeds of {' and '.join(known)} do not determine the train"]
+            )
         x = np.linalg.solve(A, b)
         out = dict(zip(MEMBERS, (float(v) for v in x)))
         out["planet_relative"] = out["planet"] - out["arm"]
@@ -378,9 +393,13 @@ class PlanetaryTrain:
     def _check_known(self, known):
         bad = [k for k in known if k not in MEMBERS]
         if bad or len(known) != 2:
-            raise PlanetaryAssemblyError(f"planetary train {self.name!r}", [
-                f"give the speeds of exactly two members of {', '.join(MEMBERS)} (a fixed one has speed 0); got "
-                f"{', '.join(known) or 'none'}" + (f" (unknown: {', '.join(bad)})" if bad else "")])
+            raise PlanetaryAssemblyError(
+                f"planetary train {self.name!r}",
+                [
+                    f"give the speeds of exactly two members of {', '.join(MEMBERS)} (a fixed one has speed 0); got "
+                    f"{', '.join(known) or 'none'}" + (f" (unknown: {', '.join(bad)})" if bad else "")
+                ],
+            )
 
     # -- the tabular method
     def table(self, **known) -> dict:
@@ -407,8 +426,9 @@ class PlanetaryTrain:
         (k1, v1), (k2, v2) = known.items()
         M = np.array([[float(lock[k1]), float(unit[k1])], [float(lock[k2]), float(unit[k2])]])
         if abs(np.linalg.det(M)) < 1e-12:
-            raise PlanetaryAssemblyError(f"planetary train {self.name!r}", [
-                f"the speeds of {k1} and {k2} do not determine the train"])
+            raise PlanetaryAssemblyError(
+                f"planetary train {self.name!r}", [f"the speeds of {k1} and {k2} do not determine the train"]
+            )
         a, b = np.linalg.solve(M, [float(v1), float(v2)])
         rows = {"locked": {k: a for k in MEMBERS}, "arm fixed": {k: float(unit[k]) * b for k in MEMBERS}}
         total = {k: rows["locked"][k] + rows["arm fixed"][k] for k in MEMBERS}
@@ -420,8 +440,11 @@ class PlanetaryTrain:
         m1 = self.module or 1e-3
         m2 = self.module_last or m1
         a1 = m1 * (self.sun + self.planet) / 2
-        a2 = m2 * ((self.ring - self.z_last_planet) if self.ring_mesh == "internal" else
-                   (self.ring + self.z_last_planet)) / 2
+        a2 = (
+            m2
+            * ((self.ring - self.z_last_planet) if self.ring_mesh == "internal" else (self.ring + self.z_last_planet))
+            / 2
+        )
         return a1, a2
 
     def problems(self) -> list[str]:
@@ -430,41 +453,59 @@ class PlanetaryTrain:
         a1, a2 = self.centre_distances()
         m1 = self.module or 1e-3
         if not math.isclose(a1, a2, rel_tol=1e-9):
-            need = (f"z_ring = z_sun + 2 z_planet = {self.sun + 2 * self.planet}" if self.planet_last is None
-                    and self.module_last is None and self.ring_mesh == "internal" else
-                    "equal centre distances")
-            out.append(f"not coaxial: the sun–planet centre distance is {a1 * 1e3:.6g} mm but the planet–ring one is "
-                       f"{a2 * 1e3:.6g} mm (module {m1 * 1e3:g} mm); it needs {need}")
+            need = (
+                f"z_ring = z_sun + 2 z_planet = {self.sun + 2 * self.planet}"
+                if self.planet_last is None and self.module_last is None and self.ring_mesh == "internal"
+                else "equal centre distances"
+            )
+            out.append(
+                f"not coaxial: the sun–planet centre distance is {a1 * 1e3:.6g} mm but the planet–ring one is "
+                f"{a2 * 1e3:.6g} mm (module {m1 * 1e3:g} mm); it needs {need}"
+            )
         n = self.n_planets
         zp1, zp2 = self.planet, self.z_last_planet
         if n > 1:
             h = math.gcd(zp1, zp2)
-            num = self.sun * zp2 + self.ring * zp1 if self.ring_mesh == "internal" else \
-                abs(self.sun * zp2 - self.ring * zp1)
+            num = (
+                self.sun * zp2 + self.ring * zp1
+                if self.ring_mesh == "internal"
+                else abs(self.sun * zp2 - self.ring * zp1)
+            )
             if num % (n * h):
                 if self.planet_last is None:
-                    out.append(f"{n} planets cannot be equally spaced: (z_sun + z_ring)/n = "
-                               f"({self.sun} + {self.ring})/{n} = {(self.sun + self.ring) / n:.4g} is not an integer")
+                    out.append(
+                        f"{n} planets cannot be equally spaced: (z_sun + z_ring)/n = "
+                        f"({self.sun} + {self.ring})/{n} = {(self.sun + self.ring) / n:.4g} is not an integer"
+                    )
                 else:
-                    out.append(f"{n} compound planets cannot be equally spaced: (z_s z_p' ± z_r z_p)/(n gcd(z_p, z_p'))"
-                               f" = {num}/{n * h} is not an integer")
+                    out.append(
+                        f"{n} compound planets cannot be equally spaced: (z_s z_p' ± z_r z_p)/(n gcd(z_p, z_p'))"
+                        f" = {num}/{n * h} is not an integer"
+                    )
             # clash: neighbouring planets' tip circles
-            gap_needed = max(zp1 * m1, zp2 * (self.module_last or m1)) + 2 * self.addendum * max(
-                m1, self.module_last or m1) + self.clearance * m1
+            gap_needed = (
+                max(zp1 * m1, zp2 * (self.module_last or m1))
+                + 2 * self.addendum * max(m1, self.module_last or m1)
+                + self.clearance * m1
+            )
             chord = 2 * a1 * math.sin(math.pi / n)
             if chord < gap_needed - 1e-12:
-                out.append(f"{n} planets clash: neighbouring planet centres are {chord * 1e3:.5g} mm apart but their "
-                           f"tip circles need {gap_needed * 1e3:.5g} mm; use fewer or smaller planets")
+                out.append(
+                    f"{n} planets clash: neighbouring planet centres are {chord * 1e3:.5g} mm apart but their "
+                    f"tip circles need {gap_needed * 1e3:.5g} mm; use fewer or smaller planets"
+                )
         return out
 
-    def check(self) -> "PlanetaryTrain":
+    def check(self) -> PlanetaryTrain:
         """Raise :class:`PlanetaryAssemblyError` listing every problem; return the train otherwise."""
         p = self.problems()
         if p:
             raise PlanetaryAssemblyError(
                 f"planetary train {self.name!r} (sun {self.sun}, planet {self.planet}"
                 f"{'/' + str(self.planet_last) if self.planet_last else ''}, ring {self.ring}, "
-                f"{self.n_planets} planet{'s' if self.n_planets != 1 else ''})", p)
+                f"{self.n_planets} planet{'s' if self.n_planets != 1 else ''})",
+                p,
+            )
         return self
 
 
@@ -492,6 +533,7 @@ def willis(first: float, last: float, arm: float | None = None, *, train_value: 
 
 
 # --------------------------------------------------------------------------- bicycles
+
 
 def bicycle_ratios(chainrings, sprockets, hub=1.0) -> np.ndarray:
     """The bicycle gear-ratio table of seeds/001: ``n = N_rear / (N_front · hub)``.

@@ -68,12 +68,12 @@ class _Encoder:
         self.n_rotors = 0  # Rotor groups: their cos/sin come vectorised into the kernel
 
     def put(self, k, ints, cplx=(), reals=()):
-        self.gi[k, :len(ints)] = ints
+        self.gi[k, : len(ints)] = ints
         f = []
         for z in cplx:
             f += [z.real, z.imag]
         f += list(reals)
-        self.gf[k, :len(f)] = f
+        self.gf[k, : len(f)] = f
 
     def driver(self, d):
         self.motions.append(d.motion)
@@ -103,7 +103,7 @@ def _encode(plan):
             en.n_rotors += 1
             bodies = [b]
         elif code == SLIDER:
-            d, = g.elements
+            (d,) = g.elements
             en.put(k, [code, en.driver(d), _slot(d.i), _slot(d.j)], [_c(d.s_i), _c(d.axis), _c(d.s_j)])
             bodies = [d.j]
         elif code == RRR:
@@ -114,9 +114,12 @@ def _encode(plan):
             s1m, _, s2m = _ends(jm, b1)
             l1, l2 = s1m - s1a, s2m - s2b
             L1s, L2s = abs(l1) ** 2, abs(l2) ** 2
-            en.put(k, [code, _slot(b1), _slot(b2), _slot(k1), _slot(k2)],
-                   [s1a, sk1, s2b, sk2, l1.conjugate() / L1s, l2.conjugate() / L2s],
-                   [L1s, L2s, float(np.sqrt(L1s * L2s))])
+            en.put(
+                k,
+                [code, _slot(b1), _slot(b2), _slot(k1), _slot(k2)],
+                [s1a, sk1, s2b, sk2, l1.conjugate() / L1s, l2.conjugate() / L2s],
+                [L1s, L2s, float(np.sqrt(L1s * L2s))],
+            )
             bodies = [b1, b2]
         elif code == RRP:
             rod, sl = g.bodies
@@ -128,9 +131,12 @@ def _encode(plan):
             k2 = jp.i if jp.j == sl else jp.j
             ck = complex(*jp.at) - en.origin[k2]
             dl = en.origin_local(sl, jm.at) - en.origin_local(sl, jp.at)
-            en.put(k, [code, _slot(rod), _slot(sl), _slot(k1), _slot(k2)],
-                   [s1a, sk1, ck, _c(jp.axis), dl, s2m, l1.conjugate() / L1s],
-                   [L1s, float(np.sqrt(L1s))])
+            en.put(
+                k,
+                [code, _slot(rod), _slot(sl), _slot(k1), _slot(k2)],
+                [s1a, sk1, ck, _c(jp.axis), dl, s2m, l1.conjugate() / L1s],
+                [L1s, float(np.sqrt(L1s))],
+            )
             bodies = [rod, sl]
         else:  # RPR, two bodies on a slide or one slotted body on a known pin
             jp = g.elements[-1]
@@ -154,9 +160,12 @@ def _encode(plan):
             set_s = int(sj in g.bodies)
             if (set_g and sg is None) or (set_s and ss is None):
                 return None  # not a form the NumPy path solves either
-            en.put(k, [code, _slot(gi), _slot(sj), _slot(kg), _slot(ks), set_g, set_s],
-                   [sg if sg is not None else 0j, skg, ss if ss is not None else 0j, sks, h],
-                   [float(np.angle(h)), c])
+            en.put(
+                k,
+                [code, _slot(gi), _slot(sj), _slot(kg), _slot(ks), set_g, set_s],
+                [sg if sg is not None else 0j, skg, ss if ss is not None else 0j, sks, h],
+                [float(np.angle(h)), c],
+            )
             bodies = list(g.bodies)
         for b in bodies:
             en.solved[b] = 1
@@ -191,6 +200,7 @@ if AVAILABLE:
 
         def codegen(context, builder, signature, args):
             return builder.fma(*args)
+
         return sig, codegen
 
     @_jit
@@ -402,9 +412,11 @@ if AVAILABLE:
                     Eh = _mul(E, complex(gf[g, 8], gf[g, 9]), fm)
                     den = Eh.real * D.imag - Eh.imag * D.real
                     w = -(Eh.real * Dd.real + Eh.imag * Dd.imag) / den
-                    al = (w * w * (Eh.real * D.real + Eh.imag * D.imag)
-                          - 2.0 * w * (Eh.real * Dd.imag - Eh.imag * Dd.real)
-                          - (Eh.real * Ddd.real + Eh.imag * Ddd.imag)) / den
+                    al = (
+                        w * w * (Eh.real * D.real + Eh.imag * D.imag)
+                        - 2.0 * w * (Eh.real * Dd.imag - Eh.imag * Dd.real)
+                        - (Eh.real * Ddd.real + Eh.imag * Ddd.imag)
+                    ) / den
                     cw = complex(-w * w, al)
                     if set_g:
                         As = _mul(E, complex(gf[g, 0], gf[g, 1]), fm)
@@ -459,7 +471,6 @@ if AVAILABLE:
         the rows whose rotations are all finite, shifted so the first such row lies in (-pi, pi]."""
         n, nq = q.shape
         nb = nq // 3
-        twopi = 2.0 * np.pi
         rows = np.empty(n, dtype=np.int64)
         m = 0
         for i in range(n):
@@ -530,8 +541,11 @@ class CompiledPlan:
         self.n_groups = len(plan.groups)
         self._identity_rows = bool(np.array_equal(self.driver_rows, np.arange(len(plan.mechanism.drivers))))
         self._full = bool(self.solved.all())
-        self._rotors = [(int(self.gi[g, 1]), float(self.gf[g, 4]), float(self.gf[g, 5]))
-                        for g in range(self.n_groups) if self.gi[g, 0] == ROTOR]
+        self._rotors = [
+            (int(self.gi[g, 1]), float(self.gf[g, 4]), float(self.gf[g, 5]))
+            for g in range(self.n_groups)
+            if self.gi[g, 0] == ROTOR
+        ]
 
     def solve_values(self, drv, signs):
         """The plan at driver values.
@@ -597,8 +611,24 @@ class CompiledPlan:
             phi = sgn * (drv[dr, 0] - offset)
             np.cos(phi, out=trig[r, 0])
             np.sin(phi, out=trig[r, 1])
-        smin, nfail = _kernel(self.gi, self.gf, signs, ps, drv, trig, self.solved, self.nb, _FUSED_MUL, _FUSED_ABS,
-                              q, qim, qd, qdd, sing, gs)
+        smin, nfail = _kernel(
+            self.gi,
+            self.gf,
+            signs,
+            ps,
+            drv,
+            trig,
+            self.solved,
+            self.nb,
+            _FUSED_MUL,
+            _FUSED_ABS,
+            q,
+            qim,
+            qd,
+            qdd,
+            sing,
+            gs,
+        )
         # rotations: one vectorised (SIMD) arctan2 over the kernel's cos/sin, cheaper than atan2 per sample
         phi = q[:, 2::3]
         np.arctan2(qim, phi, out=phi)

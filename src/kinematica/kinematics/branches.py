@@ -35,8 +35,9 @@ def pose_distance(q1, q2, length):
     """A distance between poses (..., nq): positions over *length* plus rotations (wrapped), summed."""
     d = q1 - q2
     d[..., 2::3] = wrap(d[..., 2::3])
-    return np.sqrt(np.sum(d[..., 0::3] ** 2 + d[..., 1::3] ** 2, axis=-1)) / length + \
-        np.sqrt(np.sum(d[..., 2::3] ** 2, axis=-1))
+    return np.sqrt(np.sum(d[..., 0::3] ** 2 + d[..., 1::3] ** 2, axis=-1)) / length + np.sqrt(
+        np.sum(d[..., 2::3] ** 2, axis=-1)
+    )
 
 
 def arc(inputs):
@@ -155,8 +156,8 @@ def _track_row(solve_fixed, drv, S, q, qd, qdd, gm, b, n, G, xs, length, keyed):
     off = b * n
     any_flip = False
     k = 1
-    ok = np.all(np.isfinite(q[off:off + n]), axis=-1)
-    cands, iso = _candidates(gm[off:off + n], ok, keyed, k)
+    ok = np.all(np.isfinite(q[off : off + n]), axis=-1)
+    cands, iso = _candidates(gm[off : off + n], ok, keyed, k)
     while k < n - 1:
         flipped = None
         alts = _alternatives(solve_fixed, drv, S, off, n, cands)
@@ -173,14 +174,14 @@ def _track_row(solve_fixed, drv, S, q, qd, qdd, gm, b, n, G, xs, length, keyed):
         e = s
         while e < n and (ok[e] or iso[e]):
             e += 1
-        S[off + s:off + e, g] *= -1.0
+        S[off + s : off + e, g] *= -1.0
         idx = np.arange(off + s, off + e)
         part = solve_patterns(solve_fixed, drv[..., idx], S[idx])
         for arr, x in zip((q, qd, qdd, gm), part):
             arr[idx] = x
         k = s + 1
-        ok = np.all(np.isfinite(q[off:off + n]), axis=-1)
-        cands, iso = _candidates(gm[off:off + n], ok, keyed, k)
+        ok = np.all(np.isfinite(q[off : off + n]), axis=-1)
+        cands, iso = _candidates(gm[off : off + n], ok, keyed, k)
     return any_flip
 
 
@@ -215,7 +216,7 @@ def _decide(alts, S, q, gm, off, k, g, n, xs, length, ok, iso):
             return None
         if gm[off + s, g] < SINGULAR_TOL:
             continue  # the modes meet here: the next sample decides
-        qs = _extrapolate(q[off:off + n], s, base)
+        qs = _extrapolate(q[off : off + n], s, base)
         pred = lagrange(xs[base], qs, xs[s])
         alt = alts[(s, g)]
         d_fix = pose_distance(pred, q[off + s], length)

@@ -138,7 +138,7 @@ def _four_bar(top):
     d, p2, crank, sgn = cd
     p4 = gp[1] if gp[0] is p2 else gp[0]
     rocker = top.other(p4, GROUND)
-    coupler = ({b.index for b in m.bodies} - {crank, rocker})
+    coupler = {b.index for b in m.bodies} - {crank, rocker}
     if len(coupler) != 1 or crank == rocker:
         return None
     coupler = coupler.pop()
@@ -153,19 +153,36 @@ def _four_bar(top):
     branch = "open" if open_ else "crossed"
     lengths = {"ground": g, "crank": a, "coupler": b, "rocker": c}
     return ClassicMechanism(
-        "four_bar", lengths, _ang(_sub(O4, O2)), branch,
+        "four_bar",
+        lengths,
+        _ang(_sub(O4, O2)),
+        branch,
         {"crank": m.body_name(crank), "coupler": m.body_name(coupler), "rocker": m.body_name(rocker)},
-        {"O2": p2.name, "A": jA.name, "B": jB.name, "O4": p4.name}, "crank",
-        {jB.name: "crossed" if open_ else "open"}, {},
-        {"O2": O2, "idx": (crank, coupler, rocker), "driver": (d, sgn), "pins": (p2, jA, jB, p4),
-         "theta2_sketch": _ang(_sub(A, O2))})
+        {"O2": p2.name, "A": jA.name, "B": jB.name, "O4": p4.name},
+        "crank",
+        {jB.name: "crossed" if open_ else "open"},
+        {},
+        {
+            "O2": O2,
+            "idx": (crank, coupler, rocker),
+            "driver": (d, sgn),
+            "pins": (p2, jA, jB, p4),
+            "theta2_sketch": _ang(_sub(A, O2)),
+        },
+    )
 
 
 def _slider_stage(top, pivot_body, pivot_pin, crank_body, exclude_bodies):
     """A crank (pivoted on pivot_body's pin) + rod + slider on a ground guide: the slider-crank part."""
     m = top.mech
-    rods = [e for e in top.rev if crank_body in (e.i, e.j) and e is not pivot_pin
-            and top.other(e, crank_body) not in exclude_bodies and top.other(e, crank_body) != GROUND]
+    rods = [
+        e
+        for e in top.rev
+        if crank_body in (e.i, e.j)
+        and e is not pivot_pin
+        and top.other(e, crank_body) not in exclude_bodies
+        and top.other(e, crank_body) != GROUND
+    ]
     if len(rods) != 1:
         return None
     jA = rods[0]
@@ -180,8 +197,7 @@ def _slider_stage(top, pivot_body, pivot_pin, crank_body, exclude_bodies):
     guide = top.pri_between(GROUND, slider)
     if guide is None:
         return None
-    if len([e for e in m.joints if slider in (e.i, e.j)]) != 2 or \
-            len([e for e in m.joints if rod in (e.i, e.j)]) != 2:
+    if len([e for e in m.joints if slider in (e.i, e.j)]) != 2 or len([e for e in m.joints if rod in (e.i, e.j)]) != 2:
         return None
     return jA, rod, jB, slider, guide
 
@@ -207,8 +223,15 @@ def _slider_crank(top):
     e = _cross(u, _sub(B, O2))
     right = (B[0] - A[0]) * u[0] + (B[1] - A[1]) * u[1] > 0
     d = m.drivers[0]
-    geo = {"O2": O2, "idx": (crank, rod, slider), "axis": u, "pins": (p2, jA, jB), "guide": guide,
-           "theta2_sketch": _ang(_sub(A, O2)), "x_sketch": (B[0] - O2[0]) * u[0] + (B[1] - O2[1]) * u[1]}
+    geo = {
+        "O2": O2,
+        "idx": (crank, rod, slider),
+        "axis": u,
+        "pins": (p2, jA, jB),
+        "guide": guide,
+        "theta2_sketch": _ang(_sub(A, O2)),
+        "x_sketch": (B[0] - O2[0]) * u[0] + (B[1] - O2[1]) * u[1],
+    }
     branches, keys = {}, {}
     if isinstance(d, AngleDriver):
         cd = _crank_driver(top, gp)
@@ -226,9 +249,17 @@ def _slider_crank(top):
     else:
         return None
     return ClassicMechanism(
-        "slider_crank", {"crank": a, "rod": b, "offset": e}, _ang(u), "right" if right else "left",
+        "slider_crank",
+        {"crank": a, "rod": b, "offset": e},
+        _ang(u),
+        "right" if right else "left",
         {"crank": m.body_name(crank), "rod": m.body_name(rod), "slider": m.body_name(slider)},
-        {"O2": p2.name, "A": jA.name, "B": jB.name, "slide": guide.name}, drv, keys, branches, geo)
+        {"O2": p2.name, "A": jA.name, "B": jB.name, "slide": guide.name},
+        drv,
+        keys,
+        branches,
+        geo,
+    )
 
 
 def _isc_stage(top, gp):
@@ -276,13 +307,25 @@ def _inverted_slider_crank(top):
     if min(g, a) <= top.tol:
         return None
     return ClassicMechanism(
-        "inverted_slider_crank", {"ground": g, "crank": a}, _ang(_sub(O4, O2)),
+        "inverted_slider_crank",
+        {"ground": g, "crank": a},
+        _ang(_sub(O4, O2)),
         "positive" if positive else "negative",
         {"crank": m.body_name(crank), "block": m.body_name(block), "rocker": m.body_name(rocker)},
-        {"O2": p2.name, "A": jA.name, "slide": slide.name, "O4": p4.name}, "crank",
-        {slide.name: "negative" if positive else "positive"}, {},
-        {"O2": O2, "O4": O4, "idx": (crank, block, rocker), "driver": (d, sgn), "pins": (p2, jA, p4),
-         "theta2_sketch": _ang(_sub(A, O2)), "theta4_sketch": _ang(_sub(A, O4))})
+        {"O2": p2.name, "A": jA.name, "slide": slide.name, "O4": p4.name},
+        "crank",
+        {slide.name: "negative" if positive else "positive"},
+        {},
+        {
+            "O2": O2,
+            "O4": O4,
+            "idx": (crank, block, rocker),
+            "driver": (d, sgn),
+            "pins": (p2, jA, p4),
+            "theta2_sketch": _ang(_sub(A, O2)),
+            "theta4_sketch": _ang(_sub(A, O4)),
+        },
+    )
 
 
 def _crank_shaper(top):
@@ -308,18 +351,42 @@ def _crank_shaper(top):
     right = (C[0] - B[0]) * u[0] + (C[1] - B[1]) * u[1] > 0
     th4 = _ang(_sub(A, O4))
     return ClassicMechanism(
-        "crank_shaper", {"crank": a, "pivot_distance": dd, "lever": L, "link": l,
-                         "ram_height": _cross(u, _sub(C, O4))},
-        _ang(_sub(O4, O2)), "right" if right else "left",
-        {"crank": m.body_name(crank), "block": m.body_name(block), "lever": m.body_name(lever),
-         "link": m.body_name(link), "ram": m.body_name(ram)},
-        {"O2": p2.name, "A": jA.name, "slot": slide.name, "O4": p4.name, "B": jB.name, "C": jC.name,
-         "ram_guide": guide.name}, "crank",
-        {slide.name: "lever flipped", jC.name: "left" if right else "right"}, {"slot": "positive" if positive else
-                                                                              "negative"},
-        {"O2": O2, "O4": O4, "idx": (crank, block, lever, link, ram), "driver": (d, sgn),
-         "pins": (p2, jA, p4, jB, jC), "axis": u, "theta2_sketch": _ang(_sub(A, O2)), "theta4_sketch": th4,
-         "lever_offset": _ang(_sub(B, O4)) - th4, "x_sketch": (C[0] - O4[0]) * u[0] + (C[1] - O4[1]) * u[1]})
+        "crank_shaper",
+        {"crank": a, "pivot_distance": dd, "lever": L, "link": l, "ram_height": _cross(u, _sub(C, O4))},
+        _ang(_sub(O4, O2)),
+        "right" if right else "left",
+        {
+            "crank": m.body_name(crank),
+            "block": m.body_name(block),
+            "lever": m.body_name(lever),
+            "link": m.body_name(link),
+            "ram": m.body_name(ram),
+        },
+        {
+            "O2": p2.name,
+            "A": jA.name,
+            "slot": slide.name,
+            "O4": p4.name,
+            "B": jB.name,
+            "C": jC.name,
+            "ram_guide": guide.name,
+        },
+        "crank",
+        {slide.name: "lever flipped", jC.name: "left" if right else "right"},
+        {"slot": "positive" if positive else "negative"},
+        {
+            "O2": O2,
+            "O4": O4,
+            "idx": (crank, block, lever, link, ram),
+            "driver": (d, sgn),
+            "pins": (p2, jA, p4, jB, jC),
+            "axis": u,
+            "theta2_sketch": _ang(_sub(A, O2)),
+            "theta4_sketch": th4,
+            "lever_offset": _ang(_sub(B, O4)) - th4,
+            "x_sketch": (C[0] - O4[0]) * u[0] + (C[1] - O4[1]) * u[1],
+        },
+    )
 
 
 def recognize(mech: Mechanism) -> ClassicMechanism | None:
@@ -354,6 +421,7 @@ def recognize(mech: Mechanism) -> ClassicMechanism | None:
 
 
 # ============================================================================ sweeps
+
 
 def _rot(c, s, v):
     """Rotate the body-fixed (2,) vector v by the angles of cos c, sin s (arrays (n,)): (n, 2)."""
@@ -418,18 +486,29 @@ def _sweep_four_bar(desc, t, mirrored, fill):
     p2, jA, jB, p4 = g["pins"]
     phi2, th2, w2, a2 = _crank_input(desc, t)
     branch = desc.branch if not mirrored else ("crossed" if desc.branch == "open" else "open")
-    s = CF.four_bar(L["ground"], L["crank"], L["coupler"], L["rocker"], th2, w2, a2, branch=branch,
-                    ground_angle=desc.ground_angle)
+    s = CF.four_bar(
+        L["ground"], L["crank"], L["coupler"], L["rocker"], th2, w2, a2, branch=branch, ground_angle=desc.ground_angle
+    )
     A = s.A + O2
     vA = L["crank"] * np.stack((-np.sin(th2), np.cos(th2)), -1) * w2[:, None]
-    aA = L["crank"] * (np.stack((-np.sin(th2), np.cos(th2)), -1) * a2[:, None]
-                       - np.stack((np.cos(th2), np.sin(th2)), -1) * (w2 * w2)[:, None])
+    aA = L["crank"] * (
+        np.stack((-np.sin(th2), np.cos(th2)), -1) * a2[:, None]
+        - np.stack((np.cos(th2), np.sin(th2)), -1) * (w2 * w2)[:, None]
+    )
     th3_sk, th4_sk = _ang(_sub(jB.at, jA.at)), _ang(_sub(jB.at, p4.at))
     z = np.zeros(n)
     fill.body(crank, _local(p2, crank), _pt(p2.at, n), np.zeros((n, 2)), np.zeros((n, 2)), phi2, w2, a2)
     fill.body(coupler, _local(jA, coupler), A, vA, aA, s.theta3 - th3_sk, s.omega3, s.alpha3)
-    fill.body(rocker, _local(p4, rocker), _pt(p4.at, n), np.zeros((n, 2)), np.zeros((n, 2)),
-              s.theta4 - th4_sk, s.omega4, s.alpha4)
+    fill.body(
+        rocker,
+        _local(p4, rocker),
+        _pt(p4.at, n),
+        np.zeros((n, 2)),
+        np.zeros((n, 2)),
+        s.theta4 - th4_sk,
+        s.omega4,
+        s.alpha4,
+    )
     del z
     return np.abs(np.sin(s.transmission))
 
@@ -452,8 +531,9 @@ if CF.COMPILED:
         return math.isfinite(q0 + q1 + phi + d0 + d1 + w + e0 + e1 + al)
 
     @_nb.njit(cache=True, error_model="numpy", nogil=True)
-    def _four_bar_fill(c2a, s2a, phi2a, w2a, a2a, A, th, om, al, mu, B, geo, sk, loc, cols, tol,
-                       q, qd, qdd, sing, status):  # pragma: no cover
+    def _four_bar_fill(
+        c2a, s2a, phi2a, w2a, a2a, A, th, om, al, mu, B, geo, sk, loc, cols, tol, q, qd, qdd, sing, status
+    ):  # pragma: no cover
         """The four-bar sweep's body coordinates from closed_form's kernel blocks in one pass: crank,
         coupler and rocker into q, qd, qdd (n, nq), the singularity measure |sin(transmission)| and
         the status; a sample with any non-finite value is NaN throughout.
@@ -482,12 +562,32 @@ if CF.COMPILED:
             cph2, sph2 = c2 * sk[0] + s2 * sk[1], s2 * sk[0] - c2 * sk[1]
             cph3, sph3 = c3 * sk[2] + s3 * sk[3], s3 * sk[2] - c3 * sk[3]
             cph4, sph4 = c4 * sk[4] + s4 * sk[5], s4 * sk[4] - c4 * sk[5]
-            ok = _put_body(q, qd, qdd, i, cols[0], loc[0], loc[1], O2x, O2y, 0.0, 0.0, 0.0, 0.0,
-                           cph2, sph2, phi2a[i], w2, al2)
-            ok &= _put_body(q, qd, qdd, i, cols[1], loc[2], loc[3], O2x + Ax, O2y + Ay, vAx, vAy, aAx, aAy,
-                            cph3, sph3, th3 - th3s, w3, al3)
-            ok &= _put_body(q, qd, qdd, i, cols[2], loc[4], loc[5], O4x, O4y, 0.0, 0.0, 0.0, 0.0,
-                            cph4, sph4, th4 - th4s, w4, al4)
+            ok = _put_body(
+                q, qd, qdd, i, cols[0], loc[0], loc[1], O2x, O2y, 0.0, 0.0, 0.0, 0.0, cph2, sph2, phi2a[i], w2, al2
+            )
+            ok &= _put_body(
+                q,
+                qd,
+                qdd,
+                i,
+                cols[1],
+                loc[2],
+                loc[3],
+                O2x + Ax,
+                O2y + Ay,
+                vAx,
+                vAy,
+                aAx,
+                aAy,
+                cph3,
+                sph3,
+                th3 - th3s,
+                w3,
+                al3,
+            )
+            ok &= _put_body(
+                q, qd, qdd, i, cols[2], loc[4], loc[5], O4x, O4y, 0.0, 0.0, 0.0, 0.0, cph4, sph4, th4 - th4s, w4, al4
+            )
             m = abs(math.sin(mu[0, i]))
             if ok:
                 sing[i] = m
@@ -516,19 +616,42 @@ def _four_bar_fast(desc, t, mirrored, mech):
     ga = desc.ground_angle
     O2 = g["O2"]
     O4 = p4.at
-    geo = np.array([L["crank"], L["coupler"], L["rocker"], L["ground"], math.cos(ga), math.sin(ga),
-                    O2[0], O2[1], O4[0], O4[1]])
+    geo = np.array(
+        [L["crank"], L["coupler"], L["rocker"], L["ground"], math.cos(ga), math.sin(ga), O2[0], O2[1], O4[0], O4[1]]
+    )
     angs = (g["theta2_sketch"], _ang(_sub(jB.at, jA.at)), _ang(_sub(jB.at, p4.at)))
     sk = np.array([f(x) for x in angs for f in (math.cos, math.sin)] + list(angs))
     loc = np.array([*_local(p2, crank), *_local(jA, coupler), *_local(p4, rocker)], dtype=float)
     cols = np.array([3 * crank, 3 * coupler, 3 * rocker], dtype=np.int64)
     c2, s2 = np.cos(th2), np.sin(th2)
-    A, (o,) = CF._fourbar_blocks(L["crank"], L["coupler"], L["rocker"], L["ground"], ga, th2, w2, a2, (branch,),
-                                 None, None, c2, s2)
+    A, (o,) = CF._fourbar_blocks(
+        L["crank"], L["coupler"], L["rocker"], L["ground"], ga, th2, w2, a2, (branch,), None, None, c2, s2
+    )
     q, qd, qdd = (np.empty((n, mech.nq)) for _ in range(3))
     sing, status = np.empty(n), np.empty(n, dtype=np.int8)
-    _four_bar_fill(c2, s2, phi2, w2, a2, A, o["theta"], o["omega"], o["alpha"], o["transmission"], o["B"],
-                   geo, sk, loc, cols, SINGULAR_TOL, q, qd, qdd, sing, status)
+    _four_bar_fill(
+        c2,
+        s2,
+        phi2,
+        w2,
+        a2,
+        A,
+        o["theta"],
+        o["omega"],
+        o["alpha"],
+        o["transmission"],
+        o["B"],
+        geo,
+        sk,
+        loc,
+        cols,
+        SINGULAR_TOL,
+        q,
+        qd,
+        qdd,
+        sing,
+        status,
+    )
     return q, qd, qdd, sing, status, (f, fd, fdd)
 
 
@@ -658,8 +781,10 @@ def closed_form_values(mech: Mechanism, drive, mirrored) -> tuple:
     """
     desc = classic_description(mech)
     if desc is None:
-        raise KinematicaError(f"{mech.name!r} is not a four-bar, slider-crank, inverted slider-crank or crank-shaper "
-                              "that the closed forms solve; use solve_sweep")
+        raise KinematicaError(
+            f"{mech.name!r} is not a four-bar, slider-crank, inverted slider-crank or crank-shaper "
+            "that the closed forms solve; use solve_sweep"
+        )
     drv = tuple(np.ascontiguousarray(drive[0, k], dtype=float) for k in range(3))
     keys = list(desc.assembly_keys)
     if desc.kind == "four_bar" and CF.COMPILED:

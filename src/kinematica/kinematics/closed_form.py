@@ -32,9 +32,18 @@ except ImportError:  # pragma: no cover
     _nb = None
 
 __all__ = [
-    "FourBarSolution", "SliderCrankSolution", "SliderCrankInverseSolution", "InvertedSliderCrankSolution",
-    "CrankShaperSolution", "four_bar", "slider_crank", "slider_crank_inverse", "inverted_slider_crank",
-    "crank_shaper", "wrap", "COMPILED",
+    "FourBarSolution",
+    "SliderCrankSolution",
+    "SliderCrankInverseSolution",
+    "InvertedSliderCrankSolution",
+    "CrankShaperSolution",
+    "four_bar",
+    "slider_crank",
+    "slider_crank_inverse",
+    "inverted_slider_crank",
+    "crank_shaper",
+    "wrap",
+    "COMPILED",
 ]
 
 #: True when the compiled four-bar kernel is available
@@ -64,6 +73,7 @@ def _check_branch(branch, allowed):
 
 
 # ============================================================================ four-bar
+
 
 @dataclass(frozen=True)
 class FourBarSolution:
@@ -111,7 +121,7 @@ def _fourbar_numpy(a, b, c, d, gamma, th2, w2, a2, sigma, cpd, cpa):
     """The reference NumPy closed form, one branch (sigma = -1 open, +1 crossed)."""
     c2, s2 = np.cos(th2), np.sin(th2)
     cg, sg = np.cos(gamma), np.sin(gamma)
-    cp, sp = c2 * cg + s2 * sg, s2 * cg - c2 * sg          # crank angle from the ground line
+    cp, sp = c2 * cg + s2 * sg, s2 * cg - c2 * sg  # crank angle from the ground line
     K1, K2, K3 = d / a, d / c, (a * a - b * b + c * c + d * d) / (2 * a * c)
     Aq = cp - K1 - K2 * cp + K3
     Bq = -2 * sp
@@ -123,12 +133,12 @@ def _fourbar_numpy(a, b, c, d, gamma, th2, w2, a2, sigma, cpd, cpa):
         y = np.where(direct, -Bq + sigma * root, 2 * Cq)
         x = np.where(direct, 2 * Aq, -Bq - sigma * root)
         r = 1.0 / (x * x + y * y)
-        c4p, s4p = (x * x - y * y) * r, 2 * x * y * r        # rocker direction in the ground frame
+        c4p, s4p = (x * x - y * y) * r, 2 * x * y * r  # rocker direction in the ground frame
         c4, s4 = c4p * cg - s4p * sg, c4p * sg + s4p * cg
         Ax, Ay = a * c2, a * s2
         Bx, By = d * cg + c * c4, d * sg + c * s4
         c3, s3 = (Bx - Ax) / b, (By - Ay) / b
-        X = c3 * s4 - s3 * c4                                  # sin(theta4 - theta3)
+        X = c3 * s4 - s3 * c4  # sin(theta4 - theta3)
         vAx, vAy = -a * w2 * s2, a * w2 * c2
         w3 = -(vAx * c4 + vAy * s4) / (b * X)
         w4 = -(vAx * c3 + vAy * s3) / (c * X)
@@ -140,8 +150,17 @@ def _fourbar_numpy(a, b, c, d, gamma, th2, w2, a2, sigma, cpd, cpa):
         al4 = -(Rx * c3 + Ry * s3) / (c * X)
         th3, th4 = np.arctan2(s3, c3), np.arctan2(s4, c4)
         mu = np.arctan2(np.abs(X), c3 * c4 + s3 * s4)
-        out = dict(theta3=th3, theta4=th4, omega3=w3, omega4=w4, alpha3=al3, alpha4=al4,
-                   A=_vec(Ax, Ay), B=_vec(Bx, By), transmission=mu)
+        out = dict(
+            theta3=th3,
+            theta4=th4,
+            omega3=w3,
+            omega4=w4,
+            alpha3=al3,
+            alpha4=al4,
+            A=_vec(Ax, Ay),
+            B=_vec(Bx, By),
+            transmission=mu,
+        )
         if cpd is not None:
             cc, sc = np.cos(cpa), np.sin(cpa)
             ux, uy = cpd * (c3 * cc - s3 * sc), cpd * (s3 * cc + c3 * sc)  # A->C
@@ -161,10 +180,20 @@ def _fourbar_numpy(a, b, c, d, gamma, th2, w2, a2, sigma, cpd, cpa):
 
 # Cephes' atan on [0, 0.66]: x + x z P(z)/Q(z), z = x², relative error ~1e-16.  Written
 # branch-free so that LLVM vectorises the kernel's loop (libm's atan2 would not).
-_P = (-8.750608600031904122785e-1, -1.615753718733365076637e1, -7.500855792314704667340e1,
-      -1.228866684490136173410e2, -6.485021904942025371773e1)
-_Q = (2.485846490142306297962e1, 1.650270098316988542046e2, 4.328810604912902668951e2,
-      4.853903996359136964868e2, 1.945506571482613964425e2)
+_P = (
+    -8.750608600031904122785e-1,
+    -1.615753718733365076637e1,
+    -7.500855792314704667340e1,
+    -1.228866684490136173410e2,
+    -6.485021904942025371773e1,
+)
+_Q = (
+    2.485846490142306297962e1,
+    1.650270098316988542046e2,
+    4.328810604912902668951e2,
+    4.853903996359136964868e2,
+    1.945506571482613964425e2,
+)
 _MOREBITS = 6.123233995736765886130e-17
 
 if COMPILED:
@@ -223,8 +252,21 @@ if COMPILED:
         Ry = aAy - b * w3 * w3 * s3 + c * w4 * w4 * s4
         al3 = -(Rx * c4 + Ry * s4) * ib * iX
         al4 = -(Rx * c3 + Ry * s3) * ic * iX
-        return (_atan2(s3, c3), _atan2(s4, c4), w3, w4, al3, al4, _atan2(abs(X), c3 * c4 + s3 * s4),
-                Bx, By, c3, s3, c4, s4)
+        return (
+            _atan2(s3, c3),
+            _atan2(s4, c4),
+            w3,
+            w4,
+            al3,
+            al4,
+            _atan2(abs(X), c3 * c4 + s3 * s4),
+            Bx,
+            By,
+            c3,
+            s3,
+            c4,
+            s4,
+        )
 
     #: samples per chunk of the kernel: its scratch block (rows x _CH) stays in L1
     _CH = 128
@@ -256,8 +298,9 @@ if COMPILED:
         buf[k + 5, j] = aAy + al3 * ux - w3 * w3 * uy
 
     @_nb.njit(cache=True, error_model="numpy", inline="always")
-    def _fb_chunk(w2a, a2a, i0, m, a, b, c, d, cg, sg, K1, K2, K3, ib, ic, sig0, sig1, cpc, pc, ps, per,
-                  out, buf):  # pragma: no cover
+    def _fb_chunk(
+        w2a, a2a, i0, m, a, b, c, d, cg, sg, K1, K2, K3, ib, ic, sig0, sig1, cpc, pc, ps, per, out, buf
+    ):  # pragma: no cover
         """Samples i0 .. i0+m-1 into buf (rows, _CH): the row offsets are constants, so
         LLVM needs no alias check between the rows and the loop vectorises."""
         for j in range(m):
@@ -317,8 +360,7 @@ if COMPILED:
         for ch in range((n + _CH - 1) // _CH):  # i0 visibly >= 0: no index wraparound, no scatter
             i0 = ch * _CH
             m = min(_CH, n - i0)
-            _fb_chunk(w2a, a2a, i0, m, a, b, c, d, cg, sg, K1, K2, K3, ib, ic, sig0, sig1, cpc, pc, ps, per,
-                      A, buf)
+            _fb_chunk(w2a, a2a, i0, m, a, b, c, d, cg, sg, K1, K2, K3, ib, ic, sig0, sig1, cpc, pc, ps, per, A, buf)
             k = 0
             for o in outs:
                 for r in range(o.shape[0]):
@@ -367,13 +409,38 @@ def _fourbar_compiled(a, b, c, d, gamma, th2, w2, a2, branches, cpd, cpa):
     sols = []
     for br, o in zip(branches, per):
         kw = dict(C=o["C"].T, vC=o["vC"].T, aC=o["aC"].T) if cpd is not None else {}
-        sols.append(FourBarSolution(br, o["theta"][0], o["theta"][1], o["omega"][0], o["omega"][1],
-                                    o["alpha"][0], o["alpha"][1], A.T, o["B"].T, o["transmission"][0], **kw))
+        sols.append(
+            FourBarSolution(
+                br,
+                o["theta"][0],
+                o["theta"][1],
+                o["omega"][0],
+                o["omega"][1],
+                o["alpha"][0],
+                o["alpha"][1],
+                A.T,
+                o["B"].T,
+                o["transmission"][0],
+                **kw,
+            )
+        )
     return sols
 
 
-def four_bar(ground, crank, coupler, rocker, theta2, omega2=0.0, alpha2=0.0, *, branch="open",
-             ground_angle=0.0, coupler_point=None, engine="auto"):
+def four_bar(
+    ground,
+    crank,
+    coupler,
+    rocker,
+    theta2,
+    omega2=0.0,
+    alpha2=0.0,
+    *,
+    branch="open",
+    ground_angle=0.0,
+    coupler_point=None,
+    engine="auto",
+):
     """Four-bar O2-A-B-O4 by the tangent half-angle (Freudenstein) solution.
 
     O2 is at the origin and O4 at ``ground * (cos ground_angle, sin ground_angle)``; the crank
@@ -421,24 +488,47 @@ def four_bar(ground, crank, coupler, rocker, theta2, omega2=0.0, alpha2=0.0, *, 
     shape = np.broadcast_shapes(th2.shape, np.shape(omega2), np.shape(alpha2))
     use = COMPILED and scalar_geom and shape == th2.shape and th2.ndim == 1 and engine != "numpy"
     if engine == "compiled" and not use:
-        raise ValueError("the compiled engine needs numba, scalar lengths/angles and a 1-D theta2 "
-                         "that omega2 and alpha2 broadcast to")
+        raise ValueError(
+            "the compiled engine needs numba, scalar lengths/angles and a 1-D theta2 "
+            "that omega2 and alpha2 broadcast to"
+        )
     if use:
-        sols = _fourbar_compiled(float(crank), float(coupler), float(rocker), float(ground), float(ground_angle),
-                                 th2, omega2, alpha2, branches,
-                                 None if cpd is None else float(cpd), None if cpa is None else float(cpa))
+        sols = _fourbar_compiled(
+            float(crank),
+            float(coupler),
+            float(rocker),
+            float(ground),
+            float(ground_angle),
+            th2,
+            omega2,
+            alpha2,
+            branches,
+            None if cpd is None else float(cpd),
+            None if cpa is None else float(cpa),
+        )
     else:
         a, b, c, d, g = (np.asarray(v, dtype=float) for v in (crank, coupler, rocker, ground, ground_angle))
         sols = []
         for br in branches:
-            o = _fourbar_numpy(a, b, c, d, g, th2, np.asarray(omega2, float), np.asarray(alpha2, float),
-                               _FB_SIGN[br], None if cpd is None else np.asarray(cpd, float),
-                               None if cpa is None else np.asarray(cpa, float))
+            o = _fourbar_numpy(
+                a,
+                b,
+                c,
+                d,
+                g,
+                th2,
+                np.asarray(omega2, float),
+                np.asarray(alpha2, float),
+                _FB_SIGN[br],
+                None if cpd is None else np.asarray(cpd, float),
+                None if cpa is None else np.asarray(cpa, float),
+            )
             sols.append(FourBarSolution(br, **o))
     return tuple(sols) if branch == "both" else sols[0]
 
 
 # ============================================================================ slider-crank
+
 
 @dataclass(frozen=True)
 class SliderCrankSolution:
@@ -564,14 +654,14 @@ def slider_crank_inverse(crank, rod, offset, x, xdot=0.0, xddot=0.0, *, branch="
     with np.errstate(invalid="ignore", divide="ignore"):
         r2 = x * x + e * e
         k = a * a + r2 - b * b
-        area2 = np.sqrt(4 * a * a * r2 - k * k)       # 4 * area of O2-A-B
+        area2 = np.sqrt(4 * a * a * r2 - k * k)  # 4 * area of O2-A-B
         # e2 = rotation of (O2->B)/r by beta: cos beta = k/(2 a r), sin beta = area2/(2 a r)
         ux, uy = x, e + 0 * x
         c2 = (ux * k - sgn * uy * area2) / (2 * a * r2)
         s2 = (uy * k + sgn * ux * area2) / (2 * a * r2)
         Ax, Ay = a * c2, a * s2
         c3, s3 = (x - Ax) / b, (e - Ay) / b
-        S = c2 * s3 - s2 * c3                          # sin(theta3 - theta2)
+        S = c2 * s3 - s2 * c3  # sin(theta3 - theta2)
         w2 = xd * c3 / (a * S)
         w3 = -xd * c2 / (b * S)
         Wx = xdd + a * w2 * w2 * c2 + b * w3 * w3 * c3
@@ -587,6 +677,7 @@ def slider_crank_inverse(crank, rod, offset, x, xdot=0.0, xddot=0.0, *, branch="
 
 
 # ============================================================================ inverted slider-crank
+
 
 @dataclass(frozen=True)
 class InvertedSliderCrankSolution:
@@ -638,8 +729,7 @@ def inverted_slider_crank(ground, crank, theta2, omega2=0.0, alpha2=0.0, *, grou
     InvertedSliderCrankSolution
         NaN where A is at O4 (the rocker's angle is undefined).
     """
-    g, a, th2, w2, a2, ga = (np.asarray(v, dtype=float) for v in (ground, crank, theta2, omega2, alpha2,
-                                                                   ground_angle))
+    g, a, th2, w2, a2, ga = (np.asarray(v, dtype=float) for v in (ground, crank, theta2, omega2, alpha2, ground_angle))
     c2, s2 = np.cos(th2), np.sin(th2)
     Ax, Ay = a * c2, a * s2
     rx, ry = Ax - g * np.cos(ga), Ay - g * np.sin(ga)
@@ -662,6 +752,7 @@ def inverted_slider_crank(ground, crank, theta2, omega2=0.0, alpha2=0.0, *, grou
 
 
 # ============================================================================ crank-shaper
+
 
 @dataclass(frozen=True)
 class CrankShaperSolution:
@@ -715,8 +806,9 @@ class CrankShaperSolution:
         return self.ram.xddot
 
 
-def crank_shaper(crank, pivot_distance, lever, link, ram_height, theta2, omega2=0.0, alpha2=0.0, *,
-                 branch="right", lever_offset=0.0):
+def crank_shaper(
+    crank, pivot_distance, lever, link, ram_height, theta2, omega2=0.0, alpha2=0.0, *, branch="right", lever_offset=0.0
+):
     """Crank-shaper (Whitworth slotted-lever) quick-return, composed of the closed forms above.
 
     The crank O2A (O2 at (0, pivot_distance) above the lever pivot O4 = origin) is an inverted
@@ -740,7 +832,15 @@ def crank_shaper(crank, pivot_distance, lever, link, ram_height, theta2, omega2=
     CrankShaperSolution
     """
     lv = inverted_slider_crank(pivot_distance, crank, theta2, omega2, alpha2, ground_angle=-np.pi / 2)
-    lv = InvertedSliderCrankSolution(lv.theta4, lv.omega4, lv.alpha4, lv.s, lv.sdot, lv.sddot, lv.coriolis,
-                                     lv.A + np.array([0.0, 1.0]) * np.asarray(pivot_distance, float)[..., None])
+    lv = InvertedSliderCrankSolution(
+        lv.theta4,
+        lv.omega4,
+        lv.alpha4,
+        lv.s,
+        lv.sdot,
+        lv.sddot,
+        lv.coriolis,
+        lv.A + np.array([0.0, 1.0]) * np.asarray(pivot_distance, float)[..., None],
+    )
     ram = slider_crank(lever, link, ram_height, lv.theta4 + lever_offset, lv.omega4, lv.alpha4, branch=branch)
     return CrankShaperSolution(lv, ram)

@@ -104,8 +104,10 @@ def _gear_rows(el, st: BodyStates, mech, need_gamma):
     the residual is continuous when the line of centres turns round.
     """
     if mech is None:
-        raise UnsupportedError(f"joint {el.name!r} is a gear joint; its rows need the mechanism "
-                               "(call constraints.evaluate, which passes it)")
+        raise UnsupportedError(
+            f"joint {el.name!r} is a gear joint; its rows need the mechanism "
+            "(call constraints.evaluate, which passes it)"
+        )
     i, j = el.i, el.j
     batch = st.batch
     sgn = 1.0 if el.mesh == "external" else -1.0
@@ -126,7 +128,7 @@ def _gear_rows(el, st: BodyStates, mech, need_gamma):
     if K != 0.0:
         rel = rel + 2 * np.pi * np.round((roll / K - rel) / (2 * np.pi))
     phi = (roll - K * rel)[..., None]
-    g = perp(d) / L2[..., None]                      # d theta_c / d d
+    g = perp(d) / L2[..., None]  # d theta_c / d d
     ji = np.zeros(batch + (1, 3))
     jj = np.zeros(batch + (1, 3))
     ji[..., 0, :2] = K * g
@@ -137,7 +139,7 @@ def _gear_rows(el, st: BodyStates, mech, need_gamma):
     if need_gamma:
         wi, wj = st.w[..., i], st.w[..., j]
         dd = st.rd[..., j, :] + wj[..., None] * perp(Asj) - st.rd[..., i, :] - wi[..., None] * perp(Asi)
-        ddq = wi[..., None] ** 2 * Asi - wj[..., None] ** 2 * Asj   # quadratic part of d''
+        ddq = wi[..., None] ** 2 * Asi - wj[..., None] ** 2 * Asj  # quadratic part of d''
         thd = cross(d, dd) / L2
         gamma = (K * (cross(d, ddq) / L2 - 2 * thd * dot(d, dd) / L2))[..., None]
     return phi, ji, jj, np.zeros(batch + (1,)), gamma
@@ -188,7 +190,7 @@ def _cam_rows(el, st: BodyStates, need_gamma):
         rhod = dot(e, dd)
         psid = thd - wi
         quad = dot(g, Asi * wi[..., None] ** 2 - Asj * wj[..., None] ** 2)
-        rest = quad + rho * thd ** 2 - r2 * psid ** 2 + 2 * r1 * thd * rhod / rho
+        rest = quad + rho * thd**2 - r2 * psid**2 + 2 * r1 * thd * rhod / rho
         gamma = (-rest)[..., None]
     return phi, ji, jj, np.zeros(batch + (1,)), gamma
 
@@ -254,15 +256,25 @@ def element_rows(el, st: BodyStates, t=None, need_gamma=False, mech=None):
     if need_gamma:
         wi, wj = st.w[..., i], st.w[..., j]
         dd = st.rd[..., j, :] + wj[..., None] * perp(Asj) - st.rd[..., i, :] - wi[..., None] * perp(Asi)
-        pg = wi ** 2 * proj - 2 * wi * dot(perp(n), dd) + dot(n, wj[..., None] ** 2 * Asj - wi[..., None] ** 2 * Asi)
+        pg = wi**2 * proj - 2 * wi * dot(perp(n), dd) + dot(n, wj[..., None] ** 2 * Asj - wi[..., None] ** 2 * Asi)
 
     if isinstance(el, PinInSlot):
-        return proj[..., None], pj_i[..., None, :], pj_j[..., None, :], np.zeros(batch + (1,)), (
-            pg[..., None] if pg is not None else None)
+        return (
+            proj[..., None],
+            pj_i[..., None, :],
+            pj_j[..., None, :],
+            np.zeros(batch + (1,)),
+            (pg[..., None] if pg is not None else None),
+        )
     if isinstance(el, TravelDriver):
         f, fd, fdd = el.motion.evaluate(np.broadcast_to(t, batch))
-        return ((proj - f)[..., None], pj_i[..., None, :], pj_j[..., None, :], fd[..., None],
-                ((pg + fdd)[..., None] if pg is not None else None))
+        return (
+            (proj - f)[..., None],
+            pj_i[..., None, :],
+            pj_j[..., None, :],
+            fd[..., None],
+            ((pg + fdd)[..., None] if pg is not None else None),
+        )
     if isinstance(el, Prismatic):
         phi = np.stack((st.phi[..., j] - st.phi[..., i], proj), axis=-1)
         ji = np.zeros(batch + (2, 3))
@@ -273,8 +285,9 @@ def element_rows(el, st: BodyStates, t=None, need_gamma=False, mech=None):
         jj[..., 1, :] = pj_j
         gamma = np.stack((np.zeros(batch), pg), axis=-1) if pg is not None else None
         return phi, ji, jj, np.zeros(batch + (2,)), gamma
-    raise UnsupportedError(f"{type(el).__name__} {getattr(el, 'name', el)!r}: no constraint rows for this "
-                           "element kind")  # unreachable from a compiled Mechanism
+    raise UnsupportedError(
+        f"{type(el).__name__} {getattr(el, 'name', el)!r}: no constraint rows for this element kind"
+    )  # unreachable from a compiled Mechanism
 
 
 def row_labels(mech: Mechanism, include_drivers=True) -> list[str]:
@@ -293,8 +306,9 @@ def row_labels(mech: Mechanism, include_drivers=True) -> list[str]:
     return labels
 
 
-def evaluate(mech: Mechanism, q, t=None, qd=None, *, drivers=True, need_jac=True, need_gamma=False,
-             ground_columns=False):
+def evaluate(
+    mech: Mechanism, q, t=None, qd=None, *, drivers=True, need_jac=True, need_gamma=False, ground_columns=False
+):
     """Stack the constraint equations of a whole mechanism.
 
     Parameters
@@ -332,13 +346,13 @@ def evaluate(mech: Mechanism, q, t=None, qd=None, *, drivers=True, need_jac=True
     for el in els:
         p, ji, jj, n_, g = element_rows(el, st, t, need_gamma, mech=mech)
         k = p.shape[-1]
-        phi[..., row:row + k] = p
-        nu[..., row:row + k] = n_
+        phi[..., row : row + k] = p
+        nu[..., row : row + k] = n_
         if gamma is not None:
-            gamma[..., row:row + k] = g
+            gamma[..., row : row + k] = g
         if jac is not None:
-            jac[..., row:row + k, el.i, :] += ji
-            jac[..., row:row + k, el.j, :] += jj
+            jac[..., row : row + k, el.i, :] += ji
+            jac[..., row : row + k, el.j, :] += jj
         row += k
     if jac is not None:
         if ground_columns:  # the ground's (x, y, phi) columns: they give the forces on the frame

@@ -58,8 +58,17 @@ class CouplerCurve:
     result: KinematicResult
 
 
-def coupler_curve(mech: Mechanism, point: str, t=None, *, steps: int | None = None, assembly=None,
-                  method: str = "auto", refine: bool = True, result: KinematicResult | None = None) -> CouplerCurve:
+def coupler_curve(
+    mech: Mechanism,
+    point: str,
+    t=None,
+    *,
+    steps: int | None = None,
+    assembly=None,
+    method: str = "auto",
+    refine: bool = True,
+    result: KinematicResult | None = None,
+) -> CouplerCurve:
     """Trace a named point over a sweep (default: one input revolution).
 
     Parameters
@@ -95,9 +104,17 @@ def coupler_curve(mech: Mechanism, point: str, t=None, *, steps: int | None = No
     length = float(np.sum(np.hypot(seg[:, 0], seg[:, 1])))
     scale = max(float(np.ptp(good[:, 0])), float(np.ptp(good[:, 1])), 1e-300)
     closed = bool(ok[0] and ok[-1] and np.hypot(*(pos[-1] - pos[0])) < 1e-9 * scale)
-    return CouplerCurve(point, res.t, pos, extremes,
-                        extremes["x_max"].x - extremes["x_min"].x, extremes["y_max"].y - extremes["y_min"].y,
-                        length, closed, res)
+    return CouplerCurve(
+        point,
+        res.t,
+        pos,
+        extremes,
+        extremes["x_max"].x - extremes["x_min"].x,
+        extremes["y_max"].y - extremes["y_min"].y,
+        length,
+        closed,
+        res,
+    )
 
 
 def _extreme_at(res, pos, k):

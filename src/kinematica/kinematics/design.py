@@ -103,8 +103,14 @@ def solved_branches(res: KinematicResult, desc=None) -> dict:
     return out
 
 
-_OPPOSITE = {"open": "crossed", "crossed": "open", "right": "left", "left": "right",
-             "positive": "negative", "negative": "positive"}
+_OPPOSITE = {
+    "open": "crossed",
+    "crossed": "open",
+    "right": "left",
+    "left": "right",
+    "positive": "negative",
+    "negative": "positive",
+}
 
 
 def classic_numbers(res: KinematicResult) -> dict | None:
@@ -118,64 +124,103 @@ def classic_numbers(res: KinematicResult) -> dict | None:
         return None
     L = desc.lengths
     sol = solved_branches(res, desc)
-    out = {"kind": desc.kind, "branch": sol["branch"], "sketch_branch": sol["sketch_branch"],
-           "assembly_modes": sol["modes"], "lengths": {k: float(v) for k, v in L.items()},
-           "ground_angle_deg": _deg(desc.ground_angle)}
+    out = {
+        "kind": desc.kind,
+        "branch": sol["branch"],
+        "sketch_branch": sol["sketch_branch"],
+        "assembly_modes": sol["modes"],
+        "lengths": {k: float(v) for k, v in L.items()},
+        "ground_angle_deg": _deg(desc.ground_angle),
+    }
     if "branches" in sol:
         out["branches"] = sol["branches"]
     if len(sol["segments"]) > 1:
-        out["branch_segments"] = [{"branch": s["branch"], "from_index": s["from"], "to_index": s["to"],
-                                   "from_t": float(res.t[s["from"]]), "to_t": float(res.t[s["to"]])}
-                                  for s in sol["segments"]]
+        out["branch_segments"] = [
+            {
+                "branch": s["branch"],
+                "from_index": s["from"],
+                "to_index": s["to"],
+                "from_t": float(res.t[s["from"]]),
+                "to_t": float(res.t[s["to"]]),
+            }
+            for s in sol["segments"]
+        ]
     # the branches whose limit positions apply (one, or each one the sweep ran on)
     solved = list(dict.fromkeys(s["branch"] for s in sol["segments"])) or [sol["branch"]]
     ga = desc.ground_angle
     if desc.kind == "four_bar":
         cls = classify_four_bar(L["ground"], L["crank"], L["coupler"], L["rocker"])
         out["grashof"] = {
-            "grashof": cls.grashof, "kind": cls.kind, "barker": cls.barker,
-            "crank_turns_fully": cls.input_turns_fully, "rocker_turns_fully": cls.output_turns_fully,
-            "crank_ranges_deg": [[math.degrees(math.remainder(lo + ga, 2 * math.pi)),
-                                  math.degrees(math.remainder(lo + ga, 2 * math.pi) + hi - lo)]
-                                 for lo, hi in cls.input_ranges] if not cls.input_turns_fully else [],
+            "grashof": cls.grashof,
+            "kind": cls.kind,
+            "barker": cls.barker,
+            "crank_turns_fully": cls.input_turns_fully,
+            "rocker_turns_fully": cls.output_turns_fully,
+            "crank_ranges_deg": [
+                [
+                    math.degrees(math.remainder(lo + ga, 2 * math.pi)),
+                    math.degrees(math.remainder(lo + ga, 2 * math.pi) + hi - lo),
+                ]
+                for lo, hi in cls.input_ranges
+            ]
+            if not cls.input_turns_fully
+            else [],
             "crank_limit_kinds": list(cls.input_limit_kinds),
         }
         if cls.kind == "crank-rocker":
+
             def fb(branch):
-                lim = four_bar_limit_positions(L["ground"], L["crank"], L["coupler"], L["rocker"], ga,
-                                               branch=branch)
-                return {"branch": branch, "crank_deg": [_wrap_deg(a) for a in lim.crank_angles],
-                        "rocker_deg": [_wrap_deg(a) for a in lim.rocker_angles],
-                        "swing_deg": _deg(lim.swing), "time_ratio": lim.time_ratio,
-                        "imbalance_deg": _deg(lim.imbalance)}
+                lim = four_bar_limit_positions(L["ground"], L["crank"], L["coupler"], L["rocker"], ga, branch=branch)
+                return {
+                    "branch": branch,
+                    "crank_deg": [_wrap_deg(a) for a in lim.crank_angles],
+                    "rocker_deg": [_wrap_deg(a) for a in lim.rocker_angles],
+                    "swing_deg": _deg(lim.swing),
+                    "time_ratio": lim.time_ratio,
+                    "imbalance_deg": _deg(lim.imbalance),
+                }
 
             per = [fb(b) for b in solved if b in ("open", "crossed")]
             _put_limits(out, per)
     elif desc.kind == "slider_crank":
+
         def sc(branch):
             try:
                 lim = slider_crank_limit_positions(L["crank"], L["rod"], L["offset"], branch=branch)
             except ValueError as exc:  # the crank cannot turn fully
                 return {"branch": branch, "note": str(exc)}
-            return {"branch": branch, "slider_x": [float(v) for v in lim.x], "stroke": lim.stroke,
-                    "crank_deg": [_wrap_deg(a + ga) for a in lim.crank_angles],
-                    "time_ratio": lim.time_ratio, "imbalance_deg": _deg(lim.imbalance)}
+            return {
+                "branch": branch,
+                "slider_x": [float(v) for v in lim.x],
+                "stroke": lim.stroke,
+                "crank_deg": [_wrap_deg(a + ga) for a in lim.crank_angles],
+                "time_ratio": lim.time_ratio,
+                "imbalance_deg": _deg(lim.imbalance),
+            }
 
         per = [sc(b) for b in solved if b in ("right", "left")]
         _put_limits(out, per)
     elif desc.kind == "crank_shaper":
         ram = sol["branch"]  # the ram's side of the link (right/left)
         try:
-            lim = crank_shaper_limit_positions(L["crank"], L["pivot_distance"], L.get("lever"), L.get("link"),
-                                               L.get("ram_height"), ram_branch=ram if ram in ("right", "left")
-                                               else "right")
+            lim = crank_shaper_limit_positions(
+                L["crank"],
+                L["pivot_distance"],
+                L.get("lever"),
+                L.get("link"),
+                L.get("ram_height"),
+                ram_branch=ram if ram in ("right", "left") else "right",
+            )
         except ValueError as exc:
             out["limit_positions"] = {"note": str(exc)}
         else:
             out["limit_positions"] = {
                 "branch": ram,
-                "crank_deg": [_wrap_deg(a) for a in lim.crank_angles], "lever_deg": [_deg(a) for a in lim.lever_angles],
-                "time_ratio": lim.time_ratio, "imbalance_deg": _deg(lim.imbalance), "stroke": lim.stroke,
+                "crank_deg": [_wrap_deg(a) for a in lim.crank_angles],
+                "lever_deg": [_deg(a) for a in lim.lever_angles],
+                "time_ratio": lim.time_ratio,
+                "imbalance_deg": _deg(lim.imbalance),
+                "stroke": lim.stroke,
                 "ram_x": None if lim.ram_x is None else [float(v) for v in lim.ram_x],
             }
     return out
@@ -191,8 +236,10 @@ def _put_limits(out: dict, per: list) -> None:
 
 
 def _inputs_deg(mech, inputs):
-    return {d.name + ("_deg" if d.kind == "angle" else ""): (float(np.degrees(v)) if d.kind == "angle" else float(v))
-            for d, v in zip(mech.drivers, np.atleast_1d(inputs))}
+    return {
+        d.name + ("_deg" if d.kind == "angle" else ""): (float(np.degrees(v)) if d.kind == "angle" else float(v))
+        for d, v in zip(mech.drivers, np.atleast_1d(inputs))
+    }
 
 
 def design_summary(res: KinematicResult) -> dict:
@@ -208,17 +255,22 @@ def design_summary(res: KinematicResult) -> dict:
     groups = transmission_angles(res).items() if dyad_plan(mech) is not None else ()
     for key, ta in groups:
         tas[key] = {
-            "kind": ta.kind, "bodies": list(ta.bodies),
-            "min_deg": _deg(ta.min), "max_deg": _deg(ta.max),
+            "kind": ta.kind,
+            "bodies": list(ta.bodies),
+            "min_deg": _deg(ta.min),
+            "max_deg": _deg(ta.max),
             "at_min": {"t": float(res.t[ta.argmin]), **_inputs_deg(mech, ta.input_at_min)},
             "at_max": {"t": float(res.t[ta.argmax]), **_inputs_deg(mech, ta.input_at_max)},
             "outside_40_140": bool(ta.outside),
-            "outside_ranges": [{"t": [float(x) for x in r["t"]], "worst_deg": _deg(r["worst"])}
-                               for r in ta.outside_ranges],
+            "outside_ranges": [
+                {"t": [float(x) for x in r["t"]], "worst_deg": _deg(r["worst"])} for r in ta.outside_ranges
+            ],
         }
     out["transmission_angles"] = tas
-    out["toggle_positions"] = [{"t": float(p.t), **_inputs_deg(mech, p.inputs), "kind": p.kind, "dyad": p.key,
-                                "margin": float(p.margin)} for p in find_toggle_positions(res)]
+    out["toggle_positions"] = [
+        {"t": float(p.t), **_inputs_deg(mech, p.inputs), "kind": p.kind, "dyad": p.key, "margin": float(p.margin)}
+        for p in find_toggle_positions(res)
+    ]
     ok = np.nonzero(res.status < NOT_ASSEMBLED)[0]
     from ..model.mechanism import Cam, Gear
 
@@ -228,9 +280,18 @@ def design_summary(res: KinematicResult) -> dict:
         ics = instant_centres(mech, res.q[k], res.qd[k])
         out["instant_centres"] = {
             "t": float(res.t[k]),
-            "centres": [{"bodies": list(c.bodies), "method": c.method,
-                         **({"direction": [float(v) for v in c.direction]} if c.at_infinity
-                            else {"point": [float(v) for v in c.point]})}
-                        for c in ics.values() if c.method != "undetermined"],
+            "centres": [
+                {
+                    "bodies": list(c.bodies),
+                    "method": c.method,
+                    **(
+                        {"direction": [float(v) for v in c.direction]}
+                        if c.at_infinity
+                        else {"point": [float(v) for v in c.point]}
+                    ),
+                }
+                for c in ics.values()
+                if c.method != "undetermined"
+            ],
         }
     return out

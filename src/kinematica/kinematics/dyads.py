@@ -85,10 +85,11 @@ class Group:
     bodies: tuple
     elements: tuple
     key: str | None = None  # middle joint name: addresses the assembly mode
-    sign: float = 1.0       # sketch assembly sign
+    sign: float = 1.0  # sketch assembly sign
 
 
 # ----------------------------------------------------------------------- groups
+
 
 def _solve_rotor(g, st, drive):
     d, jt = g.elements
@@ -107,7 +108,7 @@ def _solve_rotor(g, st, drive):
 
 
 def _solve_slider(g, st, drive):
-    d, = g.elements
+    (d,) = g.elements
     f, fd, fdd = drive[d.name]
     i, j = d.i, d.j
     p, v, a = st.point(i, _c(d.s_i))
@@ -138,7 +139,7 @@ def _solve_rrr(g, st, t, sign):
     p1, v1, a1 = st.point(k1, sk1)
     p2, v2, a2 = st.point(k2, sk2)
     d = p2 - p1
-    D2 = d.real ** 2 + d.imag ** 2
+    D2 = d.real**2 + d.imag**2
     with np.errstate(invalid="ignore", divide="ignore"):
         af = 0.5 + (L1s - L2s) / (2 * D2)
         h2 = L1s / D2 - af * af
@@ -190,7 +191,7 @@ def _solve_rrp(g, st, t, sign):
     wK, alK = st.w[k2], st.al[k2]
     w = L0 - p1
     b = w.real * u.real + w.imag * u.imag
-    cc = w.real ** 2 + w.imag ** 2 - L1s
+    cc = w.real**2 + w.imag**2 - L1s
     with np.errstate(invalid="ignore", divide="ignore"):
         disc = b * b - cc
         s = -b + sign * np.sqrt(np.where((disc < 0) & (disc > -TANGENT_TOL * L1s), 0.0, disc))
@@ -204,7 +205,7 @@ def _solve_rrp(g, st, t, sign):
         am0 = aL + (1j * alK - wK * wK) * s * u + 2j * wK * sd * u
         rel = vm - v1
         x = am0 - a1
-        sdd = -((e1.real * x.real + e1.imag * x.imag) + rel.real ** 2 + rel.imag ** 2) / den
+        sdd = -((e1.real * x.real + e1.imag * x.imag) + rel.real**2 + rel.imag**2) / den
         am = am0 + sdd * u
         ra = am - a1
         w1 = (e1.real * rel.imag - e1.imag * rel.real) / L1s
@@ -242,8 +243,13 @@ def _solve_rpr(g, st, t, sign):
         phi = np.angle(D) - np.angle(h) + sign * np.arccos(cosx)
         E = np.exp(1j * phi)
         Eh = E * h
-        def re(x): return Eh.real * x.real + Eh.imag * x.imag
-        def im(x): return Eh.real * x.imag - Eh.imag * x.real
+
+        def re(x):
+            return Eh.real * x.real + Eh.imag * x.imag
+
+        def im(x):
+            return Eh.real * x.imag - Eh.imag * x.real
+
         den = im(D)
         w = -re(Dd) / den
         al = (w * w * re(D) - 2 * w * im(Dd) - re(Ddd)) / den
@@ -284,7 +290,7 @@ def _solve_slider_slot(g, st, t, sign):
         q, _, _ = st.point(other, _c(js.s_j))
         n = E * (1j * _c(js.axis))
         s = ((q - pc - delta) * n.conjugate()).real / (u * n.conjugate()).real
-    else:          # pin on the slider, slot on the known body
+    else:  # pin on the slider, slot on the known body
         L0, _, _ = st.point(other, _c(js.s_i))
         n = st.E[other] * (1j * _c(js.axis))
         s = ((L0 - pc - delta) * n.conjugate()).real / (u * n.conjugate()).real
@@ -294,12 +300,18 @@ def _solve_slider_slot(g, st, t, sign):
     return den * np.ones(st.n)
 
 
-_SOLVERS = {"RRR": _solve_rrr, "RRP": _solve_rrp, "RPR": _solve_rpr, "RotorPin": _solve_rotor_pin,
-            "SliderSlot": _solve_slider_slot}
+_SOLVERS = {
+    "RRR": _solve_rrr,
+    "RRP": _solve_rrp,
+    "RPR": _solve_rpr,
+    "RotorPin": _solve_rotor_pin,
+    "SliderSlot": _solve_slider_slot,
+}
 _NEEDS_LOCAL_RATES = {"RotorPin", "SliderSlot"}
 
 
 # ------------------------------------------------------------------------ plans
+
 
 @dataclass(frozen=True)
 class DyadPlan:
@@ -318,7 +330,8 @@ class DyadPlan:
         if unknown:
             raise KinematicaError(
                 f"assembly modes can be chosen only for dyad middle joints ({', '.join(self.assembly_keys) or 'none'})"
-                f"; got {', '.join(sorted(unknown))}")
+                f"; got {', '.join(sorted(unknown))}"
+            )
         return [(-g.sign if assembly.get(g.key) == "mirrored" else g.sign) if g.key else 1.0 for g in self.groups]
 
     def solve(self, t, assembly=None, *, engine="auto"):
@@ -388,7 +401,7 @@ class DyadPlan:
             signs = np.broadcast_to(signs[:, None], (len(signs), n))
         if n > 2 * CHUNK:
             # work through cache-sized chunks: many short temporaries beat a few huge ones
-            parts = [self._solve(drv[..., k:k + CHUNK], signs[:, k:k + CHUNK]) for k in range(0, n, CHUNK)]
+            parts = [self._solve(drv[..., k : k + CHUNK], signs[:, k : k + CHUNK]) for k in range(0, n, CHUNK)]
             return tuple(np.concatenate(x) for x in zip(*parts))
         return self._solve(drv, signs)
 
@@ -477,7 +490,9 @@ def _point_from_q(mech, q, b, s_loc):
 
 def _to_arrays(mech, st, n):
     nb = mech.n_bodies
-    q = np.full((n, 3 * nb), np.nan); qd = q.copy(); qdd = q.copy()
+    q = np.full((n, 3 * nb), np.nan)
+    qd = q.copy()
+    qdd = q.copy()
     for b in range(nb):
         if b not in st.E:
             continue  # not solved (only while choosing assembly signs group by group)
@@ -523,11 +538,12 @@ def _local_rates(mech, g, st, n):
             known = np.setdiff1d(np.arange(3 * mech.n_bodies), cols)
             x = qd if stage == "v" else qdd
             r = (nu if stage == "v" else gam) - np.einsum("...ij,...j->...i", full[..., known], x[:, known])
-            rows.append(full[..., cols]); rhs.append(r)
-        Jm = np.concatenate(rows, axis=-2); R = np.concatenate(rhs, axis=-1)
+            rows.append(full[..., cols])
+            rhs.append(r)
+        Jm = np.concatenate(rows, axis=-2)
+        R = np.concatenate(rhs, axis=-1)
         with np.errstate(invalid="ignore"):
-            sol = np.linalg.solve(Jm, R[..., None])[..., 0] if np.all(np.isfinite(Jm)) else \
-                np.full(R.shape, np.nan)
+            sol = np.linalg.solve(Jm, R[..., None])[..., 0] if np.all(np.isfinite(Jm)) else np.full(R.shape, np.nan)
         if stage == "v":
             qd[:, cols] = sol
         else:
@@ -541,7 +557,9 @@ def _local_rates(mech, g, st, n):
 
 def _to_arrays_partial(mech, st, n):
     nb = mech.n_bodies
-    q = np.zeros((n, 3 * nb)); qd = np.zeros_like(q); qdd = np.zeros_like(q)
+    q = np.zeros((n, 3 * nb))
+    qd = np.zeros_like(q)
+    qdd = np.zeros_like(q)
     for b in range(nb):
         if b in st.E:
             q[:, 3 * b], q[:, 3 * b + 1], q[:, 3 * b + 2] = st.r[b].real, st.r[b].imag, np.angle(st.E[b])
@@ -560,8 +578,11 @@ def build_plan(mech: Mechanism) -> DyadPlan | None:
 
     def free(b):
         """Unused joints between body b and known bodies."""
-        return [(n, e) for n, e in enumerate(joints) if n not in used and
-                ((e.i == b and e.j in known) or (e.j == b and e.i in known))]
+        return [
+            (n, e)
+            for n, e in enumerate(joints)
+            if n not in used and ((e.i == b and e.j in known) or (e.j == b and e.i in known))
+        ]
 
     pending_drivers = list(mech.drivers)
     while known != all_bodies | {GROUND}:
@@ -573,13 +594,17 @@ def build_plan(mech: Mechanism) -> DyadPlan | None:
             b = (ends - known).pop()
             found = None
             if isinstance(d, AngleDriver):
-                cands = [(n, e) for n, e in enumerate(joints) if n not in used and isinstance(e, Revolute)
-                         and e.name == d.joint and {e.i, e.j} == ends]
+                cands = [
+                    (n, e)
+                    for n, e in enumerate(joints)
+                    if n not in used and isinstance(e, Revolute) and e.name == d.joint and {e.i, e.j} == ends
+                ]
                 if cands:
                     found = cands[0][0], Group("Rotor", (b,), (d, cands[0][1]))
             elif isinstance(d, TravelDriver) and d.i in known:
-                cands = [n for n, e in enumerate(joints) if n not in used and isinstance(e, Prismatic)
-                         and e.name == d.joint]
+                cands = [
+                    n for n, e in enumerate(joints) if n not in used and isinstance(e, Prismatic) and e.name == d.joint
+                ]
                 if cands:
                     found = cands[0], Group("Slider", (b,), (d,))
             if found is not None:
@@ -596,13 +621,13 @@ def build_plan(mech: Mechanism) -> DyadPlan | None:
             fr = free(b)
             kinds = sorted(type(e).__name__ for _, e in fr)
             if kinds == ["PinInSlot", "Revolute"]:
-                (nr, rv), = [(n, e) for n, e in fr if isinstance(e, Revolute)]
-                (ns, sl), = [(n, e) for n, e in fr if isinstance(e, PinInSlot)]
+                ((nr, rv),) = [(n, e) for n, e in fr if isinstance(e, Revolute)]
+                ((ns, sl),) = [(n, e) for n, e in fr if isinstance(e, PinInSlot)]
                 kind = "RPR" if sl.i == b else "RotorPin"
                 groups.append(Group(kind, (b,), (rv, sl), key=sl.name))
             elif kinds == ["PinInSlot", "Prismatic"]:
-                (nr, rv), = [(n, e) for n, e in fr if isinstance(e, Prismatic)]
-                (ns, sl), = [(n, e) for n, e in fr if isinstance(e, PinInSlot)]
+                ((nr, rv),) = [(n, e) for n, e in fr if isinstance(e, Prismatic)]
+                ((ns, sl),) = [(n, e) for n, e in fr if isinstance(e, PinInSlot)]
                 groups.append(Group("SliderSlot", (b,), (rv, sl)))
             else:
                 continue
@@ -661,9 +686,9 @@ def _set_sketch_signs(plan: DyadPlan):
         best, err = 1.0, np.inf
         for sgn in (1.0, -1.0):
             g.sign = sgn
-            sub = DyadPlan(mech, tuple(groups[:k + 1]))
+            sub = DyadPlan(mech, tuple(groups[: k + 1]))
             with np.errstate(all="ignore"):
-                q, _, _, _ = sub.solve_values(drv, [gg.sign for gg in groups[:k + 1]], engine="numpy")
+                q, _, _, _ = sub.solve_values(drv, [gg.sign for gg in groups[: k + 1]], engine="numpy")
             cols = [3 * b + c for b in g.bodies for c in range(3)]
             diff = q[0, cols] - q0[cols]
             if g.kind not in ("RRR", "RRP", "RPR", "RotorPin"):

@@ -44,8 +44,12 @@ import numpy as np
 LINKS = ("ground", "crank", "coupler", "rocker")
 
 #: Barker's codes (input, coupler, output: C = crank, R = rocker) for each kind of linkage
-_GRASHOF_KIND = {"ground": ("double-crank", "GCCC"), "crank": ("crank-rocker", "GCRR"),
-                 "coupler": ("double-rocker", "GRCR"), "rocker": ("rocker-crank", "GRRC")}
+_GRASHOF_KIND = {
+    "ground": ("double-crank", "GCCC"),
+    "crank": ("crank-rocker", "GCRR"),
+    "coupler": ("double-rocker", "GRCR"),
+    "rocker": ("rocker-crank", "GRRC"),
+}
 _NON_GRASHOF_CODE = {"ground": "RRR1", "crank": "RRR2", "coupler": "RRR3", "rocker": "RRR4"}
 _CHANGE_POINT_CODE = {"ground": "SCCC", "crank": "SCRR", "coupler": "SRCR", "rocker": "SRRC"}
 
@@ -165,8 +169,8 @@ def _pivot_ranges(x, y, u, v, tol):
     dmin, dmax = abs(x - y), x + y
     lo_d, hi_d = abs(u - v), u + v
     eps = tol * (x + y + u + v)
-    upper_ok = dmax <= hi_d + eps     # the dyad can stretch to the extended position
-    lower_ok = dmin >= lo_d - eps     # ... and fold to the folded one
+    upper_ok = dmax <= hi_d + eps  # the dyad can stretch to the extended position
+    lower_ok = dmin >= lo_d - eps  # ... and fold to the folded one
     if upper_ok and lower_ok:
         return True, ((-math.pi, math.pi),), (), ()
 
@@ -174,13 +178,13 @@ def _pivot_ranges(x, y, u, v, tol):
         c = (x * x + y * y - dd * dd) / (2 * x * y)
         return math.acos(min(1.0, max(-1.0, c)))
 
-    if not upper_ok and lower_ok:     # |psi| <= psi_ext
+    if not upper_ok and lower_ok:  # |psi| <= psi_ext
         p = ang(hi_d)
         return False, ((-p, p),), (-p, p), ("extended", "extended")
-    if upper_ok and not lower_ok:     # psi_fold <= psi <= 2 pi - psi_fold (through pi)
+    if upper_ok and not lower_ok:  # psi_fold <= psi <= 2 pi - psi_fold (through pi)
         p = ang(lo_d)
         return False, ((p, TWO_PI - p),), (p, TWO_PI - p), ("folded", "folded")
-    p1, p2 = ang(lo_d), ang(hi_d)     # both: psi_fold <= |psi| <= psi_ext, two intervals
+    p1, p2 = ang(lo_d), ang(hi_d)  # both: psi_fold <= |psi| <= psi_ext, two intervals
     return False, ((-p2, -p1), (p1, p2)), (-p2, -p1, p1, p2), ("extended", "folded", "folded", "extended")
 
 
@@ -221,8 +225,10 @@ def classify_four_bar(ground, crank, coupler, rocker, *, rtol: float = 1e-12) ->
     total = sum(L)
     lmax, lmin = max(L), min(L)
     if lmax >= (total - lmax) * (1 - rtol):
-        raise ValueError(f"the longest link ({lmax:.6g}) must be shorter than the other three together "
-                         f"({total - lmax:.6g}); the loop cannot close (or only in a line)")
+        raise ValueError(
+            f"the longest link ({lmax:.6g}) must be shorter than the other three together "
+            f"({total - lmax:.6g}); the loop cannot close (or only in a line)"
+        )
     eps = rtol * total
     shortest = tuple(n for n, v in zip(LINKS, L) if v <= lmin + eps)
     longest = tuple(n for n, v in zip(LINKS, L) if v >= lmax - eps)
@@ -241,8 +247,12 @@ def classify_four_bar(ground, crank, coupler, rocker, *, rtol: float = 1e-12) ->
     order = np.argsort(out_l) if out_l else []
     out_l = tuple(out_l[k] for k in order)
     out_k = tuple(out_k[k] for k in order)
-    joints = {"O2": in_full, "O4": out_full,
-              "A": _pivot_ranges(a, b, c, g, rtol)[0], "B": _pivot_ranges(b, c, g, a, rtol)[0]}
+    joints = {
+        "O2": in_full,
+        "O4": out_full,
+        "A": _pivot_ranges(a, b, c, g, rtol)[0],
+        "B": _pivot_ranges(b, c, g, a, rtol)[0],
+    }
     coupler_full = grashof is not False and bool({"ground", "coupler"} & set(shortest))
 
     if grashof:
@@ -251,8 +261,12 @@ def classify_four_bar(ground, crank, coupler, rocker, *, rtol: float = 1e-12) ->
         code = _NON_GRASHOF_CODE[longest[0]]
         kind = f"triple-rocker (longest: {longest[0]})"
     else:
-        motion = {(True, True): "double-crank", (True, False): "crank-rocker",
-                  (False, True): "rocker-crank", (False, False): "double-rocker"}[(in_full, out_full)]
+        motion = {
+            (True, True): "double-crank",
+            (True, False): "crank-rocker",
+            (False, True): "rocker-crank",
+            (False, False): "double-rocker",
+        }[(in_full, out_full)]
         same = lambda x, y: abs(x - y) <= eps  # noqa: E731
         if same(g, a) and same(a, b) and same(b, c):
             kind, code = f"rhombus {motion}", "S2X"
@@ -262,5 +276,21 @@ def classify_four_bar(ground, crank, coupler, rocker, *, rtol: float = 1e-12) ->
             kind, code = f"deltoid {motion}", "S2X"
         else:
             kind, code = f"change point {motion}", _CHANGE_POINT_CODE[shortest[0]]
-    return FourBarClass(L, grashof, kind, code, shortest, longest, in_full, out_full, coupler_full, joints,
-                        in_r, in_l, in_k, out_r, out_l, out_k)
+    return FourBarClass(
+        L,
+        grashof,
+        kind,
+        code,
+        shortest,
+        longest,
+        in_full,
+        out_full,
+        coupler_full,
+        joints,
+        in_r,
+        in_l,
+        in_k,
+        out_r,
+        out_l,
+        out_k,
+    )

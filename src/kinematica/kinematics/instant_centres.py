@@ -165,7 +165,8 @@ class InstantCentres(Mapping):
         """True when the joints and Kennedy's theorem located every one of the ``n (n - 1) / 2`` centres."""
         n = self.mechanism.n_bodies + 1
         return len(self.centres) == n * (n - 1) // 2 and all(
-            c.method in (PRIMARY, KENNEDY) for c in self.centres.values())
+            c.method in (PRIMARY, KENNEDY) for c in self.centres.values()
+        )
 
 
 def _names(mech: Mechanism) -> list[str]:
@@ -203,6 +204,7 @@ def _velocity_centre(st: C.BodyStates, i: int, j: int, scale: float):
     ``v_b(P) = u_b + w_b J P``; equal velocities give ``(w_i - w_j) J P = u_j - u_i``,
     i.e. ``P = (du_y, -du_x, w_i - w_j)`` homogeneously.
     """
+
     def u(b):
         return st.rd[b] - st.w[b] * C.perp(st.r[b])
 
@@ -221,7 +223,8 @@ def _null_velocities(mech: Mechanism, q) -> np.ndarray:
         raise MobilityError(
             f"{mech.name!r} has {dof} degrees of freedom at this configuration; instant centres that "
             f"Kennedy's theorem cannot locate are computed from the velocities, which needs qd for a "
-            f"mechanism that is not of one degree of freedom")
+            f"mechanism that is not of one degree of freedom"
+        )
     return vt[-1]
 
 
@@ -257,8 +260,10 @@ def instant_centres(mech: Mechanism, q, qd=None, *, fallback: bool = True):
         raise KinematicaError("q has NaN entries (a sample that could not be assembled?)")
     for el in mech.joints:
         if isinstance(el, (Gear, Cam)):
-            raise UnsupportedError(f"joint {el.name!r} is a {type(el).__name__.lower()} joint; instant centres "
-                                   f"are found for revolute, prismatic and pin-in-slot joints only")
+            raise UnsupportedError(
+                f"joint {el.name!r} is a {type(el).__name__.lower()} joint; instant centres "
+                f"are found for revolute, prismatic and pin-in-slot joints only"
+            )
 
     L = mech.characteristic_length
     st = C.BodyStates(q)
@@ -290,7 +295,7 @@ def instant_centres(mech: Mechanism, q, qd=None, *, fallback: bool = True):
     pairs = [(idx[a], idx[b]) for a in range(len(idx)) for b in range(a + 1, len(idx))]
     while True:
         found = {}
-        for (i, j) in pairs:
+        for i, j in pairs:
             if (i, j) in known:
                 continue
             lines = list(slot_lines.get((i, j), []))
@@ -324,12 +329,12 @@ def instant_centres(mech: Mechanism, q, qd=None, *, fallback: bool = True):
     if missing and fallback:
         qd = _null_velocities(mech, q) if qd is None else np.asarray(qd, dtype=float)
         stv = C.BodyStates(q, qd)
-        for (i, j) in missing:
+        for i, j in missing:
             p = _normalise_point(_velocity_centre(stv, i, j, L))
             known[(i, j)] = (p, VELOCITIES if np.all(np.isfinite(p)) else UNDETERMINED, ())
 
     centres = {}
-    for (i, j) in pairs:
+    for i, j in pairs:
         if (i, j) not in known:
             continue
         p, how, via = known[(i, j)]
@@ -436,7 +441,14 @@ def velocity_from_instant_centres(ics: InstantCentres, body, point, known, omega
 
 
 __all__ = [
-    "InstantCentre", "InstantCentres", "KENNEDY", "PRIMARY", "UNDETERMINED", "VELOCITIES",
-    "angular_velocities_from_instant_centres", "angular_velocity_ratio", "instant_centres",
+    "InstantCentre",
+    "InstantCentres",
+    "KENNEDY",
+    "PRIMARY",
+    "UNDETERMINED",
+    "VELOCITIES",
+    "angular_velocities_from_instant_centres",
+    "angular_velocity_ratio",
+    "instant_centres",
     "velocity_from_instant_centres",
 ]

@@ -55,6 +55,7 @@ def _time_ratio(travel):
 
 # ------------------------------------------------------------------ four-bar
 
+
 @dataclass(frozen=True)
 class FourBarLimits:
     """The rocker's two dead-centre positions of a crank-rocker (see :func:`four_bar_limit_positions`).
@@ -135,8 +136,10 @@ def four_bar_limit_positions(ground, crank, coupler, rocker, ground_angle=0.0, *
         raise ValueError(f"branch must be 'open' or 'crossed', got {branch!r}")
     cls = classify_four_bar(g, a, b, c)
     if not cls.input_turns_fully or cls.output_turns_fully:
-        raise ValueError(f"the linkage is a {cls.kind}, not a crank-rocker: its rocker has no pair of "
-                         "dead-centre positions over a full crank turn")
+        raise ValueError(
+            f"the linkage is a {cls.kind}, not a crank-rocker: its rocker has no pair of "
+            "dead-centre positions over a full crank turn"
+        )
     sgn = 1.0 if branch == "open" else -1.0
     ga = float(ground_angle)
     O4 = g * complex(math.cos(ga), math.sin(ga))
@@ -155,11 +158,13 @@ def four_bar_limit_positions(ground, crank, coupler, rocker, ground_angle=0.0, *
     swing = abs(_wrap(rockers[0] - rockers[1]))
     travel = (cranks[1] - cranks[0]) % TWO_PI
     q, imb = _time_ratio(travel)
-    return FourBarLimits(tuple(cranks), tuple(rockers), tuple(couplers), np.array(As), np.array(Bs), swing,
-                         travel, q, imb, branch)
+    return FourBarLimits(
+        tuple(cranks), tuple(rockers), tuple(couplers), np.array(As), np.array(Bs), swing, travel, q, imb, branch
+    )
 
 
 # -------------------------------------------------------------- slider-crank
+
 
 @dataclass(frozen=True)
 class SliderCrankLimits:
@@ -239,16 +244,17 @@ def slider_crank_limit_positions(crank, rod, offset=0.0, *, branch="right") -> S
     if not (a > 0 and b > 0):
         raise ValueError("crank and rod lengths must be positive")
     if b < a + abs(e):
-        raise ValueError(f"the crank cannot turn fully: the rod ({b:.6g}) is shorter than crank + |offset| "
-                         f"({a + abs(e):.6g})")
+        raise ValueError(
+            f"the crank cannot turn fully: the rod ({b:.6g}) is shorter than crank + |offset| ({a + abs(e):.6g})"
+        )
     xs, cranks, rods = [], [], []
     for r, flip in ((b + a, 0.0), (b - a, math.pi)):
-        ang = math.asin(e / r)             # angle of O2 -> B above the x axis, right branch
+        ang = math.asin(e / r)  # angle of O2 -> B above the x axis, right branch
         x = math.sqrt(r * r - e * e)
         if branch == "left":
             ang, x = math.pi - ang, -x
         cranks.append((ang + flip) % TWO_PI)
-        rods.append(_wrap(ang))            # A -> B along O2 -> B in both positions
+        rods.append(_wrap(ang))  # A -> B along O2 -> B in both positions
         xs.append(x)
     travel = (cranks[1] - cranks[0]) % TWO_PI
     q, imb = _time_ratio(travel)
@@ -256,6 +262,7 @@ def slider_crank_limit_positions(crank, rod, offset=0.0, *, branch="right") -> S
 
 
 # -------------------------------------------------------------- crank-shaper
+
 
 @dataclass(frozen=True)
 class QuickReturnLimits:
@@ -315,8 +322,9 @@ def quick_return_time_ratio(crank, pivot_distance) -> float:
     return crank_shaper_limit_positions(crank, pivot_distance).time_ratio
 
 
-def crank_shaper_limit_positions(crank=0.1, pivot_distance=0.25, lever=None, link=None,
-                                 ram_height=None, *, ram_branch="right") -> QuickReturnLimits:
+def crank_shaper_limit_positions(
+    crank=0.1, pivot_distance=0.25, lever=None, link=None, ram_height=None, *, ram_branch="right"
+) -> QuickReturnLimits:
     """Limit positions of the catalogue's crank-shaper (:func:`kinematica.model.catalogue.crank_shaper`).
 
     The crank O2A turns about O2 = (0, pivot_distance); its pin slides in the lever
@@ -366,13 +374,16 @@ def crank_shaper_limit_positions(crank=0.1, pivot_distance=0.25, lever=None, lin
         grid = ram(np.linspace(levers[0], levers[1], 2001))
         dx = np.diff(grid)
         if not (np.all(np.isfinite(grid)) and (np.all(dx < 0) or np.all(dx > 0))):
-            raise ValueError("the ram does not move monotonically over the lever's swing (or the link cannot "
-                             "reach the ram line); its extremes are not at the lever's limits")
+            raise ValueError(
+                "the ram does not move monotonically over the lever's swing (or the link cannot "
+                "reach the ram line); its extremes are not at the lever's limits"
+            )
         stroke = abs(ram_x[0] - ram_x[1])
     return QuickReturnLimits(cranks, levers, 2 * gam, travel, q, imb, ram_x, stroke)
 
 
 # --------------------------------------------------------- transmission angle
+
 
 @dataclass(frozen=True)
 class TransmissionAngle:
@@ -488,7 +499,7 @@ def transmission_angles(result: KinematicResult, good=GOOD_TRANSMISSION) -> dict
             # arg(w) - arg(u): u turns with b1, w with b2
             rate_signed = qd[:, 3 * b2 + 2] - qd[:, 3 * b1 + 2]
         else:
-            u = pm - p1                                   # along the rod, toward the slider pin
+            u = pm - p1  # along the rod, toward the slider pin
             ax = _rotate_axis_q(result.q, b2, np.asarray(j2.axis, dtype=float))
             w = np.stack([-ax[:, 1], ax[:, 0]], axis=-1)  # the normal n = k x u
             rate_signed = qd[:, 3 * b2 + 2] - qd[:, 3 * b1 + 2]
@@ -500,26 +511,60 @@ def transmission_angles(result: KinematicResult, good=GOOD_TRANSMISSION) -> dict
         rate[~ok] = np.nan
         names = (mech.body_name(b1), mech.body_name(b2))
         if not np.any(np.isfinite(mu)):
-            out[g.key] = TransmissionAngle(g.key, g.kind, names, mu, rate, math.nan, math.nan, -1, -1,
-                                           np.full(len(mech.drivers), np.nan), np.full(len(mech.drivers), np.nan),
-                                           (lo_g, hi_g), False, [])
+            out[g.key] = TransmissionAngle(
+                g.key,
+                g.kind,
+                names,
+                mu,
+                rate,
+                math.nan,
+                math.nan,
+                -1,
+                -1,
+                np.full(len(mech.drivers), np.nan),
+                np.full(len(mech.drivers), np.nan),
+                (lo_g, hi_g),
+                False,
+                [],
+            )
             continue
         kmin, kmax = int(np.nanargmin(mu)), int(np.nanargmax(mu))
         bad = np.isfinite(mu) & ((mu < lo_g) | (mu > hi_g))
         runs = []
         edges = np.diff(np.concatenate(([0], bad.astype(np.int8), [0])))
         for a, b in zip(np.nonzero(edges == 1)[0], np.nonzero(edges == -1)[0] - 1):
-            seg = mu[a:b + 1]
+            seg = mu[a : b + 1]
             worst = float(seg[np.argmax(np.abs(seg - math.pi / 2))])
-            runs.append({"start": int(a), "stop": int(b), "t": (float(result.t[a]), float(result.t[b])),
-                         "inputs": result.inputs[[a, b]].copy(), "worst": worst})
-        out[g.key] = TransmissionAngle(g.key, g.kind, names, mu, rate, float(mu[kmin]), float(mu[kmax]), kmin, kmax,
-                                       result.inputs[kmin].copy(), result.inputs[kmax].copy(), (lo_g, hi_g),
-                                       bool(bad.any()), runs)
+            runs.append(
+                {
+                    "start": int(a),
+                    "stop": int(b),
+                    "t": (float(result.t[a]), float(result.t[b])),
+                    "inputs": result.inputs[[a, b]].copy(),
+                    "worst": worst,
+                }
+            )
+        out[g.key] = TransmissionAngle(
+            g.key,
+            g.kind,
+            names,
+            mu,
+            rate,
+            float(mu[kmin]),
+            float(mu[kmax]),
+            kmin,
+            kmax,
+            result.inputs[kmin].copy(),
+            result.inputs[kmax].copy(),
+            (lo_g, hi_g),
+            bool(bad.any()),
+            runs,
+        )
     return out
 
 
 # ------------------------------------------------------------------- toggles
+
 
 @dataclass(frozen=True)
 class TogglePosition:
@@ -630,8 +675,15 @@ def _rotate_axis_q(q, body, axis):
     return np.stack([c * axis[0] - s * axis[1], s * axis[0] + c * axis[1]], axis=-1)
 
 
-def toggle_positions(mech: Mechanism, t_lo: float, t_hi: float, *, assembly: dict | None = None,
-                     xtol: float = 1e-15, method: str = "auto") -> TogglePosition:
+def toggle_positions(
+    mech: Mechanism,
+    t_lo: float,
+    t_hi: float,
+    *,
+    assembly: dict | None = None,
+    xtol: float = 1e-15,
+    method: str = "auto",
+) -> TogglePosition:
     """Locate a toggle or assembly limit between two sweep times exactly.
 
     When the mechanism assembles at one end of ``[t_lo, t_hi]`` and not at the other,
@@ -678,6 +730,7 @@ def toggle_positions(mech: Mechanism, t_lo: float, t_hi: float, *, assembly: dic
         return np.array([float(d.motion.evaluate(np.array([t]))[0][0]) for d in mech.drivers])
 
     if plan is not None:
+
         def margins(t):
             return _group_margins(plan, [t], assembly)
 

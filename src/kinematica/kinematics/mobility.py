@@ -70,14 +70,17 @@ def mobility(mech: Mechanism, q=None, *, tol=1e-9) -> Mobility:
         null = vt[rank:]
         for b in mech.bodies:
             # a null-space direction that turns only this body: a passive rotation
-            e = np.zeros(mech.nq); e[3 * b.index + 2] = 1.0
+            e = np.zeros(mech.nq)
+            e[3 * b.index + 2] = 1.0
             if np.linalg.norm(null @ e) > 1 - 1e-9 and np.linalg.norm(jac @ e) < 1e-12 * mech.characteristic_length:
                 passive.append(b.name)
     why = []
     if numerical != grub:
         if redundant:
-            why.append(f"{redundant} constraint equation{'s' if redundant > 1 else ''} repeat{'s' if redundant == 1 else ''} "
-                       "others in this geometry (a redundant constraint or special geometry such as a parallelogram)")
+            why.append(
+                f"{redundant} constraint equation{'s' if redundant > 1 else ''} repeat{'s' if redundant == 1 else ''} "
+                "others in this geometry (a redundant constraint or special geometry such as a parallelogram)"
+            )
         if passive:
             why.append("passive degree(s) of freedom: " + ", ".join(passive) + " can turn freely")
         if not why:

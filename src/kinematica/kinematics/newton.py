@@ -57,7 +57,8 @@ def evaluate_at(mech: Mechanism, q, drive=None, t=None, qd=None, *, need_jac=Tru
     for k, d in enumerate(mech.drivers):
         el = dataclasses.replace(d, motion=_Values(f[..., k], fd[..., k], fdd[..., k]))
         p, ji, jj, n_, g = C.element_rows(el, st, None, need_gamma, mech=mech)
-        rows_p.append(p); rows_n.append(n_)
+        rows_p.append(p)
+        rows_n.append(n_)
         if need_gamma:
             rows_g.append(g)
         if need_jac:
@@ -113,8 +114,9 @@ def newton_positions(mech: Mechanism, q0, t=None, *, drive=None, tol=1e-12, max_
     active = np.arange(len(q))
     for it in range(max_iter + 1):
         dr = None if drive is None else tuple(x[active] for x in drive)
-        phi, jac, _, _ = evaluate_at(mech, q[active], dr, None if drive is not None else t[active],
-                                     need_jac=it < max_iter)
+        phi, jac, _, _ = evaluate_at(
+            mech, q[active], dr, None if drive is not None else t[active], need_jac=it < max_iter
+        )
         r = np.max(np.abs(phi), axis=-1)
         res[active] = r
         worst[active] = np.argmax(np.abs(phi), axis=-1)
@@ -213,10 +215,14 @@ def _assembly_error(mech, t, res, worst, lam, target):
     labels = C.row_labels(mech)
     what = labels[int(worst)] if np.ndim(worst) == 0 else "?"
     inputs = ", ".join(
-        f"{d.name} = {np.degrees(v):.6g} deg" if d.kind == "angle"
-        else f"{d.name} = {v:.6g} m" for d, v in zip(mech.drivers, target))
+        f"{d.name} = {np.degrees(v):.6g} deg" if d.kind == "angle" else f"{d.name} = {v:.6g} m"
+        for d, v in zip(mech.drivers, target)
+    )
     frac = "" if lam >= 1 else f" ({lam:.0%} of the way from the sketch)"
     return AssemblyError(
         f"cannot assemble {mech.name!r} at t = {t:.6g} s ({inputs}){frac}: Newton's method did not converge; "
         f"largest residual {float(res):.3g} in {what}",
-        time=t, residual=float(res), constraint=what)
+        time=t,
+        residual=float(res),
+        constraint=what,
+    )

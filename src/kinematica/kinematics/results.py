@@ -15,8 +15,12 @@ OK = 0
 NEAR_SINGULAR = 1
 NOT_ASSEMBLED = 2
 NOT_CONVERGED = 3
-STATUS_NAMES = {OK: "ok", NEAR_SINGULAR: "near singular", NOT_ASSEMBLED: "cannot assemble",
-                NOT_CONVERGED: "Newton did not converge"}
+STATUS_NAMES = {
+    OK: "ok",
+    NEAR_SINGULAR: "near singular",
+    NOT_ASSEMBLED: "cannot assemble",
+    NOT_CONVERGED: "Newton did not converge",
+}
 
 
 class Passage(NamedTuple):
@@ -121,8 +125,7 @@ class KinematicResult:
         x, y, phi = np.moveaxis(self.q[..., sl], -1, 0)
         vx, vy, w = np.moveaxis(self.qd[..., sl], -1, 0)
         ax, ay, al = np.moveaxis(self.qdd[..., sl], -1, 0)
-        return {"x": x, "y": y, "angle": phi + ref, "vx": vx, "vy": vy, "omega": w,
-                "ax": ax, "ay": ay, "alpha": al}
+        return {"x": x, "y": y, "angle": phi + ref, "vx": vx, "vy": vy, "omega": w, "ax": ax, "ay": ay, "alpha": al}
 
     def point_state(self, name: str):
         """Position (m), velocity (m/s) and acceleration (m/s²) of a named point.
@@ -167,8 +170,17 @@ class KinematicResult:
             cols[f"{d.name} [{u}]"] = self.inputs[:, n]
             cols[f"{d.name} rate [{u}/s]"] = self.input_rates[:, n]
             cols[f"{d.name} rate2 [{u}/s^2]"] = self.input_rates2[:, n]
-        units = {"x": "m", "y": "m", "angle": "rad", "vx": "m/s", "vy": "m/s", "omega": "rad/s",
-                 "ax": "m/s^2", "ay": "m/s^2", "alpha": "rad/s^2"}
+        units = {
+            "x": "m",
+            "y": "m",
+            "angle": "rad",
+            "vx": "m/s",
+            "vy": "m/s",
+            "omega": "rad/s",
+            "ax": "m/s^2",
+            "ay": "m/s^2",
+            "alpha": "rad/s^2",
+        }
         for b in self.mechanism.bodies:
             for k, v in self.body_state(b.name).items():
                 cols[f"{b.name}.{k} [{units[k]}]"] = v

@@ -6,9 +6,8 @@ import numpy as np
 
 from .coupler import coupler_curve
 from .design import design_summary
-from .results import solved_modes
 from .mobility import mobility
-from .results import NEAR_SINGULAR, NOT_ASSEMBLED, STATUS_NAMES, KinematicResult
+from .results import NEAR_SINGULAR, NOT_ASSEMBLED, STATUS_NAMES, KinematicResult, solved_modes
 
 
 def _rng(x):
@@ -41,14 +40,26 @@ def summarize(res: KinematicResult) -> dict:
     mob = mobility(mech)
     out = {
         "mechanism": mech.name,
-        "mobility": {"gruebler": mob.gruebler, "numerical": mob.numerical, "redundant": mob.redundant,
-                     "explanation": mob.explanation},
+        "mobility": {
+            "gruebler": mob.gruebler,
+            "numerical": mob.numerical,
+            "redundant": mob.redundant,
+            "explanation": mob.explanation,
+        },
         "method": res.method,
         "assembly": dict(res.assembly),
         "assembly_solved": _solved(res),
-        "passages": [{"index": int(p.index), "t": float(res.t[p.index]) if 0 <= p.index < res.n_samples else None,
-                      "kind": p.kind, "joint": p.joint, "change": p.change, "modes": dict(p.modes)}
-                     for p in res.passages],
+        "passages": [
+            {
+                "index": int(p.index),
+                "t": float(res.t[p.index]) if 0 <= p.index < res.n_samples else None,
+                "kind": p.kind,
+                "joint": p.joint,
+                "change": p.change,
+                "modes": dict(p.modes),
+            }
+            for p in res.passages
+        ],
         "samples": int(res.n_samples),
         "assembled": int(np.sum(res.status < NOT_ASSEMBLED)),
         "message": res.message,
@@ -63,16 +74,21 @@ def summarize(res: KinematicResult) -> dict:
                 d[drv.name + "_deg"] = float(np.degrees(v))
         return d
 
-    out["failed_ranges"] = [{"from": where(a), "to": where(b), "status": STATUS_NAMES[s]}
-                            for a, b, s in res.failed_ranges()]
+    out["failed_ranges"] = [
+        {"from": where(a), "to": where(b), "status": STATUS_NAMES[s]} for a, b, s in res.failed_ranges()
+    ]
     design = design_summary(res)
     out["design"] = design
     # toggle and assembly-limit positions, located exactly by root-finding
     out["singular_positions"] = [
-        {**{k: v for k, v in p.items() if k not in ("kind", "dyad", "margin")},
-         "kind": "assembly limit" if p["kind"] == "assembly limit" else "near singular",
-         "dyad": p["dyad"], "margin": p["margin"]}
-        for p in design["toggle_positions"]]
+        {
+            **{k: v for k, v in p.items() if k not in ("kind", "dyad", "margin")},
+            "kind": "assembly limit" if p["kind"] == "assembly limit" else "near singular",
+            "dyad": p["dyad"],
+            "margin": p["margin"],
+        }
+        for p in design["toggle_positions"]
+    ]
     out["near_singular_samples"] = int(np.sum(res.status == NEAR_SINGULAR))
     s = np.where(np.isfinite(res.singularity), res.singularity, np.inf)
     k = int(np.argmin(s)) if np.isfinite(s).any() else 0
@@ -82,16 +98,19 @@ def summarize(res: KinematicResult) -> dict:
     for b in mech.bodies:
         st = res.body_state(b.name)
         bodies[b.name] = {
-            "x": _rng(st["x"]), "y": _rng(st["y"]),
+            "x": _rng(st["x"]),
+            "y": _rng(st["y"]),
             "angle_deg": tuple(np.degrees(_rng(st["angle"]))),
-            "omega": _rng(st["omega"]), "alpha": _rng(st["alpha"]),
+            "omega": _rng(st["omega"]),
+            "alpha": _rng(st["alpha"]),
         }
     out["bodies"] = bodies
     points = {}
     for p in mech.points:
         pos, vel, acc = res.point_state(p.name)
         points[p.name] = {
-            "x": _rng(pos[:, 0]), "y": _rng(pos[:, 1]),
+            "x": _rng(pos[:, 0]),
+            "y": _rng(pos[:, 1]),
             "max_speed": float(np.nanmax(np.hypot(*vel.T))) if np.isfinite(vel).any() else float("nan"),
             "max_acceleration": float(np.nanmax(np.hypot(*acc.T))) if np.isfinite(acc).any() else float("nan"),
         }

@@ -47,7 +47,8 @@ def check_drivers(mech: Mechanism):
         raise MobilityError(
             f"{mech.name!r} has {mob.numerical} degree{'s' if mob.numerical != 1 else ''} of freedom "
             f"(Gruebler count {mob.gruebler}{why}) but {nd} driver{'s are' if nd != 1 else ' is'} given "
-            f"({names}); give exactly {mob.numerical}")
+            f"({names}); give exactly {mob.numerical}"
+        )
     return mob
 
 
@@ -57,8 +58,8 @@ def sweep_times(mech: Mechanism, steps: int | None = None) -> np.ndarray:
     return np.linspace(0.0, analysis_duration(mech), n)
 
 
-
 # ----------------------------------------------------------------------------------- solvers
+
 
 class _Solver:
     """A kinematic solver of the :data:`METHODS` registry.
@@ -98,8 +99,10 @@ class ClosedFormSolver(_Solver):
 
     def unavailable(self, mech):
         if classic_description(mech) is None:
-            return (f"{mech.name!r} is not a four-bar, slider-crank, inverted slider-crank or crank-shaper "
-                    "that the closed forms solve; use method='dyads' or 'newton'")
+            return (
+                f"{mech.name!r} is not a four-bar, slider-crank, inverted slider-crank or crank-shaper "
+                "that the closed forms solve; use method='dyads' or 'newton'"
+            )
         return None
 
     def keys(self, mech):
@@ -192,19 +195,32 @@ def _modes_of(mech, solver, assembly):
             raise KinematicaError(f"assembly mode of {k!r} must be 'as_sketched' or 'mirrored', got {v!r}")
     keys = [k for k in solver.keys(mech) if k is not None]
     if solver.name == "newton" and dyad_plan(mech) is None and any(v == "mirrored" for v in assembly.values()):
-        raise KinematicaError("assembly modes can be chosen only for mechanisms made of dyads; "
-                              "this one is solved by Newton's method from the sketch")
+        raise KinematicaError(
+            "assembly modes can be chosen only for mechanisms made of dyads; "
+            "this one is solved by Newton's method from the sketch"
+        )
     unknown = set(assembly) - set(keys)
     if unknown and (keys or solver.name != "newton"):
-        raise KinematicaError(f"assembly modes can be chosen only for dyad middle joints "
-                              f"({', '.join(keys) or 'none'}); got {', '.join(sorted(unknown))}")
+        raise KinematicaError(
+            f"assembly modes can be chosen only for dyad middle joints "
+            f"({', '.join(keys) or 'none'}); got {', '.join(sorted(unknown))}"
+        )
     return {k: assembly.get(k, "as_sketched") for k in keys}
 
 
 # ------------------------------------------------------------------------------- the entry
 
-def solve_positions(mech: Mechanism, inputs, *, method: str = "auto", assembly: dict | None = None,
-                    rates=None, rates2=None, progress=None) -> KinematicResult:
+
+def solve_positions(
+    mech: Mechanism,
+    inputs,
+    *,
+    method: str = "auto",
+    assembly: dict | None = None,
+    rates=None,
+    rates2=None,
+    progress=None,
+) -> KinematicResult:
     """Positions, velocities and accelerations at driver values: the one kinematic entry.
 
     Parameters
@@ -244,15 +260,25 @@ def solve_positions(mech: Mechanism, inputs, *, method: str = "auto", assembly: 
     if x.ndim == 1:
         x = x[None]
     if x.shape[-1] != nd:
-        raise KinematicaError(f"inputs must have shape (..., {nd}) for the {nd} drivers of {mech.name!r} "
-                              f"({', '.join(d.name for d in mech.drivers)}); got shape {np.shape(inputs)}")
+        raise KinematicaError(
+            f"inputs must have shape (..., {nd}) for the {nd} drivers of {mech.name!r} "
+            f"({', '.join(d.name for d in mech.drivers)}); got shape {np.shape(inputs)}"
+        )
     shape = x.shape[:-1]
     xd = np.ones_like(x) if rates is None else _rates(rates, x, nd, "rates")
     xdd = np.zeros_like(x) if rates2 is None else _rates(rates2, x, nd, "rates2")
     n = shape[-1]
     nb = int(np.prod(shape[:-1], dtype=np.int64))
-    res = _solve(mech, solver, modes, x.reshape(nb, n, nd), xd.reshape(nb, n, nd), xdd.reshape(nb, n, nd),
-                 np.arange(n, dtype=float), progress)
+    res = _solve(
+        mech,
+        solver,
+        modes,
+        x.reshape(nb, n, nd),
+        xd.reshape(nb, n, nd),
+        xdd.reshape(nb, n, nd),
+        np.arange(n, dtype=float),
+        progress,
+    )
     if len(shape) == 1:
         return res
     return _reshape(res, shape)
@@ -265,17 +291,29 @@ def _rates(v, x, nd, what):
     try:
         return np.broadcast_to(v, x.shape)
     except ValueError:
-        raise KinematicaError(f"{what} must broadcast to the inputs' shape {x.shape[:-1] if nd == 1 else x.shape}; "
-                              f"got shape {np.shape(v)}") from None
+        raise KinematicaError(
+            f"{what} must broadcast to the inputs' shape {x.shape[:-1] if nd == 1 else x.shape}; "
+            f"got shape {np.shape(v)}"
+        ) from None
 
 
 def _reshape(res, shape):
     def r(a, tail=()):
-        return a.reshape(shape + a.shape[len(a.shape) - len(tail):] if tail else shape)
+        return a.reshape(shape + a.shape[len(a.shape) - len(tail) :] if tail else shape)
+
     return dataclasses.replace(
-        res, q=r(res.q, (1,)), qd=r(res.qd, (1,)), qdd=r(res.qdd, (1,)), inputs=r(res.inputs, (1,)),
-        input_rates=r(res.input_rates, (1,)), input_rates2=r(res.input_rates2, (1,)), status=r(res.status),
-        singularity=r(res.singularity), modes=r(res.modes, (1,)), t=res.t[:shape[-1]])
+        res,
+        q=r(res.q, (1,)),
+        qd=r(res.qd, (1,)),
+        qdd=r(res.qdd, (1,)),
+        inputs=r(res.inputs, (1,)),
+        input_rates=r(res.input_rates, (1,)),
+        input_rates2=r(res.input_rates2, (1,)),
+        status=r(res.status),
+        singularity=r(res.singularity),
+        modes=r(res.modes, (1,)),
+        t=res.t[: shape[-1]],
+    )
 
 
 def _solve(mech, solver, modes, x, xd, xdd, t, progress=None):
@@ -286,8 +324,9 @@ def _solve(mech, solver, modes, x, xd, xdd, t, progress=None):
     drv[:, 0] = x.reshape(N, nd).T
     drv[:, 1] = xd.reshape(N, nd).T
     drv[:, 2] = xdd.reshape(N, nd).T
-    keys, keyed, signs0, mode_row = _cached(mech, ("setup", solver.name, tuple(modes.items())),
-                                            lambda: _setup(mech, solver, modes))
+    keys, keyed, signs0, mode_row = _cached(
+        mech, ("setup", solver.name, tuple(modes.items())), lambda: _setup(mech, solver, modes)
+    )
     L = mech.characteristic_length
     status = np.full(N, OK, dtype=np.int8)
     with np.errstate(all="ignore"):
@@ -297,10 +336,10 @@ def _solve(mech, solver, modes, x, xd, xdd, t, progress=None):
             if all_ok and smin >= B.CANDIDATE_TOL:
                 # every sample assembled and well away from a change point or a singular pose: one
                 # mode throughout, nothing to track or repair (the common case, no further reductions)
-                return _result_clean(mech, solver, modes, keys, mode_row, q, qd, qdd, sing,
-                                     x, xd, xdd, t, nb, n)
-            q, qd, qdd, gm, S = B.track(lambda d, s: solver.solve_fixed(mech, d, s), drv, signs0, nb, n, x, L,
-                                        keyed, first=(q, qd, qdd, gm))
+                return _result_clean(mech, solver, modes, keys, mode_row, q, qd, qdd, sing, x, xd, xdd, t, nb, n)
+            q, qd, qdd, gm, S = B.track(
+                lambda d, s: solver.solve_fixed(mech, d, s), drv, signs0, nb, n, x, L, keyed, first=(q, qd, qdd, gm)
+            )
             sing = np.min(gm, axis=1) if gm.shape[1] else np.where(np.all(np.isfinite(q), axis=1), 1.0, np.nan)
             failed_code = NOT_ASSEMBLED
         else:
@@ -319,6 +358,7 @@ def _solve(mech, solver, modes, x, xd, xdd, t, progress=None):
             def polish(q0, i):
                 drive = (_near_targets(mech, q0, drv[:, 0, i]), drv[:, 1, i], drv[:, 2, i])
                 return _polish(mech, q0, drive)
+
             repaired = B.repair_singular(q, qd, qdd, sing, iso, xs, nb, n, polish)
             ok = np.all(np.isfinite(q), axis=1)
             all_ok = bool(ok.all())
@@ -343,10 +383,23 @@ def _solve(mech, solver, modes, x, xd, xdd, t, progress=None):
     flat = nb == 1
     shp = (n,) if flat else (nb, n)
     res = KinematicResult(
-        mech, t, q.reshape(shp + (-1,)) if flat else q.reshape(nb, n, -1), qd.reshape(shp + (-1,)),
-        qdd.reshape(shp + (-1,)), x.reshape(shp + (nd,)), xd.reshape(shp + (nd,)).copy(),
-        xdd.reshape(shp + (nd,)).copy(), status.reshape(shp), sing.reshape(shp), modes, solver.name, "",
-        mode_keys, mode_arr.reshape(shp + (len(mode_keys),)), tuple(passages))
+        mech,
+        t,
+        q.reshape(shp + (-1,)) if flat else q.reshape(nb, n, -1),
+        qd.reshape(shp + (-1,)),
+        qdd.reshape(shp + (-1,)),
+        x.reshape(shp + (nd,)),
+        xd.reshape(shp + (nd,)).copy(),
+        xdd.reshape(shp + (nd,)).copy(),
+        status.reshape(shp),
+        sing.reshape(shp),
+        modes,
+        solver.name,
+        "",
+        mode_keys,
+        mode_arr.reshape(shp + (len(mode_keys),)),
+        tuple(passages),
+    )
     return dataclasses.replace(res, message=_message(res) if flat else _batch_message(res))
 
 
@@ -379,10 +432,23 @@ def _result_clean(mech, solver, modes, keys, mode_row, q, qd, qdd, sing, x, xd, 
     nd = x.shape[-1]
     shp = (n,) if nb == 1 else (nb, n)
     return KinematicResult(
-        mech, t, q.reshape(shp + (-1,)), qd.reshape(shp + (-1,)), qdd.reshape(shp + (-1,)),
-        x.reshape(shp + (nd,)), xd.reshape(shp + (nd,)).copy(), xdd.reshape(shp + (nd,)).copy(),
-        np.zeros(shp, dtype=np.int8), sing.reshape(shp), modes, solver.name, "all samples assembled",
-        mode_keys, mode_arr.reshape(shp + (len(mode_keys),)), ())
+        mech,
+        t,
+        q.reshape(shp + (-1,)),
+        qd.reshape(shp + (-1,)),
+        qdd.reshape(shp + (-1,)),
+        x.reshape(shp + (nd,)),
+        xd.reshape(shp + (nd,)).copy(),
+        xdd.reshape(shp + (nd,)).copy(),
+        np.zeros(shp, dtype=np.int8),
+        sing.reshape(shp),
+        modes,
+        solver.name,
+        "all samples assembled",
+        mode_keys,
+        mode_arr.reshape(shp + (len(mode_keys),)),
+        (),
+    )
 
 
 def _unwrap(q):
@@ -439,19 +505,33 @@ def _mode_record(mech, q, keyed, keys, nb, n, ok, singular, S=None, sign_kind=No
         gap_after = np.diff(good) > 1  # a failed sample between consecutive assembled ones
         for j in np.nonzero(gap_after)[0]:
             k = int(good[j + 1])
-            passages.append(Passage(k, b, "resumed", "", "",
-                                    {nm: word[int(v)] for nm, v in zip(names, m3[b, k])}))
+            passages.append(Passage(k, b, "resumed", "", "", {nm: word[int(v)] for nm, v in zip(names, m3[b, k])}))
         ch = (filled[1:] != filled[:-1]) & (filled[1:] != 0) & (filled[:-1] != 0) & ~gap_after[:, None]
         for j, c in zip(*np.nonzero(ch)):
             # the change is seen at the first sample with a known mode after the change point
-            passages.append(Passage(int(good[j + 1]), b, "change point", names[c],
-                                    f"{word[int(filled[j, c])]} -> {word[int(filled[j + 1, c])]}", {}))
+            passages.append(
+                Passage(
+                    int(good[j + 1]),
+                    b,
+                    "change point",
+                    names[c],
+                    f"{word[int(filled[j, c])]} -> {word[int(filled[j + 1, c])]}",
+                    {},
+                )
+            )
     passages.sort(key=lambda p: (p.batch, p.index))
     return modes, passages
 
 
-def solve_sweep(mech: Mechanism, t=None, *, method: str = "auto", assembly: dict | None = None,
-                steps: int | None = None, progress=None) -> KinematicResult:
+def solve_sweep(
+    mech: Mechanism,
+    t=None,
+    *,
+    method: str = "auto",
+    assembly: dict | None = None,
+    steps: int | None = None,
+    progress=None,
+) -> KinematicResult:
     """Positions, velocities and accelerations over a sweep of times.
 
     The drivers' motions are evaluated at *t* and :func:`solve_positions` solves at those values
@@ -515,7 +595,8 @@ def _message(res: KinematicResult) -> str:
             msg += f"; change point at {describe_inputs(res, p.index)}: {p.joint} {p.change}"
         else:
             msg += f"; resumed at {describe_inputs(res, p.index)} on " + ", ".join(
-                f"{k} {v}" for k, v in p.modes.items())
+                f"{k} {v}" for k, v in p.modes.items()
+            )
     return msg
 
 
@@ -633,8 +714,9 @@ def _newton_sweep(mech, drv, nb, n, signs0, L, progress=None):
         redo = ~conv & cont[r]
         if redo.any():  # without the predictor
             r2 = r[redo]
-            q2, c2, _, _ = N_.newton_positions(mech, prev_q[r2], drive=(_near_targets(mech, prev_q[r2], f[r2]),
-                                                                        fd[r2], fdd[r2]))
+            q2, c2, _, _ = N_.newton_positions(
+                mech, prev_q[r2], drive=(_near_targets(mech, prev_q[r2], f[r2]), fd[r2], fdd[r2])
+            )
             qk[redo], conv[redo] = q2, c2
         qk[:, 2::3] = guess[r][:, 2::3] + B.wrap(qk[:, 2::3] - guess[r][:, 2::3])
         good = r[conv]
@@ -662,13 +744,24 @@ def _newton_sweep(mech, drv, nb, n, signs0, L, progress=None):
         last_ok[good[~well]] = np.all(np.isfinite(prev_q[good[~well]]), axis=1)
         last_ok[good[fresh_sing & (plan is not None)]] = False
         base_q[upd], base_qd[upd], base_qdd[upd], base_x[upd], base_rate[upd] = (
-            qg[well], v[well], a[well], f[upd], fd[upd])
+            qg[well],
+            v[well],
+            a[well],
+            f[upd],
+            fd[upd],
+        )
         have_base[upd] = True
         last_good[:, k] = False
         last_good[good, k] = True
         if stride > 1:
-            snap[k] = (base_q.copy(), base_qd.copy(), base_qdd.copy(), base_x.copy(), base_rate.copy(),
-                       have_base.copy())
+            snap[k] = (
+                base_q.copy(),
+                base_qd.copy(),
+                base_qdd.copy(),
+                base_x.copy(),
+                base_rate.copy(),
+                have_base.copy(),
+            )
     if stride > 1:
         _newton_fill(mech, D, q, qd, qdd, snap, stride, n, nb, start_guess, last_good)
     if progress is not None:
@@ -686,7 +779,6 @@ def _newton_sweep(mech, drv, nb, n, signs0, L, progress=None):
 def _newton_fill(mech, D, q, qd, qdd, snap, stride, n, nb, start_guess, coarse_ok):
     """The samples between the continuation samples: predicted from the last well-conditioned
     continuation sample at or before each (the snapshots), solved by Newton all at once."""
-    nd = D.shape[0]
     ks = sorted(snap)
     rows, cols, src = [], [], []
     for k in ks:
@@ -697,9 +789,12 @@ def _newton_fill(mech, D, q, qd, qdd, snap, stride, n, nb, start_guess, coarse_o
     if not rows:
         return
     rows, cols, src = np.concatenate(rows), np.concatenate(cols), np.concatenate(src)
-    bq = np.stack([snap[k][0] for k in ks]); bqd = np.stack([snap[k][1] for k in ks])
-    bqdd = np.stack([snap[k][2] for k in ks]); bx = np.stack([snap[k][3] for k in ks])
-    br = np.stack([snap[k][4] for k in ks]); bh = np.stack([snap[k][5] for k in ks])
+    bq = np.stack([snap[k][0] for k in ks])
+    bqd = np.stack([snap[k][1] for k in ks])
+    bqdd = np.stack([snap[k][2] for k in ks])
+    bx = np.stack([snap[k][3] for k in ks])
+    br = np.stack([snap[k][4] for k in ks])
+    bh = np.stack([snap[k][5] for k in ks])
     pos = np.searchsorted(np.array(ks), src)
     f, fd, fdd = (D[:, c, rows, cols].T for c in range(3))
     rate = np.where(np.abs(br[pos, rows]) > 0, br[pos, rows], 1.0)
@@ -724,8 +819,9 @@ def _newton_fill(mech, D, q, qd, qdd, snap, stride, n, nb, start_guess, coarse_o
     q[rows, cols], qd[rows, cols], qdd[rows, cols] = qf, v, a
 
 
-def closed_form_sweep(mech: Mechanism, t=None, assembly: dict | None = None, *,
-                      steps: int | None = None) -> KinematicResult:
+def closed_form_sweep(
+    mech: Mechanism, t=None, assembly: dict | None = None, *, steps: int | None = None
+) -> KinematicResult:
     """Positions, velocities and accelerations of a classic mechanism from its closed form.
 
     ``solve_sweep(mech, t, method="closed_form", assembly=assembly)``: the same
@@ -738,8 +834,10 @@ def closed_form_sweep(mech: Mechanism, t=None, assembly: dict | None = None, *,
         When *mech* is not one of the classic mechanisms, or an assembly key is not a dyad's.
     """
     if recognize(mech) is None:
-        raise KinematicaError(f"{mech.name!r} is not a four-bar, slider-crank, inverted slider-crank or crank-shaper "
-                              "that the closed forms solve; use solve_sweep")
+        raise KinematicaError(
+            f"{mech.name!r} is not a four-bar, slider-crank, inverted slider-crank or crank-shaper "
+            "that the closed forms solve; use solve_sweep"
+        )
     return solve_sweep(mech, t, method="closed_form", assembly=assembly, steps=steps)
 
 

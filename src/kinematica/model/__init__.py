@@ -19,7 +19,22 @@ from .mechanism import (
 from .spec import MechanismSpec
 
 __all__ = [
-    "GROUND", "AngleDriver", "Body", "Cam", "Gear", "Mechanism", "MechanismSpec", "NamedPoint",
-    "PinInSlot", "Prismatic", "Revolute", "TravelDriver", "analysis_duration", "compile_mechanism",
-    "dumps_mechanism", "load_mechanism", "save_mechanism", "spec_from_data",
+    "GROUND",
+    "AngleDriver",
+    "Body",
+    "Cam",
+    "Gear",
+    "Mechanism",
+    "MechanismSpec",
+    "NamedPoint",
+    "PinInSlot",
+    "Prismatic",
+    "Revolute",
+    "TravelDriver",
+    "analysis_duration",
+    "compile_mechanism",
+    "dumps_mechanism",
+    "load_mechanism",
+    "save_mechanism",
+    "spec_from_data",
 ]

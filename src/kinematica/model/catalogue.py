@@ -56,8 +56,10 @@ def _circle_circle(p1, r1, p2, r2, left: bool):
     a = 0.5 + (r1 * r1 - r2 * r2) / (2 * d2)
     h2 = r1 * r1 / d2 - a * a
     if h2 < 0:
-        raise ModelError(f"the links cannot be assembled in this position (circles of radius {r1:.6g} m and "
-                         f"{r2:.6g} m, {math.sqrt(d2):.6g} m apart, do not meet)")
+        raise ModelError(
+            f"the links cannot be assembled in this position (circles of radius {r1:.6g} m and "
+            f"{r2:.6g} m, {math.sqrt(d2):.6g} m apart, do not meet)"
+        )
     h = math.sqrt(h2) * (1 if left else -1)
     return (p1[0] + a * dx - h * dy, p1[1] + a * dy + h * dx)
 
@@ -77,16 +79,21 @@ def _six_bar(name, description, w, O2, O4, O6, A, B, loop2, speed):
         "name": name,
         "description": description,
         "bodies": {"crank": None, "coupler": None, "rocker": None, "link": None, "output": None},
-        "joints": _pins(w, ("O2", "ground", "crank", O2), ("O4", "ground", "rocker", O4),
-                        ("O6", "ground", "output", O6), ("A", "crank", "coupler", A),
-                        ("B", "coupler", "rocker", B), *loop2),
+        "joints": _pins(
+            w,
+            ("O2", "ground", "crank", O2),
+            ("O4", "ground", "rocker", O4),
+            ("O6", "ground", "output", O6),
+            ("A", "crank", "coupler", A),
+            ("B", "coupler", "rocker", B),
+            *loop2,
+        ),
         "drivers": {"crank": _driver("O2", _speed(speed))},
     }
 
 
 def _driver(joint, speed, toward=None):
-    d = {"type": "angle", "joint": joint,
-         "motion": {"type": "constant_speed", "speed": f"{float(speed)!r} rad/s"}}
+    d = {"type": "angle", "joint": joint, "motion": {"type": "constant_speed", "speed": f"{float(speed)!r} rad/s"}}
     if toward:
         d["toward"] = toward
     return d
@@ -98,8 +105,20 @@ def _finish(data: dict, unit: str) -> Mechanism:
     return compile_mechanism(MechanismSpec.model_validate(data))
 
 
-def four_bar(ground=3.0, crank=1.0, coupler=3.5, rocker=2.5, *, ground_angle=0.0, theta="60 deg",
-             coupler_point=None, branch="open", speed=2 * math.pi, unit="m", name="four-bar") -> Mechanism:
+def four_bar(
+    ground=3.0,
+    crank=1.0,
+    coupler=3.5,
+    rocker=2.5,
+    *,
+    ground_angle=0.0,
+    theta="60 deg",
+    coupler_point=None,
+    branch="open",
+    speed=2 * math.pi,
+    unit="m",
+    name="four-bar",
+) -> Mechanism:
     """Four-bar linkage O2–A–B–O4, crank O2A driven at constant speed.
 
     Parameters
@@ -144,8 +163,9 @@ def four_bar(ground=3.0, crank=1.0, coupler=3.5, rocker=2.5, *, ground_angle=0.0
     return _finish(data, unit)
 
 
-def slider_crank(crank=1.0, rod=3.0, offset=0.0, *, theta="60 deg", branch="right", speed=2 * math.pi,
-                 unit="m", name="slider-crank") -> Mechanism:
+def slider_crank(
+    crank=1.0, rod=3.0, offset=0.0, *, theta="60 deg", branch="right", speed=2 * math.pi, unit="m", name="slider-crank"
+) -> Mechanism:
     """Offset slider-crank: crank O2A, connecting rod AB, slider B on the line y = offset.
 
     Parameters
@@ -166,8 +186,10 @@ def slider_crank(crank=1.0, rod=3.0, offset=0.0, *, theta="60 deg", branch="righ
     A = _polar((0.0, 0.0), a, th)
     dy = e - A[1]
     if abs(dy) > b:
-        raise ModelError(f"the connecting rod ({b:.6g} m) is too short to reach the slider line in this position "
-                         f"({abs(dy):.6g} m from the crank pin)")
+        raise ModelError(
+            f"the connecting rod ({b:.6g} m) is too short to reach the slider line in this position "
+            f"({abs(dy):.6g} m from the crank pin)"
+        )
     dx = math.sqrt(b * b - dy * dy) * (1 if branch == "right" else -1)
     B = (A[0] + dx, e)
     w = _Writer(unit)
@@ -186,8 +208,9 @@ def slider_crank(crank=1.0, rod=3.0, offset=0.0, *, theta="60 deg", branch="righ
     return _finish(data, unit)
 
 
-def inverted_slider_crank(ground=2.0, crank=1.0, *, theta="60 deg", speed=2 * math.pi, unit="m",
-                          name="inverted slider-crank") -> Mechanism:
+def inverted_slider_crank(
+    ground=2.0, crank=1.0, *, theta="60 deg", speed=2 * math.pi, unit="m", name="inverted slider-crank"
+) -> Mechanism:
     """Inverted slider-crank: crank O2A carries a block that slides on a rocker pivoted at O4.
 
     O4 is at (ground, 0); the rocker's slide line passes through O4.
@@ -214,8 +237,18 @@ def inverted_slider_crank(ground=2.0, crank=1.0, *, theta="60 deg", speed=2 * ma
     return _finish(data, unit)
 
 
-def crank_shaper(crank=0.1, pivot_distance=0.25, lever=0.6, link=0.3, ram_height=0.55, *, theta="60 deg",
-                 speed=2 * math.pi, unit="m", name="crank-shaper quick-return") -> Mechanism:
+def crank_shaper(
+    crank=0.1,
+    pivot_distance=0.25,
+    lever=0.6,
+    link=0.3,
+    ram_height=0.55,
+    *,
+    theta="60 deg",
+    speed=2 * math.pi,
+    unit="m",
+    name="crank-shaper quick-return",
+) -> Mechanism:
     """Crank-shaper (slotted-lever, Whitworth type) quick-return mechanism.
 
     The crank O2A (O2 at (0, pivot_distance) above the lever pivot O4 at the origin)
@@ -230,8 +263,7 @@ def crank_shaper(crank=0.1, pivot_distance=0.25, lever=0.6, link=0.3, ram_height
     B = _polar(O4, L, lev)
     dy = h - B[1]
     if abs(dy) > l:
-        raise ModelError(f"the link ({l:.6g} m) cannot reach the ram line in this position "
-                         f"({abs(dy):.6g} m from B)")
+        raise ModelError(f"the link ({l:.6g} m) cannot reach the ram line in this position ({abs(dy):.6g} m from B)")
     C = (B[0] + math.sqrt(l * l - dy * dy), h)
     w = _Writer(unit)
     data = {
@@ -288,8 +320,18 @@ def watt_ii(*, theta="60 deg", speed=2 * math.pi, unit="m", name="Watt II six-ba
     D = _polar(O4, 0.12, phi4 - math.radians(40))
     E = _circle_circle(D, 0.3, O6, 0.15, left=True)
     w = _Writer(unit)
-    data = _six_bar(name, "Watt II six-bar: four-bars in series through the ternary rocker", w, O2, O4, O6, A, B,
-                    [("D", "rocker", "link", D), ("E", "link", "output", E)], speed)
+    data = _six_bar(
+        name,
+        "Watt II six-bar: four-bars in series through the ternary rocker",
+        w,
+        O2,
+        O4,
+        O6,
+        A,
+        B,
+        [("D", "rocker", "link", D), ("E", "link", "output", E)],
+        speed,
+    )
     return _finish(data, unit)
 
 
@@ -303,8 +345,18 @@ def stephenson_iii(*, theta="60 deg", speed=2 * math.pi, unit="m", name="Stephen
     C = _polar(A, 0.18, th3 + math.radians(50))
     D = _circle_circle(C, 0.25, O6, 0.2, left=False)
     w = _Writer(unit)
-    data = _six_bar(name, "Stephenson III six-bar: four-bar plus a dyad from its coupler point to the ground", w,
-                    O2, O4, O6, A, B, [("C", "coupler", "link", C), ("D", "link", "output", D)], speed)
+    data = _six_bar(
+        name,
+        "Stephenson III six-bar: four-bar plus a dyad from its coupler point to the ground",
+        w,
+        O2,
+        O4,
+        O6,
+        A,
+        B,
+        [("C", "coupler", "link", C), ("D", "link", "output", D)],
+        speed,
+    )
     return _finish(data, unit)
 
 
@@ -315,22 +367,29 @@ def jansen_leg(*, theta=0.0, speed=2 * math.pi, unit="m", name="Jansen's leg") -
     The foot is the point F of the lower ternary link.
     """
     cm = 0.01
-    a, b, c, d, e, f, g, h, i, j, k, l, m = (x * cm for x in
-                                             (38, 41.5, 39.3, 40.1, 55.8, 39.4, 36.7, 65.7, 49, 50, 61.9, 7.8, 15))
+    a, b, c, d, e, f, g, h, i, j, k, l, m = (
+        x * cm for x in (38, 41.5, 39.3, 40.1, 55.8, 39.4, 36.7, 65.7, 49, 50, 61.9, 7.8, 15)
+    )
     th = _ang(theta)
     O, Q = (0.0, 0.0), (-a, -l)
-    M = _polar(O, m, th)                        # crank pin
+    M = _polar(O, m, th)  # crank pin
     Bp = _circle_circle(M, j, Q, b, left=False)  # upper joint (j to crank pin, b to Q)
     D = _circle_circle(Bp, e, Q, d, left=False)  # e from B, d from Q: upper triangle
-    C = _circle_circle(M, k, Q, c, left=True)    # lower joint
+    C = _circle_circle(M, k, Q, c, left=True)  # lower joint
     E = _circle_circle(D, f, C, g, left=False)
-    F = _circle_circle(E, h, C, i, left=False)   # foot
+    F = _circle_circle(E, h, C, i, left=False)  # foot
     w = _Writer(unit)
     data = {
         "name": name,
         "description": "Theo Jansen's leg linkage (holy numbers); F is the foot",
-        "bodies": {"crank": None, "link_j": None, "triangle_bdq": None, "link_k": None, "link_f": None,
-                   "foot_link": None},
+        "bodies": {
+            "crank": None,
+            "link_j": None,
+            "triangle_bdq": None,
+            "link_k": None,
+            "link_f": None,
+            "foot_link": None,
+        },
         "joints": {
             "O": {"type": "revolute", "links": ["ground", "crank"], "at": w.P(O)},
             "Q": {"type": "revolute", "links": ["ground", "triangle_bdq", "link_c"], "at": w.P(Q)},
@@ -374,8 +433,13 @@ def windshield_wiper(*, theta=0.0, speed="45 rpm", unit="m", name="windshield wi
     data = {
         "name": name,
         "description": "windshield-wiper linkage: crank-rocker driving two wiper arms in tandem",
-        "bodies": {"motor_crank": None, "drive_link": None, "wiper1": {"line": ["O4", "W1"]},
-                   "tandem_link": None, "wiper2": {"line": ["O6", "W2"]}},
+        "bodies": {
+            "motor_crank": None,
+            "drive_link": None,
+            "wiper1": {"line": ["O4", "W1"]},
+            "tandem_link": None,
+            "wiper2": {"line": ["O6", "W2"]},
+        },
         "joints": {
             "O2": {"type": "revolute", "links": ["ground", "motor_crank"], "at": w.P(O2)},
             "O4": {"type": "revolute", "links": ["ground", "wiper1"], "at": w.P(O4)},
@@ -391,8 +455,7 @@ def windshield_wiper(*, theta=0.0, speed="45 rpm", unit="m", name="windshield wi
     return _finish(data, unit)
 
 
-def scissor_lift(*, arm=1.0, stages=2, angle="30 deg", cylinder_speed=0.05, unit="m",
-                 name="scissor lift") -> Mechanism:
+def scissor_lift(*, arm=1.0, stages=2, angle="30 deg", cylinder_speed=0.05, unit="m", name="scissor lift") -> Mechanism:
     """Scissor lift platform raised by a hydraulic cylinder (seeds/000 §1.3).
 
     ``stages`` crossed arm pairs of length ``arm`` at ``angle`` to the horizontal.
@@ -418,8 +481,12 @@ def scissor_lift(*, arm=1.0, stages=2, angle="30 deg", cylinder_speed=0.05, unit
             joints["base_pin"] = {"type": "revolute", "links": ["ground", up], "at": w.P((x0, y0))}
             bodies["roller0"] = None
             joints["roller0_pin"] = {"type": "revolute", "links": [down, "roller0"], "at": w.P((x1, y0))}
-            joints["roller0_guide"] = {"type": "prismatic", "links": ["ground", "roller0"], "at": w.P((x1, y0)),
-                                       "axis": 0.0}
+            joints["roller0_guide"] = {
+                "type": "prismatic",
+                "links": ["ground", "roller0"],
+                "at": w.P((x1, y0)),
+                "axis": 0.0,
+            }
         else:
             joints[f"L{s}"] = {"type": "revolute", "links": [prev_left, up], "at": w.P((x0, y0))}
             joints[f"R{s}"] = {"type": "revolute", "links": [prev_right, down], "at": w.P((x1, y0))}
@@ -430,8 +497,7 @@ def scissor_lift(*, arm=1.0, stages=2, angle="30 deg", cylinder_speed=0.05, unit
     joints["top_pin"] = {"type": "revolute", "links": [prev_left, "platform"], "at": w.P((x0, top))}
     bodies["roller1"] = None
     joints["roller1_pin"] = {"type": "revolute", "links": [prev_right, "roller1"], "at": w.P((x1, top))}
-    joints["roller1_guide"] = {"type": "prismatic", "links": ["platform", "roller1"], "at": w.P((x1, top)),
-                               "axis": 0.0}
+    joints["roller1_guide"] = {"type": "prismatic", "links": ["platform", "roller1"], "at": w.P((x1, top)), "axis": 0.0}
     # the cylinder: barrel pinned at the right base, rod pinned to the middle of the first 'up' arm
     base = (x1 + 0.1 * L, 0.0)
     pin = ((x0 + x1) / 2 - 0.25 * dx, dy / 2 - 0.25 * dy)
@@ -446,9 +512,13 @@ def scissor_lift(*, arm=1.0, stages=2, angle="30 deg", cylinder_speed=0.05, unit
         "bodies": bodies,
         "joints": joints,
         "points": {"platform_centre": {"body": "platform", "at": w.P(((x0 + x1) / 2, top))}},
-        "drivers": {"cylinder": {"type": "travel", "joint": "cylinder",
-                                 "motion": {"type": "constant_speed",
-                                            "speed": f"{parse_quantity(cylinder_speed, 'velocity')!r} m/s"}}},
+        "drivers": {
+            "cylinder": {
+                "type": "travel",
+                "joint": "cylinder",
+                "motion": {"type": "constant_speed", "speed": f"{parse_quantity(cylinder_speed, 'velocity')!r} m/s"},
+            }
+        },
         "analysis": {"duration": 2.0, "steps": 201},
     }
     return _finish(data, unit)

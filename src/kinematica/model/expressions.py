@@ -45,8 +45,18 @@ import numpy as np
 
 from ..errors import ModelError, Problem
 
-__all__ = ["Expression", "ExpressionError", "parse_expression", "FUNCTIONS", "CONSTANTS", "MAX_LENGTH",
-           "MAX_NODES", "MAX_DEPTH", "MAX_EXPONENT", "MAX_POWER_NESTING"]
+__all__ = [
+    "Expression",
+    "ExpressionError",
+    "parse_expression",
+    "FUNCTIONS",
+    "CONSTANTS",
+    "MAX_LENGTH",
+    "MAX_NODES",
+    "MAX_DEPTH",
+    "MAX_EXPONENT",
+    "MAX_POWER_NESTING",
+]
 
 #: longest accepted expression text, characters
 MAX_LENGTH = 2000
@@ -97,27 +107,56 @@ def _log10(x):
 def _functions():
     sp = _sympy()
     return {
-        "sin": (sp.sin, 1, math.sin), "cos": (sp.cos, 1, math.cos), "tan": (sp.tan, 1, math.tan),
-        "asin": (sp.asin, 1, math.asin), "acos": (sp.acos, 1, math.acos), "atan": (sp.atan, 1, math.atan),
+        "sin": (sp.sin, 1, math.sin),
+        "cos": (sp.cos, 1, math.cos),
+        "tan": (sp.tan, 1, math.tan),
+        "asin": (sp.asin, 1, math.asin),
+        "acos": (sp.acos, 1, math.acos),
+        "atan": (sp.atan, 1, math.atan),
         "atan2": (sp.atan2, 2, math.atan2),
-        "sinh": (sp.sinh, 1, math.sinh), "cosh": (sp.cosh, 1, math.cosh), "tanh": (sp.tanh, 1, math.tanh),
-        "exp": (sp.exp, 1, math.exp), "log": (sp.log, 1, math.log), "ln": (sp.log, 1, math.log),
-        "log10": (_log10, 1, math.log10), "sqrt": (sp.sqrt, 1, math.sqrt), "abs": (sp.Abs, 1, abs),
+        "sinh": (sp.sinh, 1, math.sinh),
+        "cosh": (sp.cosh, 1, math.cosh),
+        "tanh": (sp.tanh, 1, math.tanh),
+        "exp": (sp.exp, 1, math.exp),
+        "log": (sp.log, 1, math.log),
+        "ln": (sp.log, 1, math.log),
+        "log10": (_log10, 1, math.log10),
+        "sqrt": (sp.sqrt, 1, math.sqrt),
+        "abs": (sp.Abs, 1, abs),
     }
 
 
 #: the functions of the language (name -> number of arguments)
-FUNCTIONS = {"sin": 1, "cos": 1, "tan": 1, "asin": 1, "acos": 1, "atan": 1, "atan2": 2, "sinh": 1, "cosh": 1,
-             "tanh": 1, "exp": 1, "log": 1, "ln": 1, "log10": 1, "sqrt": 1, "abs": 1}
+FUNCTIONS = {
+    "sin": 1,
+    "cos": 1,
+    "tan": 1,
+    "asin": 1,
+    "acos": 1,
+    "atan": 1,
+    "atan2": 2,
+    "sinh": 1,
+    "cosh": 1,
+    "tanh": 1,
+    "exp": 1,
+    "log": 1,
+    "ln": 1,
+    "log10": 1,
+    "sqrt": 1,
+    "abs": 1,
+}
 #: the named constants of the language
 CONSTANTS = {"pi": math.pi, "e": math.e}
 
 _BINOPS = {ast.Add: "+", ast.Sub: "-", ast.Mult: "*", ast.Div: "/", ast.Pow: "**"}
 _REFUSED_BINOPS = {
     ast.BitXor: "'^' is not a power here; write '**' for powers",
-    ast.Mod: "the operator '%' is not allowed", ast.FloorDiv: "the operator '//' is not allowed",
-    ast.MatMult: "the operator '@' is not allowed", ast.LShift: "the operator '<<' is not allowed",
-    ast.RShift: "the operator '>>' is not allowed", ast.BitOr: "the operator '|' is not allowed",
+    ast.Mod: "the operator '%' is not allowed",
+    ast.FloorDiv: "the operator '//' is not allowed",
+    ast.MatMult: "the operator '@' is not allowed",
+    ast.LShift: "the operator '<<' is not allowed",
+    ast.RShift: "the operator '>>' is not allowed",
+    ast.BitOr: "the operator '|' is not allowed",
     ast.BitAnd: "the operator '&' is not allowed",
 }
 _REFUSED_NODES = [
@@ -194,8 +233,9 @@ class _Checker:
                 return ("c", float(v))
             if isinstance(v, float):
                 if not math.isfinite(v) or abs(v) > MAX_CONSTANT:
-                    self.fail(f"the number {self.segment(node)!r} is not finite (at most {MAX_CONSTANT:g} in "
-                              "magnitude)", node)
+                    self.fail(
+                        f"the number {self.segment(node)!r} is not finite (at most {MAX_CONSTANT:g} in magnitude)", node
+                    )
                 return ("c", v)
             self.fail(f"{type(v).__name__} constants are not allowed", node)
         if isinstance(node, ast.Name):
@@ -260,8 +300,9 @@ class _Checker:
                 except ZeroDivisionError:
                     self.fail(f"division by zero in {self.segment(node)}", node)
                 if not math.isfinite(acc) or abs(acc) > MAX_CONSTANT:
-                    self.fail(f"the constant {self.segment(node)} is not finite (at most {MAX_CONSTANT:g} in "
-                              "magnitude)", node)
+                    self.fail(
+                        f"the constant {self.segment(node)} is not finite (at most {MAX_CONSTANT:g} in magnitude)", node
+                    )
             return ("c", acc)
         if not additive:
             for sgn, n in checked:
@@ -315,14 +356,28 @@ class _Checker:
 
     def finite(self, out, node):
         if not math.isfinite(out) or abs(out) > MAX_CONSTANT:
-            self.fail(f"the constant {self.segment(node)} is not finite (at most {MAX_CONSTANT:g} in magnitude)",
-                      node)
+            self.fail(f"the constant {self.segment(node)} is not finite (at most {MAX_CONSTANT:g} in magnitude)", node)
         return out
 
 
-_MATH = {"sin": math.sin, "cos": math.cos, "tan": math.tan, "asin": math.asin, "acos": math.acos,
-         "atan": math.atan, "atan2": math.atan2, "sinh": math.sinh, "cosh": math.cosh, "tanh": math.tanh,
-         "exp": math.exp, "log": math.log, "ln": math.log, "log10": math.log10, "sqrt": math.sqrt, "abs": abs}
+_MATH = {
+    "sin": math.sin,
+    "cos": math.cos,
+    "tan": math.tan,
+    "asin": math.asin,
+    "acos": math.acos,
+    "atan": math.atan,
+    "atan2": math.atan2,
+    "sinh": math.sinh,
+    "cosh": math.cosh,
+    "tanh": math.tanh,
+    "exp": math.exp,
+    "log": math.log,
+    "ln": math.log,
+    "log10": math.log10,
+    "sqrt": math.sqrt,
+    "abs": abs,
+}
 
 
 # --------------------------------------------------------------------------- sympy, built node by node
@@ -336,7 +391,7 @@ def _sympy_of(node, symbols):
             return sp.pi
         if v == math.e:
             return sp.E
-        return sp.Integer(int(v)) if v.is_integer() and abs(v) < 2 ** 53 else sp.Float(v)
+        return sp.Integer(int(v)) if v.is_integer() and abs(v) < 2**53 else sp.Float(v)
     if kind == "v":
         return symbols[node[1]]
     if kind == "sum":
@@ -352,6 +407,7 @@ def _sympy_of(node, symbols):
 # Each node evaluates to a jet (value, first, second derivative) with respect to one variable:
 # forward-mode differentiation, exact to round-off and linear in the size of the expression
 # (sympy.diff of a product of 80 factors swells to millions of terms; a jet does not).
+
 
 def _chain(f0, f1, f2, a):
     """f(u) for u = a = (u, u', u''): (f, f' u', f'' u'^2 + f' u'')."""
@@ -373,10 +429,10 @@ def _unary(name, a):
         return _chain(tn, sec2, 2 * tn * sec2, a)
     if name == "asin":
         w = 1 - u * u
-        return _chain(np.arcsin(u), 1 / np.sqrt(w), u / w ** 1.5, a)
+        return _chain(np.arcsin(u), 1 / np.sqrt(w), u / w**1.5, a)
     if name == "acos":
         w = 1 - u * u
-        return _chain(np.arccos(u), -1 / np.sqrt(w), -u / w ** 1.5, a)
+        return _chain(np.arccos(u), -1 / np.sqrt(w), -u / w**1.5, a)
     if name == "atan":
         w = 1 + u * u
         return _chain(np.arctan(u), 1 / w, -2 * u / (w * w), a)
@@ -498,8 +554,9 @@ class Expression:
 
     def _env(self, values):
         if len(values) != len(self.variables):
-            raise TypeError(f"expected {len(self.variables)} argument(s) ({', '.join(self.variables)}), "
-                            f"got {len(values)}")
+            raise TypeError(
+                f"expected {len(self.variables)} argument(s) ({', '.join(self.variables)}), got {len(values)}"
+            )
         arrays = [np.asarray(v, dtype=float) for v in values]
         shape = np.broadcast_shapes(*(a.shape for a in arrays)) if arrays else ()
         return dict(zip(self.variables, arrays)), shape
@@ -554,8 +611,9 @@ def parse_expression(text, variables=("t",), *, description: str | None = None) 
         raise ExpressionError(f"an expression must be text, got {type(text).__name__} {text!r}"[:200])
     shown = text if len(text) <= 60 else text[:57] + "..."
     if len(text) > MAX_LENGTH:
-        raise ExpressionError(f"the expression {shown!r} is too long ({len(text)} characters; at most "
-                              f"{MAX_LENGTH})", text)
+        raise ExpressionError(
+            f"the expression {shown!r} is too long ({len(text)} characters; at most {MAX_LENGTH})", text
+        )
     if not text.strip():
         raise ExpressionError("the expression is empty", text)
     if "\x00" in text:

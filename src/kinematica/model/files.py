@@ -119,8 +119,9 @@ def load_mechanism(path: str | os.PathLike) -> Mechanism:
     """
     source = str(path)
     data, lines = read_mechanism_data(path)
-    return validate_and_compile(data, MechanismSpec, lambda spec: compile_mechanism(spec, source),
-                                MechanismFileError, source, lines)
+    return validate_and_compile(
+        data, MechanismSpec, lambda spec: compile_mechanism(spec, source), MechanismFileError, source, lines
+    )
 
 
 def spec_to_data(spec: MechanismSpec) -> dict:

@@ -375,7 +375,7 @@ class Mechanism:
         """The sketch configuration, shape (nq,): reference points and zero rotations."""
         q = np.zeros(self.nq)
         for b in self.bodies:
-            q[3 * b.index: 3 * b.index + 2] = b.origin
+            q[3 * b.index : 3 * b.index + 2] = b.origin
         return q
 
     @cached_property
@@ -391,6 +391,7 @@ class Mechanism:
 
 
 # --------------------------------------------------------------------- compile
+
 
 def _default_units(u: S.UnitsSpec) -> dict[str, str]:
     return {
@@ -452,8 +453,10 @@ class _Compiler:
         return (ux / n, uy / n)
 
     def motion(self, m, kind, sketch_value, loc):
-        base, rate, rate2 = {"angle": ("angle", "angular_velocity", "angular_acceleration"),
-                             "travel": ("length", "velocity", "acceleration")}[kind]
+        base, rate, rate2 = {
+            "angle": ("angle", "angular_velocity", "angular_acceleration"),
+            "travel": ("length", "velocity", "acceleration"),
+        }[kind]
         if isinstance(m, S.ConstantSpeedSpec):
             return _motion.ConstantSpeed(
                 start=self.q(m.start, base, (*loc, "start"), sketch_value),
@@ -481,8 +484,12 @@ class _Compiler:
             if not dur > 0:
                 self.problem((*loc, "duration"), f"must be positive, got {dur:g} s")
                 return None
-            return _motion.RiseMotion(self.q(m.start, base, (*loc, "start"), sketch_value),
-                                      self.q(m.stop, base, (*loc, "stop"), 0.0), dur, m.law)
+            return _motion.RiseMotion(
+                self.q(m.start, base, (*loc, "start"), sketch_value),
+                self.q(m.stop, base, (*loc, "stop"), 0.0),
+                dur,
+                m.law,
+            )
         if isinstance(m, S.ExpressionSpec):
             try:
                 return _motion.ExpressionMotion(m.value)
@@ -517,9 +524,12 @@ class _Compiler:
             bad = [l for l in js.links if l not in index]
             for l in bad:
                 close = difflib.get_close_matches(l, list(index), n=1)
-                self.problem((*loc, "links"), f"names the link {l!r}, which is not among the bodies "
-                                              f"({', '.join(['ground', *index.keys() - {'ground'}])})"
-                                              + (f" (did you mean {close[0]!r}?)" if close else ""))
+                self.problem(
+                    (*loc, "links"),
+                    f"names the link {l!r}, which is not among the bodies "
+                    f"({', '.join(['ground', *index.keys() - {'ground'}])})"
+                    + (f" (did you mean {close[0]!r}?)" if close else ""),
+                )
             if len(set(js.links)) != len(js.links):
                 self.problem((*loc, "links"), "lists a link twice")
             if bad:  # still read the joint's places, so their unit mistakes are reported too
@@ -606,8 +616,10 @@ class _Compiler:
                 cg = (c[0] - origin[0], c[1] - origin[1])
             kinds = {type(spec.joints[jn]) for jn, _ in pts}
             if len(pts) >= 2 and len(distinct) == 1 and kinds == {S.RevoluteSpec}:
-                self.problem(loc, "is a zero-length link: its joints " + ", ".join(jn for jn, _ in pts)
-                             + " are at the same point")
+                self.problem(
+                    loc,
+                    "is a zero-length link: its joints " + ", ".join(jn for jn, _ in pts) + " are at the same point",
+                )
             bodies.append(Body(name, k, origin, ref, mass, inertia, cg))
         origins = {b.index: b.origin for b in bodies}
         origins[GROUND] = (0.0, 0.0)
@@ -642,9 +654,24 @@ class _Compiler:
                 cam = self.cam(js, loc, source)
                 if cam is not None:
                     contact, centre, fpoint, ang, delta = cam
-                    joints.append(Cam(jname, ids[0], ids[1], js.profile, contact.follower, contact.roller_radius,
-                                      local(ids[0], centre), local(ids[1], fpoint), centre, fpoint, contact.pitch,
-                                      delta, ang, contact.design))
+                    joints.append(
+                        Cam(
+                            jname,
+                            ids[0],
+                            ids[1],
+                            js.profile,
+                            contact.follower,
+                            contact.roller_radius,
+                            local(ids[0], centre),
+                            local(ids[1], fpoint),
+                            centre,
+                            fpoint,
+                            contact.pitch,
+                            delta,
+                            ang,
+                            contact.design,
+                        )
+                    )
 
         # named points: user points, then every joint location on a moving body
         points = []
@@ -675,8 +702,11 @@ class _Compiler:
                 continue
             if isinstance(ds, S.AngleDriverSpec):
                 if not isinstance(djs, S.RevoluteSpec) or len(djs.links) != 2:
-                    self.problem((*loc, "joint"), f"an angle driver needs a revolute joint of two links; "
-                                                  f"{ds.joint!r} is a {djs.type} joint of {len(djs.links)} links")
+                    self.problem(
+                        (*loc, "joint"),
+                        f"an angle driver needs a revolute joint of two links; "
+                        f"{ds.joint!r} is a {djs.type} joint of {len(djs.links)} links",
+                    )
                     continue
                 i, j = index[djs.links[0]], index[djs.links[1]]
                 at = located[ds.joint]
@@ -690,8 +720,9 @@ class _Compiler:
                         elif toward in located and body in [index[l] for l in spec.joints[toward].links]:
                             p = located[toward]
                         else:
-                            self.problem(loc_toward, f"{toward!r} is not a joint or point of "
-                                                     f"{self.spec_name(body, index)}")
+                            self.problem(
+                                loc_toward, f"{toward!r} is not a joint or point of {self.spec_name(body, index)}"
+                            )
                             return 0.0
                     else:
                         others = [p for n, p in body_joints[body] if math.hypot(p[0] - at[0], p[1] - at[1]) > 1e-12]
@@ -711,8 +742,9 @@ class _Compiler:
                     drivers.append(AngleDriver(dname, ds.joint, i, j, offset, mot))
             else:
                 if not isinstance(djs, S.PrismaticSpec):
-                    self.problem((*loc, "joint"), f"a travel driver needs a prismatic joint; {ds.joint!r} is "
-                                                  f"a {djs.type} joint")
+                    self.problem(
+                        (*loc, "joint"), f"a travel driver needs a prismatic joint; {ds.joint!r} is a {djs.type} joint"
+                    )
                     continue
                 jel = next(e for e in joints if e.name == ds.joint and isinstance(e, Prismatic))
                 mot = self.motion(ds.motion, "travel", 0.0, (*loc, "motion"))
@@ -743,14 +775,20 @@ class _Compiler:
             if not d > 0:
                 self.problem(("analysis", "duration"), f"must be positive, got {d:g} s")
 
-        gravity = (0.0, 0.0) if spec.gravity is None else (
-            self.q(spec.gravity[0], "acceleration", ("gravity", 0), 0.0),
-            self.q(spec.gravity[1], "acceleration", ("gravity", 1), 0.0))
+        gravity = (
+            (0.0, 0.0)
+            if spec.gravity is None
+            else (
+                self.q(spec.gravity[0], "acceleration", ("gravity", 0), 0.0),
+                self.q(spec.gravity[1], "acceleration", ("gravity", 1), 0.0),
+            )
+        )
         loads = self.loads(index, located, point_at, origins, joints)
         if self.problems:
             raise ModelError(self.problems, source)
-        return Mechanism(spec.name, tuple(bodies), tuple(joints), tuple(drivers), tuple(points), spec, source,
-                         gravity, tuple(loads))
+        return Mechanism(
+            spec.name, tuple(bodies), tuple(joints), tuple(drivers), tuple(points), spec, source, gravity, tuple(loads)
+        )
 
     def cam(self, js, loc, source):
         """A cam joint's geometry from its profile, placed on the sketch; None (and problems) when it fails.
@@ -772,18 +810,24 @@ class _Compiler:
         if contact is None:
             return None
         if js.follower is not None and js.follower != contact.follower:
-            self.problem((*loc, "follower"), f"is {js.follower!r} but the cam file's follower is a "
-                                             f"{contact.follower.replace('_', '-')} follower")
+            self.problem(
+                (*loc, "follower"),
+                f"is {js.follower!r} but the cam file's follower is a {contact.follower.replace('_', '-')} follower",
+            )
         if rr is not None and abs(rr - contact.roller_radius) > 1e-12 * max(rr, 1.0):
-            self.problem((*loc, "roller_radius"), f"is {rr:g} m but the cam's roller radius is "
-                                                  f"{contact.roller_radius:g} m")
+            self.problem(
+                (*loc, "roller_radius"), f"is {rr:g} m but the cam's roller radius is {contact.roller_radius:g} m"
+            )
         p0 = np.asarray(contact.pitch.point(np.array([ang])))[0]
         dx, dy = fpoint[0] - centre[0], fpoint[1] - centre[1]
         dist, want = math.hypot(dx, dy), math.hypot(p0[0], p0[1])
         if abs(dist - want) > 1e-7 * max(want, 1e-12):
-            self.problem((*loc, "follower_point"), f"is {dist:.9g} m from the cam centre, but the pitch curve at "
-                                                   f"cam angle {math.degrees(ang):.6g}° is {want:.9g} m from it "
-                                                   f"(base + roller radius + displacement)")
+            self.problem(
+                (*loc, "follower_point"),
+                f"is {dist:.9g} m from the cam centre, but the pitch curve at "
+                f"cam angle {math.degrees(ang):.6g}° is {want:.9g} m from it "
+                f"(base + roller radius + displacement)",
+            )
         if len(self.problems) > n_before:
             return None
         delta = math.atan2(dy, dx) - math.atan2(p0[1], p0[0])
@@ -828,8 +872,14 @@ class _Compiler:
                         continue
                 if isinstance(ls, S.ForceSpec):
                     local = self.load_point(b, ls.at, index, located, origins, (*loc, "at"))
-                    val = None if ls.value is None else (self.q(ls.value[0], "force", (*loc, "value", 0), 0.0),
-                                                         self.q(ls.value[1], "force", (*loc, "value", 1), 0.0))
+                    val = (
+                        None
+                        if ls.value is None
+                        else (
+                            self.q(ls.value[0], "force", (*loc, "value", 0), 0.0),
+                            self.q(ls.value[1], "force", (*loc, "value", 1), 0.0),
+                        )
+                    )
                     if local is not None:
                         out.append(PointForce(lname, b, local, val, fn, ls.frame))
                 else:
@@ -852,8 +902,7 @@ class _Compiler:
                 (ba, la, pa), (bb, lb, pb) = ends
                 k = self.q(ls.stiffness, "stiffness", (*loc, "stiffness"), 0.0)
                 c = self.q(ls.damping, "damping", (*loc, "damping"), 0.0)
-                L0 = self.q(ls.free_length, "length", (*loc, "free_length"),
-                            math.hypot(pb[0] - pa[0], pb[1] - pa[1]))
+                L0 = self.q(ls.free_length, "length", (*loc, "free_length"), math.hypot(pb[0] - pa[0], pb[1] - pa[1]))
                 out.append(SpringDamper(lname, ba, la, bb, lb, k, c, L0))
             else:
                 if ls.joint not in joint_names:
@@ -908,5 +957,11 @@ def analysis_duration(mech: Mechanism) -> float:
     spans = [d.motion.span for d in mech.drivers if d.motion.span is not None]
     if spans:
         return max(spans)
-    raise ModelError([Problem(("analysis", "duration"),
-                              "no driver turns at constant speed or rises over a set time, so the sweep needs an explicit duration")])
+    raise ModelError(
+        [
+            Problem(
+                ("analysis", "duration"),
+                "no driver turns at constant speed or rises over a set time, so the sweep needs an explicit duration",
+            )
+        ]
+    )

@@ -163,8 +163,9 @@ class FunctionMotion(Motion):
 
     def evaluate(self, t):
         t = np.asarray(t, dtype=float)
-        return tuple(np.broadcast_to(np.asarray(f(t), dtype=float), t.shape).copy()
-                     for f in (self.value, self.rate, self.rate2))
+        return tuple(
+            np.broadcast_to(np.asarray(f(t), dtype=float), t.shape).copy() for f in (self.value, self.rate, self.rate2)
+        )
 
 
 #: rise laws of :class:`RiseMotion`: (position, velocity, acceleration) of a unit rise over unit time
@@ -181,7 +182,7 @@ def _law_constant_acceleration(u):
 
 
 def _law_harmonic(u):
-    return 0.5 * (1 - np.cos(np.pi * u)), 0.5 * np.pi * np.sin(np.pi * u), 0.5 * np.pi ** 2 * np.cos(np.pi * u)
+    return 0.5 * (1 - np.cos(np.pi * u)), 0.5 * np.pi * np.sin(np.pi * u), 0.5 * np.pi**2 * np.cos(np.pi * u)
 
 
 def _law_cycloidal(u):
@@ -228,8 +229,11 @@ class RiseMotion(Motion):
         s, v, a = RISE_LAWS[self.law](u)
         inside = (t >= 0) & (t <= self.duration)
         h = self.stop - self.start
-        return (self.start + h * s, np.where(inside, h * v / self.duration, 0.0),
-                np.where(inside, h * a / self.duration ** 2, 0.0))
+        return (
+            self.start + h * s,
+            np.where(inside, h * v / self.duration, 0.0),
+            np.where(inside, h * a / self.duration**2, 0.0),
+        )
 
     @property
     def span(self):

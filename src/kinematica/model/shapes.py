@@ -44,8 +44,20 @@ from ..errors import KinematicaError, ModelError, Problem
 from ..units import UnitError, parse_quantity, ureg
 
 __all__ = [
-    "Bar", "Composite", "Disk", "Hole", "PointMass", "Polygon", "Plate", "Ring", "Rod", "Shape",
-    "ShapeError", "cylinder", "shape_from_spec", "triangle",
+    "Bar",
+    "Composite",
+    "Disk",
+    "Hole",
+    "PointMass",
+    "Polygon",
+    "Plate",
+    "Ring",
+    "Rod",
+    "Shape",
+    "ShapeError",
+    "cylinder",
+    "shape_from_spec",
+    "triangle",
 ]
 
 
@@ -69,6 +81,7 @@ class ShapeError(KinematicaError, ValueError):
 
 
 # --------------------------------------------------------------------------- helpers
+
 
 def _point(shape: str, name: str, p) -> tuple[float, float]:
     try:
@@ -100,11 +113,13 @@ def _resolve_areal(shape: str, area: float, mass, areal_density, density, thickn
     if thickness is not None and density is None:
         raise ShapeError(shape, "thickness", "a thickness needs a (volume) density too")
     if not ways:
-        raise ShapeError(shape, "mass", "give its mass, an areal_density (kg/m²), or a density (kg/m³) "
-                                        "with a thickness (m)")
+        raise ShapeError(
+            shape, "mass", "give its mass, an areal_density (kg/m²), or a density (kg/m³) with a thickness (m)"
+        )
     if len(ways) > 1:
-        raise ShapeError(shape, ways[1], f"give only one of mass, areal_density or density × thickness "
-                                         f"(got {' and '.join(ways)})")
+        raise ShapeError(
+            shape, ways[1], f"give only one of mass, areal_density or density × thickness (got {' and '.join(ways)})"
+        )
     if mass is not None:
         m = _number(shape, "mass", mass, positive=True)
         return m, m / area
@@ -119,6 +134,7 @@ def _resolve_areal(shape: str, area: float, mass, areal_density, density, thickn
 
 
 # --------------------------------------------------------------------------- the base class
+
 
 class Shape:
     """Mass properties of a planar body or part of one.
@@ -165,7 +181,7 @@ class Shape:
     def __neg__(self):
         return self.negated()
 
-    def negated(self) -> "Shape":
+    def negated(self) -> Shape:
         """The same shape removed: a :class:`Hole`."""
         return Hole(self)
 
@@ -175,6 +191,7 @@ def _parts(s: Shape) -> tuple[Shape, ...]:
 
 
 # --------------------------------------------------------------------------- primitives
+
 
 @dataclass(frozen=True)
 class Rod(Shape):
@@ -196,8 +213,11 @@ class Rod(Shape):
         if not L > 0:
             raise ShapeError("rod", "end", "the rod has zero length (start and end coincide)")
         if (self.mass is None) == (self.linear_density is None):
-            raise ShapeError("rod", "mass" if self.mass is None else "linear_density",
-                             "give exactly one of mass (kg) or linear_density (kg/m)")
+            raise ShapeError(
+                "rod",
+                "mass" if self.mass is None else "linear_density",
+                "give exactly one of mass (kg) or linear_density (kg/m)",
+            )
         if self.mass is not None:
             m = _number("rod", "mass", self.mass, positive=True)
             lam = m / L
@@ -216,7 +236,7 @@ class Rod(Shape):
 
     @property
     def inertia(self) -> float:
-        return self.mass * self.length ** 2 / 12.0
+        return self.mass * self.length**2 / 12.0
 
 
 class _Areal(Shape):
@@ -265,7 +285,7 @@ class Bar(_Areal):
 
     @property
     def inertia(self) -> float:
-        return self.mass * (self.length ** 2 + self.width ** 2) / 12.0
+        return self.mass * (self.length**2 + self.width**2) / 12.0
 
 
 @dataclass(frozen=True)
@@ -301,7 +321,7 @@ class Plate(_Areal):
 
     @property
     def inertia(self) -> float:
-        return self.mass * (self.width ** 2 + self.height ** 2) / 12.0
+        return self.mass * (self.width**2 + self.height**2) / 12.0
 
     @property
     def corners(self) -> tuple[tuple[float, float], ...]:
@@ -335,7 +355,7 @@ class Disk(_Areal):
 
     @property
     def area(self) -> float:
-        return math.pi * self.radius ** 2
+        return math.pi * self.radius**2
 
     @property
     def centroid(self):
@@ -343,7 +363,7 @@ class Disk(_Areal):
 
     @property
     def inertia(self) -> float:
-        return self.mass * self.radius ** 2 / 2.0
+        return self.mass * self.radius**2 / 2.0
 
 
 @dataclass(frozen=True)
@@ -365,14 +385,13 @@ class Ring(_Areal):
         ro = _number("ring", "outer_radius", self.outer_radius, positive=True)
         ri = _number("ring", "inner_radius", self.inner_radius, nonnegative=True)
         if not ri < ro:
-            raise ShapeError("ring", "inner_radius",
-                             f"must be smaller than the outer radius {ro!r} m, got {ri!r} m")
+            raise ShapeError("ring", "inner_radius", f"must be smaller than the outer radius {ro!r} m, got {ri!r} m")
         _set(self, centre=c, outer_radius=ro, inner_radius=ri)
         self._resolve(math.pi * (ro * ro - ri * ri))
 
     @property
     def area(self) -> float:
-        return math.pi * (self.outer_radius ** 2 - self.inner_radius ** 2)
+        return math.pi * (self.outer_radius**2 - self.inner_radius**2)
 
     @property
     def centroid(self):
@@ -380,7 +399,7 @@ class Ring(_Areal):
 
     @property
     def inertia(self) -> float:
-        return self.mass * (self.outer_radius ** 2 + self.inner_radius ** 2) / 2.0
+        return self.mass * (self.outer_radius**2 + self.inner_radius**2) / 2.0
 
 
 @dataclass(frozen=True)
@@ -465,8 +484,7 @@ class PointMass(Shape):
     kind = "point_mass"
 
     def __post_init__(self):
-        _set(self, at=_point("point_mass", "at", self.at),
-             mass=_number("point_mass", "mass", self.mass, positive=True))
+        _set(self, at=_point("point_mass", "at", self.at), mass=_number("point_mass", "mass", self.mass, positive=True))
 
     @property
     def centroid(self):
@@ -477,8 +495,9 @@ class PointMass(Shape):
         return 0.0
 
 
-def cylinder(centre, radius: float, *, length: float | None = None, density: float | None = None,
-             mass: float | None = None) -> Disk:
+def cylinder(
+    centre, radius: float, *, length: float | None = None, density: float | None = None, mass: float | None = None
+) -> Disk:
     """A solid cylinder seen end-on (axis along z): a :class:`Disk` of thickness ``length``.
 
     Give ``mass`` (kg), or ``density`` (kg/m³) and ``length`` (m).
@@ -501,6 +520,7 @@ def triangle(a, b, c, *, mass=None, areal_density=None, density=None, thickness=
 
 
 # --------------------------------------------------------------------------- holes and composites
+
 
 @dataclass(frozen=True)
 class Hole(Shape):
@@ -558,12 +578,20 @@ class Composite(Shape):
         scale = sum(abs(p.mass) for p in parts)
         if not m > 1e-12 * scale:
             removed = -sum(p.mass for p in parts if p.mass < 0)
-            raise ShapeError("composite", "holes", f"the holes remove {removed:.6g} kg from parts of "
-                                                   f"{removed + m:.6g} kg, leaving a mass of {m:.6g} kg; "
-                                                   f"a hole is larger than (or not inside) its plate")
+            raise ShapeError(
+                "composite",
+                "holes",
+                f"the holes remove {removed:.6g} kg from parts of "
+                f"{removed + m:.6g} kg, leaving a mass of {m:.6g} kg; "
+                f"a hole is larger than (or not inside) its plate",
+            )
         if not self.inertia >= 0:
-            raise ShapeError("composite", "holes", f"the holes leave a negative moment of inertia "
-                                                   f"({self.inertia:.6g} kg·m²); a hole is not inside its plate")
+            raise ShapeError(
+                "composite",
+                "holes",
+                f"the holes leave a negative moment of inertia "
+                f"({self.inertia:.6g} kg·m²); a hole is not inside its plate",
+            )
 
     @cached_property
     def mass(self) -> float:
@@ -572,14 +600,17 @@ class Composite(Shape):
     @cached_property
     def centroid(self):
         m = self.mass
-        return (math.fsum(p.mass * p.centroid[0] for p in self.parts) / m,
-                math.fsum(p.mass * p.centroid[1] for p in self.parts) / m)
+        return (
+            math.fsum(p.mass * p.centroid[0] for p in self.parts) / m,
+            math.fsum(p.mass * p.centroid[1] for p in self.parts) / m,
+        )
 
     @cached_property
     def inertia(self) -> float:
         gx, gy = self.centroid
-        return math.fsum(p.inertia + p.mass * ((p.centroid[0] - gx) ** 2 + (p.centroid[1] - gy) ** 2)
-                         for p in self.parts)
+        return math.fsum(
+            p.inertia + p.mass * ((p.centroid[0] - gx) ** 2 + (p.centroid[1] - gy) ** 2) for p in self.parts
+        )
 
     @property
     def holes(self) -> tuple[Shape, ...]:
@@ -611,8 +642,12 @@ def _self_intersection(vs):
         d1, d2, d3, d4 = orient(p3, p4, p1), orient(p3, p4, p2), orient(p1, p2, p3), orient(p1, p2, p4)
         if d1 != d2 and d3 != d4 and 0 not in (d1, d2, d3, d4):
             return True
-        return ((d1 == 0 and on_seg(p3, p1, p4)) or (d2 == 0 and on_seg(p3, p2, p4))
-                or (d3 == 0 and on_seg(p1, p3, p2)) or (d4 == 0 and on_seg(p1, p4, p2)))
+        return (
+            (d1 == 0 and on_seg(p3, p1, p4))
+            or (d2 == 0 and on_seg(p3, p2, p4))
+            or (d3 == 0 and on_seg(p1, p3, p2))
+            or (d4 == 0 and on_seg(p1, p4, p2))
+        )
 
     for i in range(n):
         for j in range(i + 1, n):
@@ -642,17 +677,36 @@ _FIELDS = {
     "composite": {"parts", "holes", "areal_density", "density", "thickness", "linear_density"},
 }
 _REQUIRED = {
-    "rod": ("from", "to"), "bar": ("from", "to", "width"), "plate": ("centre", "width", "height"),
-    "disk": ("centre", "radius"), "cylinder": ("centre", "radius"),
-    "ring": ("centre", "outer_radius", "inner_radius"), "triangle": ("vertices",), "polygon": ("vertices",),
-    "point_mass": ("at", "mass"), "composite": ("parts",),
+    "rod": ("from", "to"),
+    "bar": ("from", "to", "width"),
+    "plate": ("centre", "width", "height"),
+    "disk": ("centre", "radius"),
+    "cylinder": ("centre", "radius"),
+    "ring": ("centre", "outer_radius", "inner_radius"),
+    "triangle": ("vertices",),
+    "polygon": ("vertices",),
+    "point_mass": ("at", "mass"),
+    "composite": ("parts",),
 }
 _ALIASES = {"rectangle": "plate", "annulus": "ring", "circle": "disk", "disc": "disk", "point": "point_mass"}
 _KIND_OF = {
-    "from": "point", "to": "point", "centre": "point", "at": "point", "vertices": "points",
-    "width": "length", "height": "length", "radius": "length", "outer_radius": "length",
-    "inner_radius": "length", "thickness": "length", "length": "length", "angle": "angle",
-    "mass": "mass", "areal_density": "areal_density", "density": "density", "linear_density": "linear_density",
+    "from": "point",
+    "to": "point",
+    "centre": "point",
+    "at": "point",
+    "vertices": "points",
+    "width": "length",
+    "height": "length",
+    "radius": "length",
+    "outer_radius": "length",
+    "inner_radius": "length",
+    "thickness": "length",
+    "length": "length",
+    "angle": "angle",
+    "mass": "mass",
+    "areal_density": "areal_density",
+    "density": "density",
+    "linear_density": "linear_density",
 }
 # to the Python field names
 _RENAME = {"from": "start", "to": "end"}
@@ -686,8 +740,10 @@ def _parse_density(value, key: str, default_unit: str) -> float:
     except Exception as exc:  # pint raises many kinds of errors on bad text
         raise UnitError(f"cannot read {value!r} as a {key.replace('_', ' ')}") from exc
     if q.dimensionality != target.dimensionality:
-        raise UnitError(f"expected a {key.replace('_', ' ')} (e.g. in {si.replace('**', '^')}), "
-                        f"got {value!r} which is in {q.units:~}")
+        raise UnitError(
+            f"expected a {key.replace('_', ' ')} (e.g. in {si.replace('**', '^')}), "
+            f"got {value!r} which is in {q.units:~}"
+        )
     out = float(q.to(target).magnitude)
     if not math.isfinite(out):
         raise UnitError(f"expected a finite {key.replace('_', ' ')}, got {value!r}")
@@ -757,19 +813,23 @@ def _build(data, units, path, problems, inherited):
     raw_kind = data.get("shape")
     if raw_kind is None:
         hint = f" (write shape: {data['type']}, not type: {data['type']})" if isinstance(data.get("type"), str) else ""
-        problems.append(Problem(path + ("shape",), f"the field 'shape' is required (one of {', '.join(SHAPE_KINDS)})"
-                                + hint))
+        problems.append(
+            Problem(path + ("shape",), f"the field 'shape' is required (one of {', '.join(SHAPE_KINDS)})" + hint)
+        )
         return None
     kind = _ALIASES.get(raw_kind, raw_kind) if isinstance(raw_kind, str) else None
     if kind not in _FIELDS:
-        problems.append(Problem(path + ("shape",), f"unknown shape {raw_kind!r}; expected one of {', '.join(SHAPE_KINDS)}"))
+        problems.append(
+            Problem(path + ("shape",), f"unknown shape {raw_kind!r}; expected one of {', '.join(SHAPE_KINDS)}")
+        )
         return None
     n_before = len(problems)
     data = {("centre" if k == "center" else k): v for k, v in data.items()}
     for k in data:
         if k != "shape" and k not in _FIELDS[kind]:
-            problems.append(Problem(path + (k,), f"unknown field {k!r} of a {kind}; expected "
-                                                 f"{', '.join(sorted(_FIELDS[kind]))}"))
+            problems.append(
+                Problem(path + (k,), f"unknown field {k!r} of a {kind}; expected {', '.join(sorted(_FIELDS[kind]))}")
+            )
     for k in _REQUIRED[kind]:
         if k not in data:
             problems.append(Problem(path + (k,), f"the field {k!r} is required for a {kind}"))
@@ -824,8 +884,16 @@ def _build(data, units, path, problems, inherited):
             values["density"] = inherited["density"]
 
     kwargs = {_RENAME.get(k, k): v for k, v in values.items()}
-    builders = {"rod": Rod, "bar": Bar, "plate": Plate, "disk": Disk, "cylinder": cylinder, "ring": Ring,
-                "polygon": Polygon, "point_mass": PointMass}
+    builders = {
+        "rod": Rod,
+        "bar": Bar,
+        "plate": Plate,
+        "disk": Disk,
+        "cylinder": cylinder,
+        "ring": Ring,
+        "polygon": Polygon,
+        "point_mass": PointMass,
+    }
     try:
         if kind == "triangle":
             vs = kwargs.pop("vertices")

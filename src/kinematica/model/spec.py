@@ -43,12 +43,14 @@ class BodySpec(_Spec):
         None, description="body reference point in the sketch; default: the centroid of its joints"
     )
     shape: dict | None = Field(
-        None, description="mass properties from a shape, e.g. {shape: bar, from: [0, 0], to: [3, 0], width: 0.75 in, "
-                          "areal_density: 10.555 kg/m^2} (see docs/mass-properties.md); replaces mass, inertia, cg"
+        None,
+        description="mass properties from a shape, e.g. {shape: bar, from: [0, 0], to: [3, 0], width: 0.75 in, "
+        "areal_density: 10.555 kg/m^2} (see docs/mass-properties.md); replaces mass, inertia, cg",
     )
     line: tuple[str, str] | None = Field(
-        None, description="two joints or points whose line gives the reported link angle; "
-                          "default: the body's first two joints in file order"
+        None,
+        description="two joints or points whose line gives the reported link angle; "
+        "default: the body's first two joints in file order",
     )
 
 
@@ -103,19 +105,20 @@ class CamSpec(_Spec):
     links: list[str] = Field(min_length=2, max_length=2)
     profile: Union[str, dict] = Field(
         description="the cam: a cam file (path relative to this file) or an inline cam description "
-                    "(the fields of a cam file: units, follower, segments)")
+        "(the fields of a cam file: units, follower, segments)"
+    )
     centre: Point2 = Field(description="the cam's centre of rotation in the sketch (a point of the cam link)")
     follower_point: Point2 = Field(
-        description="roller centre or knife tip in the sketch (a point of the follower link), on the pitch curve")
+        description="roller centre or knife tip in the sketch (a point of the follower link), on the pitch curve"
+    )
     cam_angle: Quantity = Field(0.0, description="the program's cam angle at the sketch")
     follower: Literal["knife_edge", "roller"] | None = Field(
-        None, description="optional check: the cam file's follower kind")
+        None, description="optional check: the cam file's follower kind"
+    )
     roller_radius: Quantity | None = Field(None, description="optional check: the cam file's roller radius")
 
 
-JointSpec = Annotated[
-    Union[RevoluteSpec, PrismaticSpec, PinInSlotSpec, GearSpec, CamSpec], Field(discriminator="type")
-]
+JointSpec = Annotated[Union[RevoluteSpec, PrismaticSpec, PinInSlotSpec, GearSpec, CamSpec], Field(discriminator="type")]
 
 
 class PointSpec(_Spec):
@@ -240,8 +243,9 @@ class DamperSpec(_Spec):
     coefficient: Quantity = Field(description="N·m·s/rad (revolute) or N·s/m (prismatic)")
 
 
-LoadSpec = Annotated[Union[ForceSpec, TorqueSpec, SpringDamperSpec, FrictionSpec, DamperSpec],
-                     Field(discriminator="type")]
+LoadSpec = Annotated[
+    Union[ForceSpec, TorqueSpec, SpringDamperSpec, FrictionSpec, DamperSpec], Field(discriminator="type")
+]
 
 
 class AnalysisSpec(_Spec):

@@ -78,8 +78,12 @@ def _problems_from_validation(exc: pydantic.ValidationError, data, lines) -> lis
     merged: list[Problem] = []
     for p in out:
         prev = merged[-1] if merged else None
-        if (prev is not None and prev.location == p.location and prev.message.startswith("Input should be a valid ")
-                and p.message.startswith("Input should be a valid ")):
+        if (
+            prev is not None
+            and prev.location == p.location
+            and prev.message.startswith("Input should be a valid ")
+            and p.message.startswith("Input should be a valid ")
+        ):
             a, _, found = prev.message.partition("; found ")
             b = p.message.partition("; found ")[0].replace("Input should be ", "")
             merged[-1] = Problem(p.location, f"{a} or {b}" + (f"; found {found}" if found else ""), prev.line)
@@ -102,8 +106,9 @@ def spec_from_data(data, source: str | None = None, lines=None) -> MechanismSpec
     """Validate plain data (as parsed from a file) into a :class:`MechanismSpec`."""
     lines = lines or {}
     if not isinstance(data, dict):
-        raise MechanismFileError([Problem((), f"the file must hold a mapping of fields, found {type(data).__name__}",
-                                          1)], source)
+        raise MechanismFileError(
+            [Problem((), f"the file must hold a mapping of fields, found {type(data).__name__}", 1)], source
+        )
     try:
         return MechanismSpec.model_validate(data)
     except pydantic.ValidationError as exc:
@@ -115,8 +120,9 @@ def locate_problems(problems, data, lines) -> list[Problem]:
     return [Problem(p.location, p.message, _locate(data, p.location, lines)[1]) for p in problems]
 
 
-def validate_and_compile(data, spec_class, compile_fn, error_class, source=None, lines=None,
-                         compile_errors=(ModelError,), what="the file"):
+def validate_and_compile(
+    data, spec_class, compile_fn, error_class, source=None, lines=None, compile_errors=(ModelError,), what="the file"
+):
     """Validate file data with a pydantic spec class and compile it, reporting every problem by line.
 
     Shared by every file kind (mechanisms, cams, arms, ...).
@@ -133,8 +139,9 @@ def validate_and_compile(data, spec_class, compile_fn, error_class, source=None,
     """
     lines = lines or {}
     if not isinstance(data, dict):
-        raise error_class([Problem((), f"{what} must hold a mapping of fields, found {type(data).__name__}", 1)],
-                          source)
+        raise error_class(
+            [Problem((), f"{what} must hold a mapping of fields, found {type(data).__name__}", 1)], source
+        )
     try:
         spec = spec_class.model_validate(data)
     except pydantic.ValidationError as exc:
@@ -151,13 +158,18 @@ def validate_and_compile(data, spec_class, compile_fn, error_class, source=None,
 
 def drop_echoes(problems: list[Problem]) -> list[Problem]:
     """Leave out the problems that only echo an unreadable value reported at (or below) their field."""
+
     def echo(k, p):
-        if "nan" in p.message and any(q is not p and tuple(q.location[:len(p.location)]) == tuple(p.location)
-                                      and "nan" not in q.message for q in problems):
+        if "nan" in p.message and any(
+            q is not p and tuple(q.location[: len(p.location)]) == tuple(p.location) and "nan" not in q.message
+            for q in problems
+        ):
             return True
         # a range check of the placeholder put in for a value already reported as unreadable
         return p.message.startswith(("must be", "must not")) and any(
-            tuple(q.location) == tuple(p.location) for q in problems[:k])
+            tuple(q.location) == tuple(p.location) for q in problems[:k]
+        )
+
     return [p for k, p in enumerate(problems) if not echo(k, p)]
 
 
@@ -210,7 +222,7 @@ def _later_stage_problems(data, exc, spec_class, compile_fn, compile_errors, rou
 
     def consequence(p: Problem) -> bool:
         loc = tuple(p.location)
-        if any(loc[:len(r)] == r or r[:len(loc)] == loc for r in removed):
+        if any(loc[: len(r)] == r or r[: len(loc)] == loc for r in removed):
             return True
         if any(repr(name) in p.message for name in entries):
             return True

@@ -8,6 +8,21 @@ from .html import player_fragment, write_player
 from .plots import force_figures, kinematic_figures, write_force_plots, write_plots
 from .tables import write_table
 
-__all__ = ["Animation", "draw_diagram", "force_figures", "kinematic_figures", "mechanism_geometry",
-           "player_fragment", "report_html", "simple_report_html", "write_animation", "write_diagram", "write_force_plots",
-           "write_player", "write_plots", "write_report", "write_simple_report", "write_table"]
+__all__ = [
+    "Animation",
+    "draw_diagram",
+    "force_figures",
+    "kinematic_figures",
+    "mechanism_geometry",
+    "player_fragment",
+    "report_html",
+    "simple_report_html",
+    "write_animation",
+    "write_diagram",
+    "write_force_plots",
+    "write_player",
+    "write_plots",
+    "write_report",
+    "write_simple_report",
+    "write_table",
+]

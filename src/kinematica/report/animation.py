@@ -97,7 +97,7 @@ def write_animation(res, path, frames: int = 48, fps: int = 12, dpi: int = 80, f
             before = set(ax.lines) | set(ax.patches) | set(ax.texts) | set(ax.collections)
             traces = []
             for name, p in full.points.items():  # the path so far
-                traces += ax.plot(p[:k + 1, 0], p[:k + 1, 1], lw=1.4, color="#444444", zorder=2)
+                traces += ax.plot(p[: k + 1, 0], p[: k + 1, 1], lw=1.4, color="#444444", zorder=2)
             drawn.append(draw_pose(ax, geo, f, labels=True))
             ax.set_title(f"{mech.name} — {geo.labels['input'][f]}", fontsize=9)
             writer.grab_frame()

@@ -28,12 +28,13 @@ def svaj_table(program: MotionProgram, theta, omega: float | None = None) -> dic
     y = program.evaluate(th)
     out = {"theta_deg": np.degrees(th), "S": y[0], "V_per_rad": y[1], "A_per_rad2": y[2], "J_per_rad3": y[3]}
     if omega is not None:
-        out.update({"V_per_s": y[1] * omega, "A_per_s2": y[2] * omega ** 2, "J_per_s3": y[3] * omega ** 3})
+        out.update({"V_per_s": y[1] * omega, "A_per_s2": y[2] * omega**2, "J_per_s3": y[3] * omega**3})
     return out
 
 
-def plot_svaj(program: MotionProgram, path, omega: float | None = None, n: int = 1441, scale: float = 1.0,
-              unit: str = "m") -> Path:
+def plot_svaj(
+    program: MotionProgram, path, omega: float | None = None, n: int = 1441, scale: float = 1.0, unit: str = "m"
+) -> Path:
     """Four stacked plots of S, V, A, J against cam angle; per second when *omega* is given."""
     plt = _plt()
     th = np.linspace(0, 2 * np.pi, n)
@@ -43,7 +44,7 @@ def plot_svaj(program: MotionProgram, path, omega: float | None = None, n: int =
     fig, axes = plt.subplots(4, 1, sharex=True, figsize=(8, 9))
     labels = [f"S [{unit}]", f"V [{unit}/{per}]", f"A [{unit}/{per}²]", f"J [{unit}/{per}³]"]
     for k, ax in enumerate(axes):
-        ax.plot(np.degrees(th), y[k] * scale * w ** k, lw=1.2)
+        ax.plot(np.degrees(th), y[k] * scale * w**k, lw=1.2)
         ax.set_ylabel(labels[k])
         ax.grid(True, alpha=0.3)
         for seg in program.segments:
@@ -76,7 +77,7 @@ def plot_profile(profile: CamProfile, path, positions: int = 4, scale: float = 1
         c = profile.contact[k] * scale
         ax.plot(*c, "ro", ms=3)
         if f.is_point:
-            P = _rot(f.sigma * th, profile.pitch[k:k + 1])[0] * scale
+            P = _rot(f.sigma * th, profile.pitch[k : k + 1])[0] * scale
             if f.roller_radius > 0:
                 ax.add_patch(plt.Circle(P, f.roller_radius * scale, fill=False, color="C0"))
             if f.type == "oscillating_roller":
@@ -85,7 +86,7 @@ def plot_profile(profile: CamProfile, path, positions: int = 4, scale: float = 1
             else:
                 ax.plot([P[0], P[0]], [P[1], P[1] + 0.6 * R * scale], "C0-", lw=2)
         else:
-            nrm = _rot(f.sigma * th, profile.normal[k:k + 1])[0]
+            nrm = _rot(f.sigma * th, profile.normal[k : k + 1])[0]
             tan = np.array([-nrm[1], nrm[0]])
             fw = profile.face_width()
             a, b = fw["min"] * scale * 1.2 - 0.05 * R * scale, fw["max"] * scale * 1.2 + 0.05 * R * scale
@@ -103,7 +104,7 @@ def plot_profile(profile: CamProfile, path, positions: int = 4, scale: float = 1
         ax.set_title(f"cam angle {math.degrees(th):.0f}°", fontsize=9)
         ax.set_xlabel(f"x [{unit}]")
         ax.grid(True, alpha=0.3)
-    for ax in list(axes.flat)[len(picks):]:
+    for ax in list(axes.flat)[len(picks) :]:
         ax.set_visible(False)
     fig.tight_layout()
     path = Path(path)
@@ -138,9 +139,11 @@ def plot_geneva(motion, path) -> Path:
     fig, axes = plt.subplots(3, 1, sharex=True, figsize=(8, 7))
     d = np.degrees(motion.crank_angle)
     w = motion.omega
-    for ax, y, lab in zip(axes, (np.degrees(motion.wheel_angle), motion.wheel_velocity / w,
-                                 motion.wheel_acceleration / w ** 2),
-                          ("wheel angle [deg]", "ω_wheel / ω", "α_wheel / ω²")):
+    for ax, y, lab in zip(
+        axes,
+        (np.degrees(motion.wheel_angle), motion.wheel_velocity / w, motion.wheel_acceleration / w**2),
+        ("wheel angle [deg]", "ω_wheel / ω", "α_wheel / ω²"),
+    ):
         ax.plot(d, y)
         ax.set_ylabel(lab)
         ax.grid(True, alpha=0.3)

@@ -25,8 +25,18 @@ from ..model.mechanism import GROUND, Mechanism, PinInSlot, Prismatic, Revolute
 
 #: colours of the drawing (display only; never stored in the model)
 INK = "#1f2d3d"
-LINK_COLOURS = ("#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf",
-                "#bcbd22", "#7f7f7f")
+LINK_COLOURS = (
+    "#1f77b4",
+    "#d62728",
+    "#2ca02c",
+    "#9467bd",
+    "#ff7f0e",
+    "#8c564b",
+    "#e377c2",
+    "#17becf",
+    "#bcbd22",
+    "#7f7f7f",
+)
 
 
 def _pyplot():
@@ -114,7 +124,7 @@ def mechanism_geometry(mech: Mechanism, res=None, samples=None) -> Geometry:
         s = np.asarray(s, dtype=float)
         if body == GROUND:
             return np.broadcast_to(s, (n, 2)).copy()
-        return q[:, 3 * body:3 * body + 2] + _rot(q[:, 3 * body + 2], s)
+        return q[:, 3 * body : 3 * body + 2] + _rot(q[:, 3 * body + 2], s)
 
     def turn(body, axis):
         axis = np.asarray(axis, dtype=float)
@@ -147,8 +157,9 @@ def mechanism_geometry(mech: Mechanism, res=None, samples=None) -> Geometry:
             full = mechanism_geometry(mech, res).joints[e.name]["guide_range"]
             lo, hi = full
         ext = 0.12 * size
-        d.update(axis=ax, guide_range=(lo, hi),
-                 guide=np.stack([base + (lo - ext) * ax, base + (hi + ext) * ax], axis=1))
+        d.update(
+            axis=ax, guide_range=(lo, hi), guide=np.stack([base + (lo - ext) * ax, base + (hi + ext) * ax], axis=1)
+        )
     joint_names = set(joints)
     points = {}
     for p in mech.points:
@@ -188,6 +199,7 @@ def _input_labels(res, samples=None):
 
 
 # ------------------------------------------------------------------ drawing
+
 
 def _hatch(ax, a, b, side, size, z=1):
     """A hatched ground line from a to b, hatches on the side of unit normal *side*."""
@@ -246,8 +258,17 @@ def draw_static(ax, geo: Geometry, k: int = 0):
 
 
 def _number(ax, xy, n, size, colour=INK):
-    ax.text(xy[0], xy[1], str(n), ha="center", va="center", fontsize=7, color=colour, zorder=9,
-            bbox=dict(boxstyle="circle,pad=0.2", fc="white", ec=colour, lw=0.8))
+    ax.text(
+        xy[0],
+        xy[1],
+        str(n),
+        ha="center",
+        va="center",
+        fontsize=7,
+        color=colour,
+        zorder=9,
+        bbox=dict(boxstyle="circle,pad=0.2", fc="white", ec=colour, lw=0.8),
+    )
 
 
 def draw_pose(ax, geo: Geometry, k: int = 0, labels: bool = True) -> dict:
@@ -307,20 +328,26 @@ def draw_pose(ax, geo: Geometry, k: int = 0, labels: bool = True) -> dict:
             key = (round(float(xy[0]) / size, 4), round(float(xy[1]) / size, 4))
             names.setdefault(key, (xy, []))[1].append(name)
     for xy, group in names.values():  # joints at one place share one label
-        ax.annotate(", ".join(group), xy, xytext=(5, 5), textcoords="offset points", fontsize=8, color=INK,
-                    zorder=8)
+        ax.annotate(", ".join(group), xy, xytext=(5, 5), textcoords="offset points", fontsize=8, color=INK, zorder=8)
     for name, p in geo.points.items():
         xy = p[k]
         drawn["points"][name] = (float(xy[0]), float(xy[1]))
         ax.plot(*xy, "o", ms=5, color="#111111", zorder=7)
         if labels:
-            ax.annotate(name, xy, xytext=(5, -10), textcoords="offset points", fontsize=8, style="italic",
-                        color="#111111", zorder=8)
+            ax.annotate(
+                name,
+                xy,
+                xytext=(5, -10),
+                textcoords="offset points",
+                fontsize=8,
+                style="italic",
+                color="#111111",
+                zorder=8,
+            )
     return drawn
 
 
-def draw_diagram(ax, mech: Mechanism, res=None, k: int | None = None, paths: bool = True,
-                 labels: bool = True) -> dict:
+def draw_diagram(ax, mech: Mechanism, res=None, k: int | None = None, paths: bool = True, labels: bool = True) -> dict:
     """Draw the kinematic diagram on *ax*: at the sketch, or at sample *k* of *res*.
 
     With *res* and *paths*, the paths of the points of interest over the sweep are traced.
@@ -357,8 +384,13 @@ def diagram_figure(mech: Mechanism, res=None, k: int | None = None, paths: bool 
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=figsize)
     drawn = draw_diagram(ax, mech, res, k, paths)
-    where = "sketch" if res is None else (mechanism_geometry(mech, res, [k if k is not None else
-                                                                         int(np.argmax(res.status < 2))]).labels["input"][0])
+    where = (
+        "sketch"
+        if res is None
+        else (
+            mechanism_geometry(mech, res, [k if k is not None else int(np.argmax(res.status < 2))]).labels["input"][0]
+        )
+    )
     ax.set_title(f"Kinematic diagram — {mech.name}\n({where})", fontsize=10)
     fig.tight_layout()
     return fig, drawn

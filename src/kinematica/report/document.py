@@ -40,8 +40,10 @@ def warnings_of(summary: dict) -> list[str]:
     """What a reader must not miss: failed ranges, singular positions, poor transmission."""
     out = []
     if summary["assembled"] < summary["samples"]:
-        out.append(f"{summary['samples'] - summary['assembled']} of {summary['samples']} samples cannot be "
-                   f"assembled — {summary['message']}")
+        out.append(
+            f"{summary['samples'] - summary['assembled']} of {summary['samples']} samples cannot be "
+            f"assembled — {summary['message']}"
+        )
     for r in summary.get("failed_ranges", []):
         out.append(f"cannot assemble from t = {r['from']['t']:.6g} s to t = {r['to']['t']:.6g} s ({r['status']})")
     for p in summary.get("singular_positions", []):
@@ -57,8 +59,9 @@ def _rows(pairs) -> str:
     return "".join(f"<tr><th>{_html.escape(k)}</th><td>{_html.escape(str(v))}</td></tr>" for k, v in pairs)
 
 
-def report_html(res, summary: dict | None = None, forces=None, title: str | None = None,
-                plot_pngs: dict | None = None) -> str:
+def report_html(
+    res, summary: dict | None = None, forces=None, title: str | None = None, plot_pngs: dict | None = None
+) -> str:
     """The HTML text of the report (see :func:`write_report`); *plot_pngs* (file name -> PNG
     bytes) reuses plots already rendered instead of drawing them again."""
     from ..kinematics.summary import summarize
@@ -69,12 +72,15 @@ def report_html(res, summary: dict | None = None, forces=None, title: str | None
     e = _html.escape
     parts = [f"<style>{_CSS}</style><h1>{e(title or mech.name)}</h1>"]
     if s.get("file"):
-        parts.append(f"<p class=\"note\">from {e(str(s['file']))}</p>")
+        parts.append(f'<p class="note">from {e(str(s["file"]))}</p>')
     classic = s.get("design", {}).get("classic") or {}
     g = classic.get("grashof") or {}
     facts = [
-        ("mobility", f"{m['numerical']} (Gruebler count {m['gruebler']})"
-         + (f" — {m['explanation']}" if m.get("explanation") else "")),
+        (
+            "mobility",
+            f"{m['numerical']} (Gruebler count {m['gruebler']})"
+            + (f" — {m['explanation']}" if m.get("explanation") else ""),
+        ),
         ("solver", s["method"]),
         ("assembly (branch)", ", ".join(f"{k} {v}" for k, v in s["assembly"].items()) or "as sketched"),
         ("samples", f"{s['assembled']} of {s['samples']} assembled"),
@@ -89,39 +95,63 @@ def report_html(res, summary: dict | None = None, forces=None, title: str | None
         parts.append("<h2>Design numbers</h2><ul>" + "".join(f"<li>{e(x)}</li>" for x in lines) + "</ul>")
     tas = s.get("design", {}).get("transmission_angles", {})
     if tas:
-        parts.append("<table><tr><th>transmission angle at</th><th>kind</th><th>min [deg]</th><th>max [deg]</th>"
-                     "<th>40°–140°</th></tr>" + "".join(
-                         f"<tr><td>{e(k)}</td><td>{e(str(t['kind']))}</td><td class=n>{t['min_deg']:.3f}</td>"
-                         f"<td class=n>{t['max_deg']:.3f}</td><td>{'leaves it' if t['outside_40_140'] else 'inside'}"
-                         f"</td></tr>" for k, t in tas.items()) + "</table>")
+        parts.append(
+            "<table><tr><th>transmission angle at</th><th>kind</th><th>min [deg]</th><th>max [deg]</th>"
+            "<th>40°–140°</th></tr>"
+            + "".join(
+                f"<tr><td>{e(k)}</td><td>{e(str(t['kind']))}</td><td class=n>{t['min_deg']:.3f}</td>"
+                f"<td class=n>{t['max_deg']:.3f}</td><td>{'leaves it' if t['outside_40_140'] else 'inside'}"
+                f"</td></tr>"
+                for k, t in tas.items()
+            )
+            + "</table>"
+        )
     warns = warnings_of(s)
-    parts.append("<h2>Warnings</h2>" + ("<ul class=warn>" + "".join(f"<li>{e(w)}</li>" for w in warns) + "</ul>"
-                                         if warns else "<p>none: every sample assembled away from toggle positions."
-                                                       "</p>"))
-    parts.append("<h2>Kinematic diagram</h2><div class=fig><img alt=\"kinematic diagram\" src=\""
-                 + _b64(diagram_bytes(mech, res, fmt="svg"), "image/svg+xml") + "\"></div>"
-                 "<p class=note>1 is the ground; links are numbered in body order; open circles are pins, "
-                 "blocks are sliders on their guides, filled dots are points of interest (their paths dashed).</p>")
+    parts.append(
+        "<h2>Warnings</h2>"
+        + (
+            "<ul class=warn>" + "".join(f"<li>{e(w)}</li>" for w in warns) + "</ul>"
+            if warns
+            else "<p>none: every sample assembled away from toggle positions.</p>"
+        )
+    )
+    parts.append(
+        '<h2>Kinematic diagram</h2><div class=fig><img alt="kinematic diagram" src="'
+        + _b64(diagram_bytes(mech, res, fmt="svg"), "image/svg+xml")
+        + '"></div>'
+        "<p class=note>1 is the ground; links are numbered in body order; open circles are pins, "
+        "blocks are sliders on their guides, filled dots are points of interest (their paths dashed).</p>"
+    )
     parts.append("<h2>Animation</h2>" + player_fragment(res, "player"))
     parts.append("<h2>Plots</h2>")
     if plot_pngs is None:
         figs = kinematic_figures(res) + (force_figures(forces) if forces is not None else [])
         plot_pngs = {name: _figure_png(fig) for name, fig in figs}
     for name, png in plot_pngs.items():
-        parts.append(f"<div class=fig><img alt=\"{e(name)}\" src=\"{_b64(png, 'image/png')}\"></div>")
-    parts.append("<h2>Ranges over the sweep</h2><table><tr><th>body</th><th>angle [deg]</th><th>ω [rad/s]</th>"
-                 "<th>α [rad/s²]</th></tr>" + "".join(
-                     f"<tr><td>{e(n)}</td><td class=n>{b['angle_deg'][0]:.3f} … {b['angle_deg'][1]:.3f}</td>"
-                     f"<td class=n>{b['omega'][0]:.4g} … {b['omega'][1]:.4g}</td>"
-                     f"<td class=n>{b['alpha'][0]:.4g} … {b['alpha'][1]:.4g}</td></tr>"
-                     for n, b in s["bodies"].items()) + "</table>")
+        parts.append(f'<div class=fig><img alt="{e(name)}" src="{_b64(png, "image/png")}"></div>')
+    parts.append(
+        "<h2>Ranges over the sweep</h2><table><tr><th>body</th><th>angle [deg]</th><th>ω [rad/s]</th>"
+        "<th>α [rad/s²]</th></tr>"
+        + "".join(
+            f"<tr><td>{e(n)}</td><td class=n>{b['angle_deg'][0]:.3f} … {b['angle_deg'][1]:.3f}</td>"
+            f"<td class=n>{b['omega'][0]:.4g} … {b['omega'][1]:.4g}</td>"
+            f"<td class=n>{b['alpha'][0]:.4g} … {b['alpha'][1]:.4g}</td></tr>"
+            for n, b in s["bodies"].items()
+        )
+        + "</table>"
+    )
     if s["points"]:
-        parts.append("<table><tr><th>point</th><th>x [m]</th><th>y [m]</th><th>|v| max [m/s]</th>"
-                     "<th>|a| max [m/s²]</th></tr>" + "".join(
-                         f"<tr><td>{e(n)}</td><td class=n>{p['x'][0]:.4g} … {p['x'][1]:.4g}</td>"
-                         f"<td class=n>{p['y'][0]:.4g} … {p['y'][1]:.4g}</td><td class=n>{p['max_speed']:.4g}</td>"
-                         f"<td class=n>{p['max_acceleration']:.4g}</td></tr>" for n, p in s["points"].items())
-                     + "</table>")
+        parts.append(
+            "<table><tr><th>point</th><th>x [m]</th><th>y [m]</th><th>|v| max [m/s]</th>"
+            "<th>|a| max [m/s²]</th></tr>"
+            + "".join(
+                f"<tr><td>{e(n)}</td><td class=n>{p['x'][0]:.4g} … {p['x'][1]:.4g}</td>"
+                f"<td class=n>{p['y'][0]:.4g} … {p['y'][1]:.4g}</td><td class=n>{p['max_speed']:.4g}</td>"
+                f"<td class=n>{p['max_acceleration']:.4g}</td></tr>"
+                for n, p in s["points"].items()
+            )
+            + "</table>"
+        )
     return page(title or mech.name, "\n".join(parts))
 
 
@@ -141,8 +171,7 @@ def write_report(res, path, summary: dict | None = None, forces=None, plot_pngs:
     return path
 
 
-_MIME = {".png": "image/png", ".svg": "image/svg+xml", ".jpg": "image/jpeg", ".jpeg": "image/jpeg",
-         ".gif": "image/gif"}
+_MIME = {".png": "image/png", ".svg": "image/svg+xml", ".jpg": "image/jpeg", ".jpeg": "image/jpeg", ".gif": "image/gif"}
 
 
 def _cell(v, limit: int = 240) -> str:
@@ -152,7 +181,7 @@ def _cell(v, limit: int = 240) -> str:
         import json
 
         text = json.dumps(v, default=float)
-        return text if len(text) <= limit else text[:limit - 1] + "…"
+        return text if len(text) <= limit else text[: limit - 1] + "…"
     return str(v)
 
 
@@ -180,8 +209,10 @@ def simple_report_html(title: str, summary: dict, images=(), notes=()) -> str:
         mime = _MIME.get(p.suffix.lower())
         if mime is None:
             raise ValueError(f"{p}: cannot embed a {p.suffix or 'suffix-less'} file in a report")
-        parts.append(f"<div class=fig><p class=note>{e(p.name)}</p><img alt=\"{e(p.stem)}\" "
-                     f"src=\"{_b64(p.read_bytes(), mime)}\"></div>")
+        parts.append(
+            f'<div class=fig><p class=note>{e(p.name)}</p><img alt="{e(p.stem)}" '
+            f'src="{_b64(p.read_bytes(), mime)}"></div>'
+        )
     return page(title, "\n".join(parts))
 
 

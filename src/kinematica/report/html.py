@@ -45,19 +45,28 @@ def player_data(res, max_frames: int = MAX_FRAMES) -> dict:
     full = mechanism_geometry(mech, res)
     joints = []
     for name, j in geo.joints.items():
-        d = {"name": name, "kind": j["kind"], "bodies": j["bodies"], "ground": bool(j["ground"]),
-             "xy": _rows(j["xy"])}
+        d = {"name": name, "kind": j["kind"], "bodies": j["bodies"], "ground": bool(j["ground"]), "xy": _rows(j["xy"])}
         if "axis" in j:
             d["axis"] = _rows(j["axis"])
             d["guide"] = _rows(j["guide"])
         joints.append(d)
-    links = [{"name": name, "number": L["number"], "colour": LINK_COLOURS[k % len(LINK_COLOURS)],
-              "xy": _rows(L["xy"])} for k, (name, L) in enumerate(geo.links.items())]
+    links = [
+        {"name": name, "number": L["number"], "colour": LINK_COLOURS[k % len(LINK_COLOURS)], "xy": _rows(L["xy"])}
+        for k, (name, L) in enumerate(geo.links.items())
+    ]
     points = [{"name": name, "xy": _rows(p), "path": _rows(full.points[name])} for name, p in geo.points.items()]
-    return {"mechanism": mech.name, "size": float(geo.size), "bounds": list(full.bounds()),
-            "samples": [int(k) for k in idx], "caption": geo.labels["input"],
-            "ok": [bool(v) for v in geo.ok], "joints": joints, "links": links, "points": points,
-            "fps": 24}
+    return {
+        "mechanism": mech.name,
+        "size": float(geo.size),
+        "bounds": list(full.bounds()),
+        "samples": [int(k) for k in idx],
+        "caption": geo.labels["input"],
+        "ok": [bool(v) for v in geo.ok],
+        "joints": joints,
+        "links": links,
+        "points": points,
+        "fps": 24,
+    }
 
 
 _CSS = """
@@ -228,27 +237,33 @@ def player_fragment(res, element_id: str | None = None, max_frames: int = MAX_FR
     pid = element_id or f"kp-{uuid.uuid4().hex[:8]}"
     data = json.dumps(player_data(res, max_frames), separators=(",", ":"), allow_nan=False)
     data = data.replace("</", "<\\/")  # never closes the script element
-    return (f'<div class="kp" id="{pid}"><style>{_CSS}</style>'
-            f'<svg xmlns="http://www.w3.org/2000/svg" role="img" aria-label="animation of '
-            f'{_html.escape(res.mechanism.name)}"></svg>'
-            f'<div class="bar"><button type="button">play</button>'
-            f'<input type="range" min="0" max="0" step="1" value="0" aria-label="input">'
-            f'<span class="cap"></span></div>'
-            f'<script>(function(){{{_JS}\nkinematicaPlayer(document.getElementById("{pid}"), {data});}})();'
-            f'</script></div>')
+    return (
+        f'<div class="kp" id="{pid}"><style>{_CSS}</style>'
+        f'<svg xmlns="http://www.w3.org/2000/svg" role="img" aria-label="animation of '
+        f'{_html.escape(res.mechanism.name)}"></svg>'
+        f'<div class="bar"><button type="button">play</button>'
+        f'<input type="range" min="0" max="0" step="1" value="0" aria-label="input">'
+        f'<span class="cap"></span></div>'
+        f'<script>(function(){{{_JS}\nkinematicaPlayer(document.getElementById("{pid}"), {data});}})();'
+        f"</script></div>"
+    )
 
 
 def page(title: str, body: str) -> str:
     """A whole HTML page around *body* (no external resources)."""
-    return ("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
-            f"<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">"
-            f"<title>{_html.escape(title)}</title></head><body>\n{body}\n</body></html>\n")
+    return (
+        '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
+        f'<meta name="viewport" content="width=device-width, initial-scale=1">'
+        f"<title>{_html.escape(title)}</title></head><body>\n{body}\n</body></html>\n"
+    )
 
 
 def write_player(res, path, max_frames: int = MAX_FRAMES) -> Path:
     """Write a self-contained page that plays the sweep (open it in any browser)."""
     path = Path(path)
-    body = (f"<h1 style=\"font-family:system-ui,sans-serif;font-size:1.3em\">{_html.escape(res.mechanism.name)}</h1>"
-            + player_fragment(res, "player", max_frames))
+    body = (
+        f'<h1 style="font-family:system-ui,sans-serif;font-size:1.3em">{_html.escape(res.mechanism.name)}</h1>'
+        + player_fragment(res, "player", max_frames)
+    )
     path.write_text(page(res.mechanism.name, body), encoding="utf-8")
     return path

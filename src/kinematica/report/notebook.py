@@ -21,9 +21,11 @@ def mechanism_html(mech) -> str:
     import base64
 
     svg = base64.b64encode(diagram_bytes(mech, fmt="svg")).decode("ascii")
-    return (f"<div><b>{_html.escape(mech.name)}</b>: {mech.n_bodies} moving bodies, {len(mech.joints)} joint "
-            f"elements, {len(mech.drivers)} driver(s)<br><img style=\"max-width:560px\" "
-            f"src=\"data:image/svg+xml;base64,{svg}\"></div>")
+    return (
+        f"<div><b>{_html.escape(mech.name)}</b>: {mech.n_bodies} moving bodies, {len(mech.joints)} joint "
+        f'elements, {len(mech.drivers)} driver(s)<br><img style="max-width:560px" '
+        f'src="data:image/svg+xml;base64,{svg}"></div>'
+    )
 
 
 def result_png(res) -> bytes:
@@ -36,5 +38,7 @@ def result_html(res) -> str:
     from .html import player_fragment
 
     ok = int((res.status < 2).sum())
-    return (f"<div><b>{_html.escape(res.mechanism.name)}</b>: {ok}/{res.n_samples} samples assembled, "
-            f"solver {res.method} — {_html.escape(res.message)}{player_fragment(res, max_frames=361)}</div>")
+    return (
+        f"<div><b>{_html.escape(res.mechanism.name)}</b>: {ok}/{res.n_samples} samples assembled, "
+        f"solver {res.method} — {_html.escape(res.message)}{player_fragment(res, max_frames=361)}</div>"
+    )

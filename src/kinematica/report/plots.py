@@ -52,8 +52,7 @@ def kinematic_figures(res: KinematicResult) -> list:
     specs = [
         ("angles.png", "angle", np.degrees, "link angle [deg]", "Link angles"),
         ("angular_velocities.png", "omega", lambda v: v, "angular velocity [rad/s]", "Angular velocities"),
-        ("angular_accelerations.png", "alpha", lambda v: v, "angular acceleration [rad/s²]",
-         "Angular accelerations"),
+        ("angular_accelerations.png", "alpha", lambda v: v, "angular acceleration [rad/s²]", "Angular accelerations"),
     ]
     for fname, key, conv, ylabel, title in specs:
         fig, ax = plt.subplots(figsize=(7.5, 4.5))
@@ -75,7 +74,9 @@ def kinematic_figures(res: KinematicResult) -> list:
     ax.set_aspect("equal", adjustable="datalim")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
-    ax.set_title(f"Paths of the named points — {mech.name}\n(grey: the sketch; blue: a few positions of the sweep)", fontsize=10)
+    ax.set_title(
+        f"Paths of the named points — {mech.name}\n(grey: the sketch; blue: a few positions of the sweep)", fontsize=10
+    )
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize="small", ncol=2)
     fig.tight_layout()
@@ -113,7 +114,7 @@ def pose_points(mech, res=None, k=None) -> dict[int, np.ndarray]:
     def where(body, local, at):
         if res is None or body == GROUND:
             return at if res is None else local
-        p, _, _ = point_kinematics(res.q[k:k + 1], res.qd[k:k + 1], res.qdd[k:k + 1], body, local)
+        p, _, _ = point_kinematics(res.q[k : k + 1], res.qd[k : k + 1], res.qdd[k : k + 1], body, local)
         return tuple(p[0])
 
     for j in mech.joints:

@@ -74,8 +74,18 @@ def plot_coupler_curve(design, path, *, targets=None, poses=None, theta=None, ti
     if poses is not None:
         P = np.asarray(poses, float)
         L = float(np.ptp(P[:, :2], axis=0).max() or 1.0) * 0.15
-        ax.quiver(P[:, 0], P[:, 1], L * np.cos(P[:, 2]), L * np.sin(P[:, 2]), color="C3", angles="xy",
-                  scale_units="xy", scale=1, width=0.004, label="poses")
+        ax.quiver(
+            P[:, 0],
+            P[:, 1],
+            L * np.cos(P[:, 2]),
+            L * np.sin(P[:, 2]),
+            color="C3",
+            angles="xy",
+            scale_units="xy",
+            scale=1,
+            width=0.004,
+            label="poses",
+        )
         for k, p in enumerate(P):
             ax.annotate(str(k + 1), p[:2], textcoords="offset points", xytext=(4, 4), color="C3")
     if extra is not None:
@@ -100,8 +110,14 @@ def plot_burmester(curves, path, points=None):
     pol = curves.poles.reshape(-1, 2)
     ax.plot(*pol[np.isfinite(pol[:, 0])].T, "s", color="k", ms=4, label="poles")
     if points:
-        ax.plot([d.centre[0] for d in points], [d.centre[1] for d in points], "*", color="C3", ms=12,
-                label="Burmester points")
+        ax.plot(
+            [d.centre[0] for d in points],
+            [d.centre[1] for d in points],
+            "*",
+            color="C3",
+            ms=12,
+            label="Burmester points",
+        )
     P = curves.poses
     ax.quiver(P[:, 0], P[:, 1], np.cos(P[:, 2]), np.sin(P[:, 2]), color="C3", width=0.004)
     ax.set_aspect("equal", adjustable="datalim")

@@ -30,8 +30,12 @@ def write_table(res: KinematicResult, folder: Path, extra: dict | None = None) -
         w.writerow(names)
         ints = {"status"}
         for row in data:
-            w.writerow([("" if not np.isfinite(v) else (str(int(v)) if n in ints else repr(float(v))))
-                        for n, v in zip(names, row)])
+            w.writerow(
+                [
+                    ("" if not np.isfinite(v) else (str(int(v)) if n in ints else repr(float(v))))
+                    for n, v in zip(names, row)
+                ]
+            )
     try:
         import pyarrow as pa
         import pyarrow.parquet as pq

@@ -19,7 +19,7 @@ def write_simulation_plots(res, columns: dict, folder) -> list[Path]:
     fig, ax = plt.subplots(figsize=(7, 4))
     for name, v in columns.items():
         if name.endswith(".angle [rad]"):
-            ax.plot(t, np.degrees(np.asarray(v, dtype=float)), label=name[:-len(".angle [rad]")])
+            ax.plot(t, np.degrees(np.asarray(v, dtype=float)), label=name[: -len(".angle [rad]")])
     ax.set_xlabel("t [s]")
     ax.set_ylabel("body angle [deg]")
     ax.set_title("body angles")

@@ -183,8 +183,7 @@ def rnea_batch(Rp, pp, axis, kind, mass, h, Io, grav, q, qd, qdd, tau):
         fn = np.empty((n, 3), dtype=q.dtype)
         ff = np.empty((n, 3), dtype=q.dtype)
         for k in range(c * _CHUNK, min(N, (c + 1) * _CHUNK)):
-            _rnea_one(Rp, pp, axis, kind, mass, h, Io, grav, q[k], qd[k], qdd[k], tau[k],
-                      R, r, w, v, aw, av, fn, ff)
+            _rnea_one(Rp, pp, axis, kind, mass, h, Io, grav, q[k], qd[k], qdd[k], tau[k], R, r, w, v, aw, av, fn, ff)
 
 
 @njit(cache=True)
@@ -311,8 +310,9 @@ def _xmat(R, r, X):
 
 
 @njit(cache=True)
-def _aba_one(Rp, pp, axis, kind, mass, h, Io, grav, q, qd, tau, qdd,
-             R, r, X, S, V, Cb, IA, pA, U, D, u, A, tmp6, tmp66, Ia):
+def _aba_one(
+    Rp, pp, axis, kind, mass, h, Io, grav, q, qd, tau, qdd, R, r, X, S, V, Cb, IA, pA, U, D, u, A, tmp6, tmp66, Ia
+):
     n = q.shape[0]
     for i in range(n):
         _joint_transform(Rp[i], pp[i], axis[i], kind[i], q[i], R[i], r[i])
@@ -448,8 +448,35 @@ def _aba_batch_loop(Rp, pp, axis, kind, mass, h, Io, grav, q, qd, tau, qdd):
         tmp66 = np.empty((6, 6))
         Ia = np.empty((6, 6))
         for k in range(c * _CHUNK, min(N, (c + 1) * _CHUNK)):
-            _aba_one(Rp, pp, axis, kind, mass, h, Io, grav, q[k], qd[k], tau[k], qdd[k],
-                     R, r, X, S, V, Cb, IA, pA, U, D, u, A, tmp6, tmp66, Ia)
+            _aba_one(
+                Rp,
+                pp,
+                axis,
+                kind,
+                mass,
+                h,
+                Io,
+                grav,
+                q[k],
+                qd[k],
+                tau[k],
+                qdd[k],
+                R,
+                r,
+                X,
+                S,
+                V,
+                Cb,
+                IA,
+                pA,
+                U,
+                D,
+                u,
+                A,
+                tmp6,
+                tmp66,
+                Ia,
+            )
 
 
 aba_batch = njit(cache=True, parallel=True)(_aba_batch_loop)

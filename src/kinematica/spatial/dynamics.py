@@ -22,12 +22,21 @@ from .model import SerialChain, StateError
 from .model import as_states as _as_states
 
 __all__ = [
-    "inverse_dynamics", "mass_matrix", "gravity_torques", "coriolis_vector", "coriolis_matrix",
-    "christoffel_symbols", "mass_matrix_derivatives", "forward_dynamics", "kinetic_energy",
-    "potential_energy", "horn_coefficients", "torque_components", "TorqueComponents", "HornCoefficients",
+    "inverse_dynamics",
+    "mass_matrix",
+    "gravity_torques",
+    "coriolis_vector",
+    "coriolis_matrix",
+    "christoffel_symbols",
+    "mass_matrix_derivatives",
+    "forward_dynamics",
+    "kinetic_energy",
+    "potential_energy",
+    "horn_coefficients",
+    "torque_components",
+    "TorqueComponents",
+    "HornCoefficients",
 ]
-
-
 
 
 def _gravity(chain, gravity):
@@ -175,8 +184,7 @@ class HornCoefficients:
     def torques(self, qd, qdd) -> np.ndarray:
         """Efforts from the coefficients: shape (..., n)."""
         qd, qdd = np.asarray(qd, float), np.asarray(qdd, float)
-        return (self.G + np.einsum("...ij,...j->...i", self.I, qdd)
-                + np.einsum("...ijk,...j,...k->...i", self.C, qd, qd))
+        return self.G + np.einsum("...ij,...j->...i", self.I, qdd) + np.einsum("...ijk,...j,...k->...i", self.C, qd, qd)
 
 
 def horn_coefficients(chain: SerialChain, q) -> HornCoefficients:
@@ -248,7 +256,9 @@ def forward_dynamics(chain: SerialChain, q, qd, tau, *, method: str = "aba", gra
 
 def _fd_aba(chain, q, qd, tau, g):
     qdd = np.empty_like(q)
-    (K.aba_batch if len(q) >= K.PARALLEL_MIN else K.aba_serial)(*chain.arrays.kernel_args(), np.array(g, dtype=float), q, qd, tau, qdd)
+    (K.aba_batch if len(q) >= K.PARALLEL_MIN else K.aba_serial)(
+        *chain.arrays.kernel_args(), np.array(g, dtype=float), q, qd, tau, qdd
+    )
     return qdd
 
 

@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import math
 import os
-from typing import Annotated, List, Literal, Optional, Union
+from typing import Annotated, Literal, Union
 
 from pydantic import BaseModel, ConfigDict, Field
 
@@ -60,8 +60,8 @@ class DHSpec(_Base):
 class ThinRodSpec(_Base):
     type: Literal["thin_rod"]
     mass: Q
-    start: List[Q]
-    end: List[Q]
+    start: list[Q]
+    end: list[Q]
 
 
 class CylinderSpec(_Base):
@@ -69,36 +69,36 @@ class CylinderSpec(_Base):
     mass: Q
     radius: Q
     length: Q
-    centre: List[Q] = [0, 0, 0]
-    axis: List[float] = [0, 0, 1]
+    centre: list[Q] = [0, 0, 0]
+    axis: list[float] = [0, 0, 1]
 
 
 class BoxSpec(_Base):
     type: Literal["box"]
     mass: Q
-    size: List[Q]
-    centre: List[Q] = [0, 0, 0]
+    size: list[Q]
+    centre: list[Q] = [0, 0, 0]
 
 
 class PointMassSpec(_Base):
     type: Literal["point_mass"]
     mass: Q
-    at: List[Q]
+    at: list[Q]
 
 
 class RigidBodySpec(_Base):
     type: Literal["rigid_body"]
     mass: Q
-    com: List[Q] = [0, 0, 0]
-    inertia: List = Field(description="(Ixx, Iyy, Izz[, Ixy, Iyz, Ixz]) or a 3x3 tensor, kg m^2, about the com")
+    com: list[Q] = [0, 0, 0]
+    inertia: list = Field(description="(Ixx, Iyy, Izz[, Ixy, Iyz, Ixz]) or a 3x3 tensor, kg m^2, about the com")
 
 
 Part = Annotated[Union[ThinRodSpec, CylinderSpec, BoxSpec, PointMassSpec, RigidBodySpec], Field(discriminator="type")]
 
 
 class LinkSpec(_Base):
-    name: Optional[str] = None
-    parts: List[Part] = []
+    name: str | None = None
+    parts: list[Part] = []
 
 
 class JointSpec(_Base):
@@ -114,8 +114,8 @@ class ArmSpec(_Base):
     name: str = "arm"
     description: str = ""
     convention: Literal["standard", "modified"] = "standard"
-    gravity: List[Q] = [0.0, 0.0, -9.81]
-    joints: List[JointSpec]
+    gravity: list[Q] = [0.0, 0.0, -9.81]
+    joints: list[JointSpec]
 
 
 def _compile(spec: ArmSpec) -> SerialChain:
@@ -145,8 +145,14 @@ def _compile(spec: ArmSpec) -> SerialChain:
     rows, links, names, types = [], [], [], []
     for i, j in enumerate(spec.joints):
         loc = ("joints", i)
-        rows.append([qty(j.dh.a, "length", (*loc, "dh", "a")), qty(j.dh.alpha, "angle", (*loc, "dh", "alpha")),
-                     qty(j.dh.d, "length", (*loc, "dh", "d")), qty(j.dh.theta, "angle", (*loc, "dh", "theta"))])
+        rows.append(
+            [
+                qty(j.dh.a, "length", (*loc, "dh", "a")),
+                qty(j.dh.alpha, "angle", (*loc, "dh", "alpha")),
+                qty(j.dh.d, "length", (*loc, "dh", "d")),
+                qty(j.dh.theta, "angle", (*loc, "dh", "theta")),
+            ]
+        )
         parts = []
         for k, p in enumerate(j.link.parts):
             pl = (*loc, "link", "parts", k)
@@ -162,13 +168,19 @@ def _compile(spec: ArmSpec) -> SerialChain:
                 if not all(math.isfinite(x) for x in p.axis):
                     problems.append(Problem((*pl, "axis"), f"the axis must be finite, got {p.axis!r}"))
                     continue
-                parts.append(solid_cylinder(m, positive(p.radius, "length", (*pl, "radius"), "a radius"),
-                                            positive(p.length, "length", (*pl, "length"), "a length"),
-                                            vec(p.centre, "length", (*pl, "centre")), p.axis))
+                parts.append(
+                    solid_cylinder(
+                        m,
+                        positive(p.radius, "length", (*pl, "radius"), "a radius"),
+                        positive(p.length, "length", (*pl, "length"), "a length"),
+                        vec(p.centre, "length", (*pl, "centre")),
+                        p.axis,
+                    )
+                )
             elif isinstance(p, BoxSpec):
                 size = vec(p.size, "length", (*pl, "size"))
                 for n, x in enumerate(size):
-                    if not x > 0 and not any(q.location[:len(pl) + 1] == (*pl, "size") for q in problems):
+                    if not x > 0 and not any(q.location[: len(pl) + 1] == (*pl, "size") for q in problems):
                         problems.append(Problem((*pl, "size", n), f"a box side must be positive, got {x!r} m"))
                 parts.append(box(m, [x if x > 0 else 1.0 for x in size], vec(p.centre, "length", (*pl, "centre"))))
             elif isinstance(p, PointMassSpec):
@@ -181,8 +193,12 @@ def _compile(spec: ArmSpec) -> SerialChain:
                 vals = [qty(x, "inertia", (*pl, "inertia", n)) for n, x in enumerate(flat)]
                 for n, x in enumerate(vals[:3] if len(vals) != 9 else vals[0:9:4]):
                     if x < 0:
-                        problems.append(Problem((*pl, "inertia", n if len(vals) != 9 else 4 * n),
-                                                f"a principal moment must not be negative, got {x!r} kg·m²"))
+                        problems.append(
+                            Problem(
+                                (*pl, "inertia", n if len(vals) != 9 else 4 * n),
+                                f"a principal moment must not be negative, got {x!r} kg·m²",
+                            )
+                        )
                 I = vals if len(vals) != 9 else [vals[0:3], vals[3:6], vals[6:9]]
                 parts.append(rigid_body(m, vec(p.com, "length", (*pl, "com")), I))
         links.append(link(j.link.name or j.name, parts))
@@ -192,8 +208,16 @@ def _compile(spec: ArmSpec) -> SerialChain:
     if problems:
         raise ModelError(problems)
     try:
-        return dh_chain(rows, links, convention=spec.convention, types=types, names=names, gravity=g,
-                        name=spec.name, description=spec.description)
+        return dh_chain(
+            rows,
+            links,
+            convention=spec.convention,
+            types=types,
+            names=names,
+            gravity=g,
+            name=spec.name,
+            description=spec.description,
+        )
     except ModelError as exc:
         # build_chain names joints by name; map back to list indices for line numbers
         fixed = []

@@ -14,8 +14,15 @@ import numpy as np
 from .model import SerialChain, StateError
 from .model import as_states as _as_states
 
-__all__ = ["forward_kinematics", "joint_frames", "jacobian", "analytic_jacobian", "point_kinematics",
-           "PointKinematics", "jacobian_derivative"]
+__all__ = [
+    "forward_kinematics",
+    "joint_frames",
+    "jacobian",
+    "analytic_jacobian",
+    "point_kinematics",
+    "PointKinematics",
+    "jacobian_derivative",
+]
 
 
 def _rodrigues(axis, q):

@@ -21,8 +21,9 @@ For prismatic joints the DH ``d`` is the offset and q adds to it.  Units: m, rad
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Literal, Sequence
+from typing import Literal
 
 import numpy as np
 
@@ -54,6 +55,7 @@ def _ro(a) -> np.ndarray:
 
 
 # ----------------------------------------------------------------------------- mass properties
+
 
 @dataclass(frozen=True)
 class Shape:
@@ -105,9 +107,15 @@ def solid_cylinder(mass, radius, length, centre=(0.0, 0.0, 0.0), axis=(0.0, 0.0,
     """
     u = _unit(axis)
     inertia = mass * radius**2 / 2 * np.outer(u, u) + mass * (3 * radius**2 + length**2) / 12 * (
-        np.eye(3) - np.outer(u, u))
-    return Shape("solid_cylinder", float(mass), _ro(centre), _ro(inertia),
-                 {"radius": float(radius), "length": float(length), "axis": u.tolist()})
+        np.eye(3) - np.outer(u, u)
+    )
+    return Shape(
+        "solid_cylinder",
+        float(mass),
+        _ro(centre),
+        _ro(inertia),
+        {"radius": float(radius), "length": float(length), "axis": u.tolist()},
+    )
 
 
 def box(mass, size, centre=(0.0, 0.0, 0.0)) -> Shape:
@@ -192,13 +200,18 @@ def link(name: str = "", parts: Sequence[Shape] = (), *, mass=None, com=None, in
     """A link from parts and/or a full rigid body (``mass`` kg, ``com`` m, ``inertia`` kg m²)."""
     parts = list(parts)
     if mass is not None:
-        parts.insert(0, rigid_body(mass, com if com is not None else np.zeros(3),
-                                   inertia if inertia is not None else np.zeros((3, 3))))
+        parts.insert(
+            0,
+            rigid_body(
+                mass, com if com is not None else np.zeros(3), inertia if inertia is not None else np.zeros((3, 3))
+            ),
+        )
     m, c, inertia_c = combine(parts)
     return Link(name, tuple(parts), m, _ro(c), _ro(inertia_c))
 
 
 # ----------------------------------------------------------------------------- joints
+
 
 @dataclass(frozen=True)
 class DH:
@@ -271,11 +284,20 @@ def dh_joint(name, type: JointType, a, alpha, d, theta, convention="standard", l
     else:
         A, B = rot_x(alpha) @ trans(a, 0, 0) @ fixed, np.eye(4)
     off = theta if type == "revolute" else d
-    return Joint(name, type, _ro(A), _ro([0.0, 0.0, 1.0]), _ro(B), float(off),
-                 DH(float(a), float(alpha), float(d), float(theta), convention), limits)
+    return Joint(
+        name,
+        type,
+        _ro(A),
+        _ro([0.0, 0.0, 1.0]),
+        _ro(B),
+        float(off),
+        DH(float(a), float(alpha), float(d), float(theta), convention),
+        limits,
+    )
 
 
 # ----------------------------------------------------------------------------- the chain
+
 
 @dataclass(frozen=True)
 class ChainArrays:
@@ -362,28 +384,48 @@ class SerialChain:
         (kg m², about ``com``) of the link's distributed parts, and ``point_masses`` as
         ``(mass, position)`` pairs, all in the link (DH) frame; plus ``gravity`` and ``name``.
         """
-        if any(j.dh is None or j.dh.convention != "standard" for j in self.joints) or not np.allclose(self.base, np.eye(4)):
-            raise ArmModelError([Problem(("joints",), "a symbolic description needs a standard DH table "
-                                                      "and the base at the world origin")])
+        if any(j.dh is None or j.dh.convention != "standard" for j in self.joints) or not np.allclose(
+            self.base, np.eye(4)
+        ):
+            raise ArmModelError(
+                [
+                    Problem(
+                        ("joints",), "a symbolic description needs a standard DH table and the base at the world origin"
+                    )
+                ]
+            )
         rows = []
         for j, lk in zip(self.joints, self.links):
             m, c, inertia = combine(lk.bodies)
-            rows.append({"a": j.dh.a, "alpha": j.dh.alpha, "d": j.dh.d, "theta": j.dh.theta, "joint": j.type,
-                         "name": j.name, "mass": m, "com": tuple(c), "inertia": inertia,
-                         "point_masses": tuple((p.mass, tuple(p.com)) for p in lk.point_masses)})
+            rows.append(
+                {
+                    "a": j.dh.a,
+                    "alpha": j.dh.alpha,
+                    "d": j.dh.d,
+                    "theta": j.dh.theta,
+                    "joint": j.type,
+                    "name": j.name,
+                    "mass": m,
+                    "com": tuple(c),
+                    "inertia": inertia,
+                    "point_masses": tuple((p.mass, tuple(p.com)) for p in lk.point_masses),
+                }
+            )
         return {"links": rows, "gravity": tuple(self.gravity), "name": self.name}
 
-    def with_gravity(self, gravity) -> "SerialChain":
+    def with_gravity(self, gravity) -> SerialChain:
         """The same chain under another gravity vector (m/s², world)."""
-        return build_chain(self.joints, self.links, gravity=gravity, base=self.base, name=self.name,
-                           description=self.description)
+        return build_chain(
+            self.joints, self.links, gravity=gravity, base=self.base, name=self.name, description=self.description
+        )
 
-    def with_payload(self, mass, at=(0.0, 0.0, 0.0)) -> "SerialChain":
+    def with_payload(self, mass, at=(0.0, 0.0, 0.0)) -> SerialChain:
         """The same chain with a point mass (kg) added to the last link at ``at`` (m, link frame)."""
         last = self.links[-1]
         links = self.links[:-1] + (link(last.name, last.parts + (point_mass(mass, at),)),)
-        return build_chain(self.joints, links, gravity=self.gravity, base=self.base, name=self.name,
-                           description=self.description)
+        return build_chain(
+            self.joints, links, gravity=self.gravity, base=self.base, name=self.name, description=self.description
+        )
 
 
 def _check_vec(x, shape, loc, what, problems):
@@ -412,8 +454,16 @@ def _check_transform(T, loc, what, problems):
     return a
 
 
-def build_chain(joints: Sequence[Joint], links: Sequence[Link], *, gravity=(0.0, 0.0, -9.81), base=None,
-                name: str = "arm", description: str = "", source: str | None = None) -> SerialChain:
+def build_chain(
+    joints: Sequence[Joint],
+    links: Sequence[Link],
+    *,
+    gravity=(0.0, 0.0, -9.81),
+    base=None,
+    name: str = "arm",
+    description: str = "",
+    source: str | None = None,
+) -> SerialChain:
     """Validate joints and links and compile them into a frozen :class:`SerialChain`.
 
     Parameters
@@ -446,8 +496,9 @@ def build_chain(joints: Sequence[Joint], links: Sequence[Link], *, gravity=(0.0,
             problems.append(Problem(("joints", key, "name"), f"joint name {j.name!r} is used twice"))
         seen.add(j.name)
         if j.type not in _KINDS:
-            problems.append(Problem(("joints", key, "type"),
-                                    f"joint type must be 'revolute' or 'prismatic', got {j.type!r}"))
+            problems.append(
+                Problem(("joints", key, "type"), f"joint type must be 'revolute' or 'prismatic', got {j.type!r}")
+            )
         _check_transform(j.parent_transform, ("joints", key, "parent_transform"), "parent transform", problems)
         _check_transform(j.child_transform, ("joints", key, "child_transform"), "child transform", problems)
         ax = _check_vec(j.axis, (3,), ("joints", key, "axis"), "axis", problems)
@@ -460,17 +511,22 @@ def build_chain(joints: Sequence[Joint], links: Sequence[Link], *, gravity=(0.0,
             problems.append(Problem((*loc, "mass"), f"mass must be finite and >= 0 kg, got {lk.mass!r}"))
         for k, p in enumerate(lk.parts):
             if not np.isfinite(p.mass) or p.mass < 0:
-                problems.append(Problem((*loc, "parts", k, "mass"),
-                                        f"{p.kind} mass must be finite and >= 0 kg, got {p.mass!r}"))
+                problems.append(
+                    Problem((*loc, "parts", k, "mass"), f"{p.kind} mass must be finite and >= 0 kg, got {p.mass!r}")
+                )
             I = _check_vec(p.inertia, (3, 3), (*loc, "parts", k, "inertia"), "inertia", problems)
             if I is None:
                 continue
             if not np.allclose(I, I.T, atol=1e-12 * max(1.0, np.abs(I).max())):
                 problems.append(Problem((*loc, "parts", k, "inertia"), "inertia tensor must be symmetric"))
             elif np.linalg.eigvalsh(I).min() < -1e-12 * max(1.0, np.abs(I).max()):
-                problems.append(Problem((*loc, "parts", k, "inertia"),
-                                        f"inertia tensor must be positive semi-definite, eigenvalues "
-                                        f"{np.round(np.linalg.eigvalsh(I), 12).tolist()} kg m^2"))
+                problems.append(
+                    Problem(
+                        (*loc, "parts", k, "inertia"),
+                        f"inertia tensor must be positive semi-definite, eigenvalues "
+                        f"{np.round(np.linalg.eigvalsh(I), 12).tolist()} kg m^2",
+                    )
+                )
             _check_vec(p.com, (3,), (*loc, "parts", k, "com"), "centre of mass", problems)
     if problems:
         raise ArmModelError(problems, source)
@@ -501,8 +557,7 @@ def build_chain(joints: Sequence[Joint], links: Sequence[Link], *, gravity=(0.0,
         h[i] = lk.mass * c
         Io[i] = Ic + lk.mass * (c @ c * np.eye(3) - np.outer(c, c))
         prev_B = B
-    arrays = ChainArrays(*(_ro(x) for x in (Rp, pp, axis)), _ro_int(kind),
-                         *(_ro(x) for x in (mass, h, Io, Bs, g)))
+    arrays = ChainArrays(*(_ro(x) for x in (Rp, pp, axis)), _ro_int(kind), *(_ro(x) for x in (mass, h, Io, Bs, g)))
     return SerialChain(name, joints, links, _ro(g), _ro(Tb), arrays, description)
 
 
@@ -526,8 +581,18 @@ def _ro_int(a):
     return a
 
 
-def dh_chain(rows, links=None, *, convention: str = "standard", types=None, names=None,
-             gravity=(0.0, 0.0, -9.81), base=None, name: str = "arm", description: str = "") -> SerialChain:
+def dh_chain(
+    rows,
+    links=None,
+    *,
+    convention: str = "standard",
+    types=None,
+    names=None,
+    gravity=(0.0, 0.0, -9.81),
+    base=None,
+    name: str = "arm",
+    description: str = "",
+) -> SerialChain:
     """A serial chain from a DH table.
 
     Parameters
@@ -551,20 +616,23 @@ def dh_chain(rows, links=None, *, convention: str = "standard", types=None, name
     """
     rows = np.asarray(rows, dtype=float)
     if rows.ndim != 2 or rows.shape[1] != 4:
-        raise ArmModelError([Problem(("dh",), f"a DH table has rows (a, alpha, d, theta): expected shape (n, 4), "
-                                              f"got {rows.shape}")])
+        raise ArmModelError(
+            [Problem(("dh",), f"a DH table has rows (a, alpha, d, theta): expected shape (n, 4), got {rows.shape}")]
+        )
     if convention not in ("standard", "modified"):
         raise ArmModelError([Problem(("convention",), f"choose 'standard' or 'modified', got {convention!r}")])
     n = len(rows)
     types = list(types) if types is not None else ["revolute"] * n
     names = list(names) if names is not None else [f"q{i + 1}" for i in range(n)]
     if len(types) != n or len(names) != n:
-        raise ArmModelError([Problem(("types" if len(types) != n else "names",),
-                                     f"expected {n} entries, one per DH row")])
+        raise ArmModelError(
+            [Problem(("types" if len(types) != n else "names",), f"expected {n} entries, one per DH row")]
+        )
     links = list(links) if links is not None else [link(f"link{i + 1}") for i in range(n)]
     joints = [dh_joint(names[i], types[i], *rows[i], convention=convention) for i in range(n)]
-    links = [lk if lk.name else Link(f"link{i + 1}", lk.parts, lk.mass, lk.com, lk.inertia)
-             for i, lk in enumerate(links)]
+    links = [
+        lk if lk.name else Link(f"link{i + 1}", lk.parts, lk.mass, lk.com, lk.inertia) for i, lk in enumerate(links)
+    ]
     return build_chain(joints, links, gravity=gravity, base=base, name=name, description=description)
 
 
@@ -578,24 +646,35 @@ def as_states(chain: SerialChain, **arrays):
         try:
             x = np.asarray(a, dtype=float)
         except (TypeError, ValueError):
-            raise StateError(f"{name} must be an array of numbers with last axis of length {n} "
-                             f"(one value per joint), got {a!r}") from None
+            raise StateError(
+                f"{name} must be an array of numbers with last axis of length {n} (one value per joint), got {a!r}"
+            ) from None
         if x.ndim == 0 or x.shape[-1] != n:
-            raise StateError(f"{name} must have a last axis of length {n} (one value per joint of "
-                             f"{chain.name!r}: {', '.join(chain.joint_names)}), got shape {x.shape}")
+            raise StateError(
+                f"{name} must have a last axis of length {n} (one value per joint of "
+                f"{chain.name!r}: {', '.join(chain.joint_names)}), got shape {x.shape}"
+            )
         if not np.all(np.isfinite(x)):
             bad = np.argwhere(~np.isfinite(x))[0]
-            raise StateError(f"{name} must be finite; found {x[tuple(bad)]} at index {tuple(bad.tolist())} "
-                             f"(joint {chain.joint_names[bad[-1]]!r})")
+            raise StateError(
+                f"{name} must be finite; found {x[tuple(bad)]} at index {tuple(bad.tolist())} "
+                f"(joint {chain.joint_names[bad[-1]]!r})"
+            )
         out[name] = x
     try:
         shape = np.broadcast_shapes(*(x.shape for x in out.values()))
     except ValueError:
-        raise StateError("the batch shapes of " + ", ".join(f"{k} {v.shape}" for k, v in out.items())
-                         + " do not broadcast") from None
+        raise StateError(
+            "the batch shapes of " + ", ".join(f"{k} {v.shape}" for k, v in out.items()) + " do not broadcast"
+        ) from None
     # plain writeable contiguous arrays: numba compiles read-only (broadcast) views as another,
     # much slower type
-    flat = {k: (np.ascontiguousarray(v.reshape(-1, n)) if v.shape == shape and v.flags.writeable
-                else np.array(np.broadcast_to(v, shape).reshape(-1, n), order="C"))
-            for k, v in out.items()}
+    flat = {
+        k: (
+            np.ascontiguousarray(v.reshape(-1, n))
+            if v.shape == shape and v.flags.writeable
+            else np.array(np.broadcast_to(v, shape).reshape(-1, n), order="C")
+        )
+        for k, v in out.items()
+    }
     return shape[:-1], flat

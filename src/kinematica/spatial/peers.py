@@ -30,8 +30,17 @@ def to_rtb(chain):
 
     links = []
     for j, lk in zip(chain.joints, chain.links):
-        kw = dict(a=j.dh.a, alpha=j.dh.alpha, m=lk.mass, r=np.array(lk.com), I=np.array(lk.inertia),
-                  Jm=0.0, G=1.0, B=0.0, Tc=[0.0, 0.0])
+        kw = dict(
+            a=j.dh.a,
+            alpha=j.dh.alpha,
+            m=lk.mass,
+            r=np.array(lk.com),
+            I=np.array(lk.inertia),
+            Jm=0.0,
+            G=1.0,
+            B=0.0,
+            Tc=[0.0, 0.0],
+        )
         if j.type == "revolute":
             links.append(rtb.RevoluteDH(d=j.dh.d, offset=j.dh.theta, **kw))
         else:

@@ -6,8 +6,8 @@ from the chain (:func:`pd_gravity_controller`, :func:`computed_torque_controller
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -15,8 +15,15 @@ from scipy.integrate import solve_ivp
 from .dynamics import forward_dynamics, gravity_torques, inverse_dynamics, kinetic_energy, potential_energy
 from .model import SerialChain, StateError
 
-__all__ = ["simulate", "SimulationResult", "pd_gravity_controller", "computed_torque_controller",
-           "quintic_trajectory", "sinusoidal_trajectory", "Trajectory"]
+__all__ = [
+    "simulate",
+    "SimulationResult",
+    "pd_gravity_controller",
+    "computed_torque_controller",
+    "quintic_trajectory",
+    "sinusoidal_trajectory",
+    "Trajectory",
+]
 
 
 @dataclass(frozen=True)
@@ -66,8 +73,19 @@ def _effort(chain, torque):
     return lambda t, q, qd: arr
 
 
-def simulate(chain: SerialChain, q0, qd0, t_span, torque=None, *, t_eval=None, method: str = "DOP853",
-             rtol: float = 1e-10, atol: float = 1e-10, max_step: float = np.inf) -> SimulationResult:
+def simulate(
+    chain: SerialChain,
+    q0,
+    qd0,
+    t_span,
+    torque=None,
+    *,
+    t_eval=None,
+    method: str = "DOP853",
+    rtol: float = 1e-10,
+    atol: float = 1e-10,
+    max_step: float = np.inf,
+) -> SimulationResult:
     """Integrate the equations of motion from (q0, qd0) under efforts.
 
     Parameters
@@ -95,13 +113,24 @@ def simulate(chain: SerialChain, q0, qd0, t_span, torque=None, *, t_eval=None, m
         tau = np.asarray(f(t, q, qd), dtype=float)
         return np.concatenate([qd, forward_dynamics(chain, q, qd, tau)])
 
-    sol = solve_ivp(rhs, t_span, np.concatenate([q0, qd0]), method=method, t_eval=t_eval, rtol=rtol, atol=atol,
-                    max_step=max_step)
+    sol = solve_ivp(
+        rhs, t_span, np.concatenate([q0, qd0]), method=method, t_eval=t_eval, rtol=rtol, atol=atol, max_step=max_step
+    )
     q, qd = sol.y[:n].T, sol.y[n:].T
     tau = np.array([np.asarray(f(t, a, b), float) for t, a, b in zip(sol.t, q, qd)]).reshape(len(sol.t), n)
     qdd = forward_dynamics(chain, q, qd, tau) if len(sol.t) else np.zeros((0, n))
-    return SimulationResult(sol.t, q, qd, qdd, tau, kinetic_energy(chain, q, qd), potential_energy(chain, q),
-                            bool(sol.success), str(sol.message), int(sol.nfev))
+    return SimulationResult(
+        sol.t,
+        q,
+        qd,
+        qdd,
+        tau,
+        kinetic_energy(chain, q, qd),
+        potential_energy(chain, q),
+        bool(sol.success),
+        str(sol.message),
+        int(sol.nfev),
+    )
 
 
 Trajectory = Callable[[float], tuple]

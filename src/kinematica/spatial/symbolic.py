@@ -32,8 +32,9 @@ from __future__ import annotations
 
 import inspect
 from collections import defaultdict
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from typing import Any, Callable, Mapping
+from typing import Any
 
 import numpy as np
 import sympy as sp
@@ -156,8 +157,11 @@ class ChainDescription:
     def __post_init__(self):
         object.__setattr__(self, "links", tuple(self.links))
         object.__setattr__(self, "gravity", _vec3(self.gravity, "gravity"))
-        problems = [Problem(("links", i), f"expected a LinkDescription, got {type(l).__name__}")
-                    for i, l in enumerate(self.links) if not isinstance(l, LinkDescription)]
+        problems = [
+            Problem(("links", i), f"expected a LinkDescription, got {type(l).__name__}")
+            for i, l in enumerate(self.links)
+            if not isinstance(l, LinkDescription)
+        ]
         if not self.links:
             problems.append(Problem(("links",), "a chain needs at least one joint"))
         if problems:
@@ -171,7 +175,9 @@ class ChainDescription:
 
 _ALIASES = {
     "links": ("links", "joints", "rows", "dh"),
-    "a": ("a",), "alpha": ("alpha",), "d": ("d",),
+    "a": ("a",),
+    "alpha": ("alpha",),
+    "d": ("d",),
     "theta": ("theta", "theta_offset", "offset"),
     "joint": ("joint", "kind", "joint_type", "type"),
     "mass": ("mass", "m"),
@@ -214,8 +220,14 @@ def as_description(chain) -> ChainDescription:
         return as_description(chain.symbolic_description())
     rows = _get(chain, "links")
     if rows is None:
-        raise ModelError([Problem((), f"{type(chain).__name__} exposes no DH rows "
-                                      f"(expected one of the attributes {_ALIASES['links']})")])
+        raise ModelError(
+            [
+                Problem(
+                    (),
+                    f"{type(chain).__name__} exposes no DH rows (expected one of the attributes {_ALIASES['links']})",
+                )
+            ]
+        )
     links, problems = [], []
     for i, r in enumerate(rows):
         if isinstance(r, LinkDescription):
@@ -225,12 +237,20 @@ def as_description(chain) -> ChainDescription:
         kind = getattr(kind, "value", getattr(kind, "name", kind)) if not isinstance(kind, str) else kind
         kind = {"r": "revolute", "p": "prismatic"}.get(str(kind).lower(), str(kind).lower())
         try:
-            links.append(LinkDescription(
-                a=_get(r, "a", 0), alpha=_get(r, "alpha", 0), d=_get(r, "d", 0),
-                theta=_get(r, "theta", 0), joint=kind, mass=_get(r, "mass", 0),
-                com=_get(r, "com", (0, 0, 0)), inertia=_get(r, "inertia", np.zeros((3, 3))),
-                point_masses=tuple(_get(r, "point_masses", ()) or ()),
-                name=str(_get(r, "name", "") or "")))
+            links.append(
+                LinkDescription(
+                    a=_get(r, "a", 0),
+                    alpha=_get(r, "alpha", 0),
+                    d=_get(r, "d", 0),
+                    theta=_get(r, "theta", 0),
+                    joint=kind,
+                    mass=_get(r, "mass", 0),
+                    com=_get(r, "com", (0, 0, 0)),
+                    inertia=_get(r, "inertia", np.zeros((3, 3))),
+                    point_masses=tuple(_get(r, "point_masses", ()) or ()),
+                    name=str(_get(r, "name", "") or ""),
+                )
+            )
         except (TypeError, ValueError) as e:
             problems.append(Problem(("links", i), str(e)))
     if problems:
@@ -301,6 +321,7 @@ def _undouble(e, qs):
     formulas into products of ``sin``/``cos`` of consecutive sums (``sin 2q2 -> 2 s2 c2``,
     ``cos 2(q2+q3) -> 1 - 2 s23²``, ``sin(2q2 + q3) -> s2 c23 + c2 s23``), the memo's forms.
     """
+
     def rewrite(f):
         arg = f.args[0]
         try:
@@ -317,7 +338,7 @@ def _undouble(e, qs):
             k, sign = [-v for v in k], (-1 if f.func is sp.sin else 1)
         elif not all(v >= 0 for v in k):
             return f
-        blocks = [sp.Add(*qs[i:j + 1]) for i, j in _blocks([int(v) for v in k])]
+        blocks = [sp.Add(*qs[i : j + 1]) for i, j in _blocks([int(v) for v in k])]
         if len(blocks) == 1:
             return sign * f.func(blocks[0])
         return sign * _addition(f.func, blocks)
@@ -329,7 +350,7 @@ def _addition(func, blocks):
     if len(blocks) == 1:
         return func(blocks[0])
     a, rest = blocks[0], blocks[1:]
-    if len(rest) == 1 and rest[0] == a:           # double angle
+    if len(rest) == 1 and rest[0] == a:  # double angle
         return 2 * sp.sin(a) * sp.cos(a) if func is sp.sin else 1 - 2 * sp.sin(a) ** 2
     sa, ca = sp.sin(a), sp.cos(a)
     sb, cb = _addition(sp.sin, rest), _addition(sp.cos, rest)
@@ -380,8 +401,16 @@ class SymbolicDynamics:
     def _terms(self):
         n = self.n
         yield "inertia", [((i, j), self.mass_matrix[i, j]) for i in range(n) for j in range(i, n)]
-        yield "velocity", [((i, j, k), self.coriolis[i, j, k]) for i in range(n)
-                           for j in range(n) for k in range(j, n) if self.coriolis[i, j, k] != 0]
+        yield (
+            "velocity",
+            [
+                ((i, j, k), self.coriolis[i, j, k])
+                for i in range(n)
+                for j in range(n)
+                for k in range(j, n)
+                if self.coriolis[i, j, k] != 0
+            ],
+        )
         yield "gravity", [((i,), self.gravity[i]) for i in range(n)]
 
     def _masses(self):
@@ -440,15 +469,19 @@ class SymbolicDynamics:
         sub = _abbreviations(self.q) if abbreviate else {}
         name = self.description.name or "chain"
         kinds = ", ".join(f"{i + 1}:{l.joint[0].upper()}" for i, l in enumerate(self.description.links))
-        lines = [f"Equations of motion of {name} ({self.n} joints; {kinds})",
-                 "tau_i = G_i + sum_j I_ij qdd_j + sum_j sum_{k>=j} C_ijk qd_j qd_k",
-                 "  C_ijk for j <= k: C_ijj = Gamma_ijj (centrifugal), C_ijk = 2 Gamma_ijk (Coriolis),",
-                 "  Gamma_ijk = (dM_ij/dq_k + dM_ik/dq_j - dM_jk/dq_i)/2"]
+        lines = [
+            f"Equations of motion of {name} ({self.n} joints; {kinds})",
+            "tau_i = G_i + sum_j I_ij qdd_j + sum_j sum_{k>=j} C_ijk qd_j qd_k",
+            "  C_ijk for j <= k: C_ijj = Gamma_ijj (centrifugal), C_ijk = 2 Gamma_ijk (Coriolis),",
+            "  Gamma_ijk = (dM_ij/dq_k + dM_ik/dq_j - dM_jk/dq_i)/2",
+        ]
         if abbreviate:
             lines.append("  notation: sN = sin(qN), cN = cos(qN), sNM = sin(qN + qM), ...")
-        heads = {"inertia": "Inertia I_ij = M_ij (symmetric; upper triangle):",
-                 "velocity": "Velocity-product coefficients C_ijk (non-zero only):",
-                 "gravity": "Gravity G_i = dV/dq_i:"}
+        heads = {
+            "inertia": "Inertia I_ij = M_ij (symmetric; upper triangle):",
+            "velocity": "Velocity-product coefficients C_ijk (non-zero only):",
+            "gravity": "Gravity G_i = dV/dq_i:",
+        }
         labels = {"inertia": "I", "velocity": "C", "gravity": "G"}
         for kind, items in self._terms():
             lines += ["", heads[kind]]
@@ -467,8 +500,7 @@ class SymbolicDynamics:
         labels = {"inertia": "I", "velocity": "C", "gravity": "G"}
         for kind, items in self._terms():
             for idx, e in items:
-                rows.append(f"{labels[kind]}_{{{''.join(str(i + 1) for i in idx)}}} &= "
-                            f"{self._format(e, sub, True)}")
+                rows.append(f"{labels[kind]}_{{{''.join(str(i + 1) for i in idx)}}} &= {self._format(e, sub, True)}")
         for i in range(self.n):
             pieces = self._torque_pieces(i, sub, True)
             rows.append(f"\\tau_{{{i + 1}}} &= " + (" \\\\\n&\\quad + ".join(pieces) if pieces else "0"))
@@ -477,8 +509,7 @@ class SymbolicDynamics:
     def _torque_collected(self, i):
         terms = [self.gravity[i]]
         terms += [self.mass_matrix[i, j] * self.qdd[j] for j in range(self.n)]
-        terms += [self.coriolis[i, j, k] * self.qd[j] * self.qd[k]
-                  for j in range(self.n) for k in range(j, self.n)]
+        terms += [self.coriolis[i, j, k] * self.qd[j] * self.qd[k] for j in range(self.n) for k in range(j, self.n)]
         return sp.Add(*[t for t in terms if t != 0])
 
     # ---- numerics
@@ -517,16 +548,21 @@ class SymbolicDynamics:
         tau.__doc__ = f"Joint forces of {self.description.name or 'the chain'}, shape (..., {n})."
         return tau
 
-    def substitute(self, values: Mapping) -> "SymbolicDynamics":
+    def substitute(self, values: Mapping) -> SymbolicDynamics:
         """The same equations with some parameters replaced by numbers or expressions."""
         subs = _param_subs(self.parameters, values, partial=True)
         rep = lambda e: e.xreplace(subs)  # noqa: E731
         arr = lambda A: sp.ImmutableDenseNDimArray(A.applyfunc(rep))  # noqa: E731
         mat = lambda A: sp.ImmutableMatrix(A.applyfunc(rep))  # noqa: E731
-        new = dict(mass_matrix=mat(self.mass_matrix), christoffel=arr(self.christoffel),
-                   coriolis=arr(self.coriolis), gravity=mat(self.gravity),
-                   kinetic_energy=rep(self.kinetic_energy), potential_energy=rep(self.potential_energy),
-                   torque=mat(self.torque))
+        new = dict(
+            mass_matrix=mat(self.mass_matrix),
+            christoffel=arr(self.christoffel),
+            coriolis=arr(self.coriolis),
+            gravity=mat(self.gravity),
+            kinetic_energy=rep(self.kinetic_energy),
+            potential_energy=rep(self.potential_energy),
+            torque=mat(self.torque),
+        )
         syms = set().union(*(sp.sympify(v).free_symbols for v in new.values() if hasattr(v, "free_symbols")))
         params = tuple(sorted(syms - set(self.q) - set(self.qd) - set(self.qdd), key=str))
         return SymbolicDynamics(self.description, self.q, self.qd, self.qdd, parameters=params, **new)
@@ -560,7 +596,7 @@ def _abbreviations(qs, latex=False):
     sub = {}
     for i in range(n):
         for j in range(i, n):
-            arg = sp.Add(*qs[i:j + 1])
+            arg = sp.Add(*qs[i : j + 1])
             tag = "".join(str(k + 1) for k in range(i, j + 1))
             if latex:
                 sub[sp.sin(arg)] = sp.Symbol(f"s_{{{tag}}}")
@@ -607,7 +643,7 @@ def derive(description, *, simplify: bool = True) -> SymbolicDynamics:
     # whichever form is shorter (see _simplify).
     body_simp = (lambda e: _simplify(e, q)) if simplify else sp.expand
     T = sp.eye(4)
-    axes = []   # z_{i-1} of joint i, base frame
+    axes = []  # z_{i-1} of joint i, base frame
     M = sp.zeros(n, n)
     V = sp.Integer(0)
     for i, link in enumerate(desc.links):
@@ -615,7 +651,8 @@ def derive(description, *, simplify: bool = True) -> SymbolicDynamics:
         theta = link.theta + (q[i] if link.joint == "revolute" else 0)
         d = link.d + (q[i] if link.joint == "prismatic" else 0)
         T = (T * dh_transform(link.a, link.alpha, d, theta)).applyfunc(
-            lambda e: sp.trigsimp(sp.expand(e)) if simplify else sp.expand(e))
+            lambda e: sp.trigsimp(sp.expand(e)) if simplify else sp.expand(e)
+        )
         R, o = T[:3, :3], T[:3, 3]
         Jw = sp.zeros(3, n)
         for j, (kind, z) in enumerate(axes):
@@ -649,16 +686,30 @@ def derive(description, *, simplify: bool = True) -> SymbolicDynamics:
                 cor[i, j, k] = e if j == k else simp(2 * e)
     qdv = sp.Matrix(qd)
     KE = sp.expand((qdv.T * M * qdv)[0, 0] / 2)
-    tau = sp.Matrix([G[i] + sum(M[i, j] * qdd[j] for j in range(n))
-                     + sum(cor[i, j, k] * qd[j] * qd[k] for j in range(n) for k in range(j, n))
-                     for i in range(n)])
+    tau = sp.Matrix(
+        [
+            G[i]
+            + sum(M[i, j] * qdd[j] for j in range(n))
+            + sum(cor[i, j, k] * qd[j] * qd[k] for j in range(n) for k in range(j, n))
+            for i in range(n)
+        ]
+    )
     syms = set(M.free_symbols) | set(G.free_symbols) | set(V.free_symbols)
     params = tuple(sorted(syms - set(q), key=str))
     return SymbolicDynamics(
-        description=desc, q=q, qd=qd, qdd=qdd, mass_matrix=sp.ImmutableMatrix(M),
-        christoffel=sp.ImmutableDenseNDimArray(gam), coriolis=sp.ImmutableDenseNDimArray(cor),
-        gravity=sp.ImmutableMatrix(G), kinetic_energy=KE, potential_energy=V,
-        torque=sp.ImmutableMatrix(tau), parameters=params)
+        description=desc,
+        q=q,
+        qd=qd,
+        qdd=qdd,
+        mass_matrix=sp.ImmutableMatrix(M),
+        christoffel=sp.ImmutableDenseNDimArray(gam),
+        coriolis=sp.ImmutableDenseNDimArray(cor),
+        gravity=sp.ImmutableMatrix(G),
+        kinetic_energy=KE,
+        potential_energy=V,
+        torque=sp.ImmutableMatrix(tau),
+        parameters=params,
+    )
 
 
 def print_equations(chain_or_description, *, abbreviate: bool = True, latex: bool = False) -> str:
@@ -667,8 +718,7 @@ def print_equations(chain_or_description, *, abbreviate: bool = True, latex: boo
     ``chain_or_description`` is a :class:`ChainDescription`, a :class:`SymbolicDynamics`,
     or any object :func:`as_description` reads (e.g. the numeric ``SerialChain``).
     """
-    dyn = chain_or_description if isinstance(chain_or_description, SymbolicDynamics) \
-        else derive(chain_or_description)
+    dyn = chain_or_description if isinstance(chain_or_description, SymbolicDynamics) else derive(chain_or_description)
     return dyn.latex(abbreviate) if latex else dyn.text(abbreviate)
 
 
@@ -732,16 +782,29 @@ def horn_chain(params: Mapping | None = None, *, d2=0, d3=0, name: str | None = 
     """
     p = _horn_params(params)
     links = (
-        LinkDescription(a=0, alpha=-sp.pi / 2, d=0, theta=0, mass=0,
-                        inertia=np.diag([0, p["I1"], 0]), name="column"),
-        LinkDescription(a=p["a2"], alpha=0, d=d2, theta=-sp.pi / 2, mass=p["m2"],
-                        com=(-p["a2"] / 2, 0, 0),
-                        inertia=np.diag([0, p["m2"] * p["a2"] ** 2 / 12, p["m2"] * p["a2"] ** 2 / 12]),
-                        point_masses=((p["M2"], (0, 0, 0)),), name="upper arm"),
-        LinkDescription(a=p["a3"], alpha=0, d=d3, theta=0, mass=p["m3"],
-                        com=(-p["a3"] / 2, 0, 0),
-                        inertia=np.diag([0, p["m3"] * p["a3"] ** 2 / 12, p["m3"] * p["a3"] ** 2 / 12]),
-                        point_masses=((p["M3"], (0, 0, 0)),), name="forearm"),
+        LinkDescription(a=0, alpha=-sp.pi / 2, d=0, theta=0, mass=0, inertia=np.diag([0, p["I1"], 0]), name="column"),
+        LinkDescription(
+            a=p["a2"],
+            alpha=0,
+            d=d2,
+            theta=-sp.pi / 2,
+            mass=p["m2"],
+            com=(-p["a2"] / 2, 0, 0),
+            inertia=np.diag([0, p["m2"] * p["a2"] ** 2 / 12, p["m2"] * p["a2"] ** 2 / 12]),
+            point_masses=((p["M2"], (0, 0, 0)),),
+            name="upper arm",
+        ),
+        LinkDescription(
+            a=p["a3"],
+            alpha=0,
+            d=d3,
+            theta=0,
+            mass=p["m3"],
+            com=(-p["a3"] / 2, 0, 0),
+            inertia=np.diag([0, p["m3"] * p["a3"] ** 2 / 12, p["m3"] * p["a3"] ** 2 / 12]),
+            point_masses=((p["M3"], (0, 0, 0)),),
+            name="forearm",
+        ),
     )
     default = "Horn's three-link chain" + (" with offsets" if (d2 != 0 or d3 != 0) else "")
     return ChainDescription(links, gravity=(p["g1"], p["g2"], p["g3"]), name=name or default)
@@ -804,8 +867,11 @@ def horn_memo_terms(params: Mapping | None = None, q=None) -> HornMemoTerms:
     s23, c23 = sin(q2 + q3), cos(q2 + q3)
     I1, m2, a2, m3, a3, M2, M3 = (p[k] for k in ("I1", "m2", "a2", "m3", "a3", "M2", "M3"))
     g1, g2, g3 = p["g1"], p["g2"], p["g3"]
-    half, third = (sp.Rational(1, 2), sp.Rational(1, 3)) if symbolic or any(
-        isinstance(v, sp.Basic) for v in p.values()) else (0.5, 1 / 3)
+    half, third = (
+        (sp.Rational(1, 2), sp.Rational(1, 3))
+        if symbolic or any(isinstance(v, sp.Basic) for v in p.values())
+        else (0.5, 1 / 3)
+    )
 
     # Column (p. 11): T11 = I1 θ̈1.
     # Link 2 (p. 14): K2 = (m2 a2²/6)(θ̇2² + s2² θ̇1²)
@@ -814,39 +880,48 @@ def horn_memo_terms(params: Mapping | None = None, q=None) -> HornMemoTerms:
     #                                 + a2² θ̇2² + (a3²/3)(θ̇2+θ̇3)² + a2 a3 c3 θ̇2 (θ̇2+θ̇3)]
     # End of link 2, M2 (p. 24): |v|² = a2² (θ̇2² + s2² θ̇1²)
     # Load M3 (p. 25): |v|² = (a2 s2 + a3 s23)² θ̇1² + a2² θ̇2² + a3² (θ̇2+θ̇3)² + 2 a2 a3 c3 θ̇2 (θ̇2+θ̇3)
-    rho3 = a2 * s2 + a3 * s23          # horizontal reach of the load
-    z3 = a2 * c2 + a3 * c23            # height of the load
+    rho3 = a2 * s2 + a3 * s23  # horizontal reach of the load
+    z3 = a2 * c2 + a3 * c23  # height of the load
     inertia = {
-        (1, 1): I1 + m2 * third * a2 ** 2 * s2 ** 2
-        + m3 * (a2 ** 2 * s2 ** 2 + a2 * a3 * s2 * s23 + third * a3 ** 2 * s23 ** 2)
-        + M2 * a2 ** 2 * s2 ** 2 + M3 * rho3 ** 2,
-        (1, 2): 0 * s2, (1, 3): 0 * s2,
-        (2, 2): m2 * third * a2 ** 2 + m3 * (a2 ** 2 + a2 * a3 * c3 + third * a3 ** 2)
-        + M2 * a2 ** 2 + M3 * (a2 ** 2 + 2 * a2 * a3 * c3 + a3 ** 2),
-        (2, 3): m3 * (half * a2 * a3 * c3 + third * a3 ** 2) + M3 * a3 * (a2 * c3 + a3),
-        (3, 3): m3 * third * a3 ** 2 + M3 * a3 ** 2,
+        (1, 1): I1
+        + m2 * third * a2**2 * s2**2
+        + m3 * (a2**2 * s2**2 + a2 * a3 * s2 * s23 + third * a3**2 * s23**2)
+        + M2 * a2**2 * s2**2
+        + M3 * rho3**2,
+        (1, 2): 0 * s2,
+        (1, 3): 0 * s2,
+        (2, 2): m2 * third * a2**2
+        + m3 * (a2**2 + a2 * a3 * c3 + third * a3**2)
+        + M2 * a2**2
+        + M3 * (a2**2 + 2 * a2 * a3 * c3 + a3**2),
+        (2, 3): m3 * (half * a2 * a3 * c3 + third * a3**2) + M3 * a3 * (a2 * c3 + a3),
+        (3, 3): m3 * third * a3**2 + M3 * a3**2,
     }
     for i, j in list(inertia):
         inertia[(j, i)] = inertia[(i, j)]
     # Coriolis (θ̇1θ̇2, θ̇1θ̇3 in T1 — the ice skater) and centrifugal (θ̇1², θ̇2² in T2, T3).
     coriolis = {
-        (1, 1, 2): 2 * m2 * third * a2 ** 2 * s2 * c2
-        + m3 * (2 * a2 ** 2 * s2 * c2 + a2 * a3 * (c2 * s23 + s2 * c23) + 2 * third * a3 ** 2 * s23 * c23)
-        + 2 * M2 * a2 ** 2 * s2 * c2 + 2 * M3 * rho3 * z3,
-        (1, 1, 3): m3 * (a2 * a3 * s2 * c23 + 2 * third * a3 ** 2 * s23 * c23) + 2 * M3 * a3 * c23 * rho3,
-        (2, 1, 1): -(m2 * third * a2 ** 2 * s2 * c2
-                     + m3 * (a2 ** 2 * s2 * c2 + half * a2 * a3 * (c2 * s23 + s2 * c23) + third * a3 ** 2 * s23 * c23)
-                     + M2 * a2 ** 2 * s2 * c2 + M3 * rho3 * z3),
+        (1, 1, 2): 2 * m2 * third * a2**2 * s2 * c2
+        + m3 * (2 * a2**2 * s2 * c2 + a2 * a3 * (c2 * s23 + s2 * c23) + 2 * third * a3**2 * s23 * c23)
+        + 2 * M2 * a2**2 * s2 * c2
+        + 2 * M3 * rho3 * z3,
+        (1, 1, 3): m3 * (a2 * a3 * s2 * c23 + 2 * third * a3**2 * s23 * c23) + 2 * M3 * a3 * c23 * rho3,
+        (2, 1, 1): -(
+            m2 * third * a2**2 * s2 * c2
+            + m3 * (a2**2 * s2 * c2 + half * a2 * a3 * (c2 * s23 + s2 * c23) + third * a3**2 * s23 * c23)
+            + M2 * a2**2 * s2 * c2
+            + M3 * rho3 * z3
+        ),
         (2, 2, 3): -(m3 + 2 * M3) * a2 * a3 * s3,
         (2, 3, 3): -(m3 * half + M3) * a2 * a3 * s3,
-        (3, 1, 1): -(m3 * (half * a2 * a3 * s2 * c23 + third * a3 ** 2 * s23 * c23) + M3 * a3 * c23 * rho3),
+        (3, 1, 1): -(m3 * (half * a2 * a3 * s2 * c23 + third * a3**2 * s23 * c23) + M3 * a3 * c23 * rho3),
         (3, 2, 2): (m3 * half + M3) * a2 * a3 * s3,
     }
     # Gravity (pp. 22, 27): P = −g·(m2 r2 + m3 r3 + M2 r_M2 + M3 r_M3), G_i = ∂P/∂θ_i.
-    w2 = (m2 * half + m3 + M2 + M3) * a2     # first moment about the shoulder along link 2
-    w3 = (m3 * half + M3) * a3               # first moment about the elbow along link 3
-    reach = w2 * s2 + w3 * s23               # Σ m × horizontal distance from the column
-    gh = g1 * c1 + g2 * s1                   # gravity along the arm's horizontal direction
+    w2 = (m2 * half + m3 + M2 + M3) * a2  # first moment about the shoulder along link 2
+    w3 = (m3 * half + M3) * a3  # first moment about the elbow along link 3
+    reach = w2 * s2 + w3 * s23  # Σ m × horizontal distance from the column
+    gh = g1 * c1 + g2 * s1  # gravity along the arm's horizontal direction
     gravity = {
         1: (g1 * s1 - g2 * c1) * reach,
         2: -gh * (w2 * c2 + w3 * c23) + g3 * (w2 * s2 + w3 * s23),

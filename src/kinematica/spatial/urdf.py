@@ -52,27 +52,27 @@ def check_urdf_structure(path: str | os.PathLike) -> None:
     except OSError as exc:
         raise MechanismFileError([Problem((), f"cannot read the file: {exc}")], source) from None
     if size > MAX_URDF_BYTES:
-        raise MechanismFileError([Problem((), f"the file is {size} bytes; at most {MAX_URDF_BYTES} are read")],
-                                 source)
+        raise MechanismFileError([Problem((), f"the file is {size} bytes; at most {MAX_URDF_BYTES} are read")], source)
     try:
         data = path.read_bytes()
     except OSError as exc:
         raise MechanismFileError([Problem((), f"cannot read the file: {exc}")], source) from None
     if b"<!DOCTYPE" in data or b"<!ENTITY" in data:
         raise MechanismFileError([Problem((), "DTDs and entities are not allowed in a URDF")], source)
-    parser = etree.XMLParser(recover=False, resolve_entities=False, no_network=True, huge_tree=False,
-                             load_dtd=False)
+    parser = etree.XMLParser(recover=False, resolve_entities=False, no_network=True, huge_tree=False, load_dtd=False)
     try:
         root = etree.fromstring(data, parser)
     except etree.XMLSyntaxError as exc:
-        line, col = (exc.position if getattr(exc, "position", None) else (getattr(exc, "lineno", None), None))
+        line, col = exc.position if getattr(exc, "position", None) else (getattr(exc, "lineno", None), None)
         where = f" (line {line}, column {col})" if col is not None else ""
         msg = (exc.msg or str(exc)).strip()
-        raise MechanismFileError([Problem((), f"the URDF is not well-formed XML{where}: {msg}", line)],
-                                 source) from None
+        raise MechanismFileError(
+            [Problem((), f"the URDF is not well-formed XML{where}: {msg}", line)], source
+        ) from None
     if root.tag != "robot":
-        raise MechanismFileError([Problem((), f"the root element is <{root.tag}>, expected <robot>",
-                                          root.sourceline)], source)
+        raise MechanismFileError(
+            [Problem((), f"the root element is <{root.tag}>, expected <robot>", root.sourceline)], source
+        )
     problems: list[Problem] = []
     links: dict[str, int] = {}
     for el in root.findall("link"):
@@ -80,8 +80,11 @@ def check_urdf_structure(path: str | os.PathLike) -> None:
         if not name:
             problems.append(Problem(("link",), "a <link> without a name", el.sourceline))
         elif name in links:
-            problems.append(Problem(("link", name), f"a second link named {name!r} (the first is on line "
-                                                    f"{links[name]})", el.sourceline))
+            problems.append(
+                Problem(
+                    ("link", name), f"a second link named {name!r} (the first is on line {links[name]})", el.sourceline
+                )
+            )
         else:
             links[name] = el.sourceline
     parent_of: dict[str, tuple[str, str]] = {}
@@ -93,8 +96,11 @@ def check_urdf_structure(path: str | os.PathLike) -> None:
             problems.append(Problem(("joint",), "a <joint> without a name", line))
             continue
         if jname in joints:
-            problems.append(Problem(("joint", jname), f"a second joint named {jname!r} (the first is on line "
-                                                      f"{joints[jname]})", line))
+            problems.append(
+                Problem(
+                    ("joint", jname), f"a second joint named {jname!r} (the first is on line {joints[jname]})", line
+                )
+            )
             continue
         joints[jname] = line
         if not el.get("type"):
@@ -108,8 +114,13 @@ def check_urdf_structure(path: str | os.PathLike) -> None:
                 continue
             if lk not in links:
                 close = difflib.get_close_matches(lk, list(links), n=1)
-                problems.append(Problem(("joint", jname, end), f"the {end} link {lk!r} does not exist"
-                                        + (f" (did you mean {close[0]!r}?)" if close else ""), sub.sourceline))
+                problems.append(
+                    Problem(
+                        ("joint", jname, end),
+                        f"the {end} link {lk!r} does not exist" + (f" (did you mean {close[0]!r}?)" if close else ""),
+                        sub.sourceline,
+                    )
+                )
                 continue
             ends[end] = lk
         if len(ends) != 2:
@@ -119,9 +130,14 @@ def check_urdf_structure(path: str | os.PathLike) -> None:
             problems.append(Problem(("joint", jname), f"the joint connects the link {child!r} to itself", line))
             continue
         if child in parent_of:
-            problems.append(Problem(("joint", jname, "child"),
-                                    f"the link {child!r} already has the parent joint {parent_of[child][0]!r}: a "
-                                    "link with two parents (a closed loop) is not a tree", line))
+            problems.append(
+                Problem(
+                    ("joint", jname, "child"),
+                    f"the link {child!r} already has the parent joint {parent_of[child][0]!r}: a "
+                    "link with two parents (a closed loop) is not a tree",
+                    line,
+                )
+            )
             continue
         parent_of[child] = (jname, parent)
     # a closed loop through parents only: walk up from every link, at most len(links) steps
@@ -132,11 +148,15 @@ def check_urdf_structure(path: str | os.PathLike) -> None:
             seen.append(cur)
             cur = parent_of[cur][1]
         if cur in seen and cur not in reported:
-            loop = seen[seen.index(cur):]
+            loop = seen[seen.index(cur) :]
             reported.update(loop)
-            problems.append(Problem(("joint", parent_of[cur][0]),
-                                    "the joints form a closed loop through the links " + " -> ".join(loop),
-                                    joints.get(parent_of[cur][0])))
+            problems.append(
+                Problem(
+                    ("joint", parent_of[cur][0]),
+                    "the joints form a closed loop through the links " + " -> ".join(loop),
+                    joints.get(parent_of[cur][0]),
+                )
+            )
     if not links and not problems:
         problems.append(Problem(("link",), "the URDF has no links", root.sourceline))
     if problems:
@@ -154,8 +174,12 @@ def _value_problems(robot) -> list[Problem]:
         if j.origin is not None:
             o = np.asarray(j.origin, dtype=float)
             if not np.all(np.isfinite(o)) or np.max(np.abs(o[:3, 3])) > MAX_URDF_COORDINATE:
-                out.append(Problem(("joint", j.name, "origin"), f"the origin must be finite and within "
-                                   f"{MAX_URDF_COORDINATE:g} m, got xyz {o[:3, 3].tolist()}"))
+                out.append(
+                    Problem(
+                        ("joint", j.name, "origin"),
+                        f"the origin must be finite and within {MAX_URDF_COORDINATE:g} m, got xyz {o[:3, 3].tolist()}",
+                    )
+                )
         if j.axis is not None and not np.all(np.isfinite(np.asarray(j.axis, dtype=float))):
             out.append(Problem(("joint", j.name, "axis"), f"the axis must be finite, got {list(j.axis)}"))
     for lk in robot.links:
@@ -195,8 +219,9 @@ def load_urdf(path: str | os.PathLike, *, gravity=(0.0, 0.0, -9.81)) -> SerialCh
         raise MechanismFileError([Problem((), "no such file")], source)
     check_urdf_structure(path)
     try:
-        robot = yourdfpy.URDF.load(str(path), load_meshes=False, build_scene_graph=False,
-                                   build_collision_scene_graph=False).robot
+        robot = yourdfpy.URDF.load(
+            str(path), load_meshes=False, build_scene_graph=False, build_collision_scene_graph=False
+        ).robot
     except Exception as exc:  # noqa: BLE001 - lxml/yourdfpy raise many kinds
         raise MechanismFileError([Problem((), f"the URDF does not parse: {exc}")], source) from None
     problems = _value_problems(robot)
@@ -210,16 +235,25 @@ def load_urdf(path: str | os.PathLike, *, gravity=(0.0, 0.0, -9.81)) -> SerialCh
         children.setdefault(j.parent, []).append(j)
         child_names.add(j.child)
         if j.type not in ("revolute", "continuous", "prismatic", "fixed"):
-            problems.append(Problem(("joint", j.name, "type"),
-                                    f"joint type {j.type!r} is not supported; use revolute, continuous, "
-                                    f"prismatic or fixed"))
+            problems.append(
+                Problem(
+                    ("joint", j.name, "type"),
+                    f"joint type {j.type!r} is not supported; use revolute, continuous, prismatic or fixed",
+                )
+            )
     roots = [n for n in links if n not in child_names]
     if len(roots) != 1:
         problems.append(Problem(("link",), f"expected one root link, found {roots}"))
     for parent, js in children.items():
         if len(js) > 1:
-            problems.append(Problem(("link", parent), "the chain branches here (children: "
-                                    + ", ".join(j.name for j in js) + "); only serial chains are supported"))
+            problems.append(
+                Problem(
+                    ("link", parent),
+                    "the chain branches here (children: "
+                    + ", ".join(j.name for j in js)
+                    + "); only serial chains are supported",
+                )
+            )
     if problems:
         raise MechanismFileError(problems, source)
 
@@ -258,8 +292,18 @@ def load_urdf(path: str | os.PathLike, *, gravity=(0.0, 0.0, -9.81)) -> SerialCh
             lim = None
             if j.limit is not None and j.type != "continuous" and j.limit.lower is not None:
                 lim = (float(j.limit.lower), float(j.limit.upper))
-            joints.append(Joint(j.name, "prismatic" if j.type == "prismatic" else "revolute",
-                                _ro(pending @ O), _ro(axis / nrm), _ro(np.eye(4)), 0.0, None, lim))
+            joints.append(
+                Joint(
+                    j.name,
+                    "prismatic" if j.type == "prismatic" else "revolute",
+                    _ro(pending @ O),
+                    _ro(axis / nrm),
+                    _ro(np.eye(4)),
+                    0.0,
+                    None,
+                    lim,
+                )
+            )
             pending = np.eye(4)
             cur_name = j.child
             cur_parts = parts_of(links[j.child], np.eye(4))
@@ -269,8 +313,7 @@ def load_urdf(path: str | os.PathLike, *, gravity=(0.0, 0.0, -9.81)) -> SerialCh
         raise MechanismFileError([Problem(("joint",), "the URDF has no revolute or prismatic joint")], source)
     chain_links.append(link(cur_name, cur_parts))
     try:
-        return build_chain(joints, chain_links, gravity=gravity, base=base, name=robot.name or path.stem,
-                           source=source)
+        return build_chain(joints, chain_links, gravity=gravity, base=base, name=robot.name or path.stem, source=source)
     except MechanismFileError:
         raise
     except Exception as exc:  # ArmModelError: re-raise with the file named

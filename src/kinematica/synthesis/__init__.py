@@ -13,19 +13,33 @@ from .defects import DefectReport, four_bar_defects
 from .design import FourBarDesign, SliderCrankDesign, SynthesisError
 from .function import chebyshev_spacing, four_bar_function, slider_crank_function
 from .motion import (
-                     burmester_curves,
-                     burmester_points,
-                     motion_four_bar,
-                     poles,
-                     three_position,
-                     three_position_dyad,
-                     two_position,
-                     two_position_dyad,
+    burmester_curves,
+    burmester_points,
+    motion_four_bar,
+    poles,
+    three_position,
+    three_position_dyad,
+    two_position,
+    two_position_dyad,
 )
 from .path import path_four_bar
 
 __all__ = [
-    "DefectReport", "FourBarDesign", "SliderCrankDesign", "SynthesisError", "burmester_curves", "burmester_points",
-    "chebyshev_spacing", "four_bar_defects", "four_bar_function", "motion_four_bar", "path_four_bar", "poles",
-    "slider_crank_function", "three_position", "three_position_dyad", "two_position", "two_position_dyad",
+    "DefectReport",
+    "FourBarDesign",
+    "SliderCrankDesign",
+    "SynthesisError",
+    "burmester_curves",
+    "burmester_points",
+    "chebyshev_spacing",
+    "four_bar_defects",
+    "four_bar_function",
+    "motion_four_bar",
+    "path_four_bar",
+    "poles",
+    "slider_crank_function",
+    "three_position",
+    "three_position_dyad",
+    "two_position",
+    "two_position_dyad",
 ]

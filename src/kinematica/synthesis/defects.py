@@ -89,11 +89,18 @@ class DefectReport:
 
     def to_dict(self) -> dict:
         """Plain data for JSON/YAML reports."""
-        return {"circuit": self.circuit, "branch": self.branch, "order": self.order,
-                "circuits": list(self.circuits), "branches": list(self.branches),
-                "input_angles_deg": [math.degrees(v) for v in self.input_angles],
-                "direction": self.direction, "kind": self.kind, "messages": list(self.messages),
-                "unassembled": list(self.unassembled)}
+        return {
+            "circuit": self.circuit,
+            "branch": self.branch,
+            "order": self.order,
+            "circuits": list(self.circuits),
+            "branches": list(self.branches),
+            "input_angles_deg": [math.degrees(v) for v in self.input_angles],
+            "direction": self.direction,
+            "kind": self.kind,
+            "messages": list(self.messages),
+            "unassembled": list(self.unassembled),
+        }
 
 
 def _strictly_increasing(u):
@@ -135,12 +142,14 @@ def four_bar_defects(O2, O4, A, B, *, rtol: float = 1e-7) -> DefectReport:
     scale = d + a[0] + b[0] + c[0]
     for name, v in (("crank", a), ("coupler", b), ("rocker", c)):
         if np.ptp(v) > rtol * scale:
-            raise SynthesisError(f"the positions are not of one linkage: the {name} length varies from "
-                                 f"{v.min():.9g} m to {v.max():.9g} m")
+            raise SynthesisError(
+                f"the positions are not of one linkage: the {name} length varies from "
+                f"{v.min():.9g} m to {v.max():.9g} m"
+            )
     cls = classify_four_bar(d, float(a[0]), float(b[0]), float(c[0]))
     gamma = math.atan2(O4[1] - O2[1], O4[0] - O2[0])
     phi = np.arctan2(A[:, 1] - O2[1], A[:, 0] - O2[0]) - gamma
-    phi = np.pi - np.mod(np.pi - phi, TWO_PI)                      # (-pi, pi]
+    phi = np.pi - np.mod(np.pi - phi, TWO_PI)  # (-pi, pi]
     u, w = O4 - A, B - A
     cross = u[:, 0] * w[:, 1] - u[:, 1] * w[:, 0]
     sigma = np.where(cross >= 0, 1, -1)
@@ -163,14 +172,18 @@ def four_bar_defects(O2, O4, A, B, *, rtol: float = 1e-7) -> DefectReport:
     circuit = len(set(circuits)) > 1
     branch = False
     if circuit:
-        msgs.append(f"circuit defect: the positions lie on {len(set(circuits))} circuits "
-                    f"(circuit of each position: {list(circuits)}); the linkage must be taken apart to reach them all")
+        msgs.append(
+            f"circuit defect: the positions lie on {len(set(circuits))} circuits "
+            f"(circuit of each position: {list(circuits)}); the linkage must be taken apart to reach them all"
+        )
     else:
         branch = len(set(sigma.tolist())) > 1
         if branch:
-            msgs.append("branch defect: the positions lie on both branches of one circuit "
-                        f"(branch of each position: {['open' if s > 0 else 'crossed' for s in sigma]}), separated "
-                        "by a toggle position the crank cannot drive through")
+            msgs.append(
+                "branch defect: the positions lie on both branches of one circuit "
+                f"(branch of each position: {['open' if s > 0 else 'crossed' for s in sigma]}), separated "
+                "by a toggle position the crank cannot drive through"
+            )
     order, direction = False, 0
     if not (circuit or branch) and n >= 2:
         if cls.input_turns_fully:
@@ -189,9 +202,21 @@ def four_bar_defects(O2, O4, A, B, *, rtol: float = 1e-7) -> DefectReport:
                 direction = -1
         order = direction == 0
         if order:
-            msgs.append("order defect: turning either way the crank meets the positions in another order "
-                        f"(crank angles from the ground line: {[round(math.degrees(x), 4) for x in phi]} deg)")
+            msgs.append(
+                "order defect: turning either way the crank meets the positions in another order "
+                f"(crank angles from the ground line: {[round(math.degrees(x), 4) for x in phi]} deg)"
+            )
     elif n == 1:
         direction = 1
-    return DefectReport(circuit, branch, order, circuits, tuple(int(s) for s in sigma), phi, direction, cls.kind,
-                        cls.input_turns_fully, msgs)
+    return DefectReport(
+        circuit,
+        branch,
+        order,
+        circuits,
+        tuple(int(s) for s in sigma),
+        phi,
+        direction,
+        cls.kind,
+        cls.input_turns_fully,
+        msgs,
+    )

@@ -41,8 +41,10 @@ def _circle_circle(p1, r1, p2, r2, left: bool):
     a = 0.5 + (r1 * r1 - r2 * r2) / (2 * d2)
     h2 = r1 * r1 / d2 - a * a
     if not h2 >= -1e-12:
-        raise SynthesisError(f"the linkage cannot be assembled at its sketch position (circles of radius {r1:.6g} m "
-                             f"and {r2:.6g} m, {math.sqrt(d2):.6g} m apart, do not meet)")
+        raise SynthesisError(
+            f"the linkage cannot be assembled at its sketch position (circles of radius {r1:.6g} m "
+            f"and {r2:.6g} m, {math.sqrt(d2):.6g} m apart, do not meet)"
+        )
     h = math.sqrt(max(h2, 0.0)) * (1 if left else -1)
     return np.array([p1[0] + a * dx - h * dy, p1[1] + a * dy + h * dx])
 
@@ -149,9 +151,17 @@ class FourBarDesign:
             ``theta3``, ``theta4`` (rad) and ``transmission`` (rad), shape (...); NaN where
             the linkage does not assemble.
         """
-        s = cf.four_bar(self.ground, self.crank, self.coupler, self.rocker, np.asarray(theta2, dtype=float),
-                        branch=branch or self.branch, ground_angle=self.ground_angle,
-                        coupler_point=self.coupler_point, engine="numpy")
+        s = cf.four_bar(
+            self.ground,
+            self.crank,
+            self.coupler,
+            self.rocker,
+            np.asarray(theta2, dtype=float),
+            branch=branch or self.branch,
+            ground_angle=self.ground_angle,
+            coupler_point=self.coupler_point,
+            engine="numpy",
+        )
         o = np.asarray(self.O2, dtype=float)
         out = {"A": s.A + o, "B": s.B + o, "theta3": s.theta3, "theta4": s.theta4, "transmission": s.transmission}
         if s.C is not None:
@@ -239,8 +249,9 @@ class FourBarDesign:
             return dataclasses.replace(rep, messages=[msg] + rep.messages, unassembled=bad)
 
         cls = self.classify()
-        return DefectReport(False, False, False, (), (), np.full(len(th), np.nan), 0, cls.kind,
-                            cls.input_turns_fully, [msg], bad)
+        return DefectReport(
+            False, False, False, (), (), np.full(len(th), np.nan), 0, cls.kind, cls.input_turns_fully, [msg], bad
+        )
 
 
 @dataclass(frozen=True)
@@ -299,8 +310,15 @@ class SliderCrankDesign:
         from ..model.catalogue import slider_crank
 
         try:
-            return slider_crank(self.crank, self.rod, self.offset, theta=f"{self.theta!r} rad", branch=self.branch,
-                                speed=self.speed, name=name)
+            return slider_crank(
+                self.crank,
+                self.rod,
+                self.offset,
+                theta=f"{self.theta!r} rad",
+                branch=self.branch,
+                speed=self.speed,
+                name=name,
+            )
         except ValueError as exc:
             raise SynthesisError(str(exc)) from None
 

@@ -218,11 +218,20 @@ class FunctionSynthesis:
     def summary(self) -> dict:
         """Plain data: the design, K, the precision points and the largest structural error."""
         d = self.design
-        out = {"kind": self.kind, "K": [float(k) for k in self.K], "x_points": [float(v) for v in self.x_points],
-               "max_structural_error": self.structural_error().max_abs}
+        out = {
+            "kind": self.kind,
+            "K": [float(k) for k in self.K],
+            "x_points": [float(v) for v in self.x_points],
+            "max_structural_error": self.structural_error().max_abs,
+        }
         if self.kind == "four_bar":
-            out.update(lengths=d.lengths, O2=list(d.O2), O4=list(d.O4), branch=d.branch,
-                       defects=self.defects.to_dict() if self.defects else None)
+            out.update(
+                lengths=d.lengths,
+                O2=list(d.O2),
+                O4=list(d.O4),
+                branch=d.branch,
+                defects=self.defects.to_dict() if self.defects else None,
+            )
         else:
             out.update(crank=d.crank, rod=d.rod, offset=d.offset, branch=d.branch)
         return out
@@ -239,8 +248,9 @@ def _check_ranges(f, x_range, *named):
     if not (np.isfinite(y0) and np.isfinite(y1)):
         raise SynthesisError(f"f is not finite at the ends of the range: f({x0}) = {y0}, f({x1}) = {y1}")
     if y0 == y1:
-        raise SynthesisError(f"f(x_start) = f(x_end) = {y0}: the output range is empty, so y cannot be mapped "
-                             "onto the output")
+        raise SynthesisError(
+            f"f(x_start) = f(x_end) = {y0}: the output range is empty, so y cannot be mapped onto the output"
+        )
     return x0, x1
 
 
@@ -250,8 +260,9 @@ def _points(x0, x1, points, n):
     else:
         xp = chebyshev_spacing(x0, x1, n)
     if len(xp) < 3:
-        raise SynthesisError(f"function generation needs at least 3 precision points (3 unknowns K1, K2, K3); "
-                             f"got {len(xp)}")
+        raise SynthesisError(
+            f"function generation needs at least 3 precision points (3 unknowns K1, K2, K3); got {len(xp)}"
+        )
     if len(np.unique(xp)) != len(xp):
         raise SynthesisError(f"the precision points must differ; got {xp.tolist()}")
     return xp
@@ -261,8 +272,10 @@ def _solve_K(M, rhs, what):
     M, rhs = np.asarray(M), np.asarray(rhs)
     if len(M) == 3:
         if np.linalg.cond(M) > 1e12:
-            raise SynthesisError(f"the {what} equations of the precision points are singular (they do not fix "
-                                 "K1, K2, K3); choose other points or ranges")
+            raise SynthesisError(
+                f"the {what} equations of the precision points are singular (they do not fix "
+                "K1, K2, K3); choose other points or ranges"
+            )
         K = np.linalg.solve(M, rhs)
     else:
         K, _, rank, _ = np.linalg.lstsq(M, rhs, rcond=None)
@@ -271,8 +284,17 @@ def _solve_K(M, rhs, what):
     return K, M @ K - rhs
 
 
-def four_bar_function(f, x_range, theta2_range, theta4_range, *, n_points: int = 3, points=None,
-                      ground: float = 1.0, ground_angle: float = 0.0) -> FunctionSynthesis:
+def four_bar_function(
+    f,
+    x_range,
+    theta2_range,
+    theta4_range,
+    *,
+    n_points: int = 3,
+    points=None,
+    ground: float = 1.0,
+    ground_angle: float = 0.0,
+) -> FunctionSynthesis:
     """A four-bar function generator by Freudenstein's equation.
 
     Parameters
@@ -322,8 +344,10 @@ def four_bar_function(f, x_range, theta2_range, theta4_range, *, n_points: int =
     a, c = d / K1, d / K2
     b2 = a * a + c * c + d * d - 2 * a * c * K3
     if not b2 > 0:
-        raise SynthesisError(f"no real linkage meets these precision points: the coupler length squared is "
-                             f"{b2:.6g} m² (K = {K1:.6g}, {K2:.6g}, {K3:.6g}); choose other angle ranges")
+        raise SynthesisError(
+            f"no real linkage meets these precision points: the coupler length squared is "
+            f"{b2:.6g} m² (K = {K1:.6g}, {K2:.6g}, {K3:.6g}); choose other angle ranges"
+        )
     sa, sc = (0.0 if a > 0 else math.pi), (0.0 if c > 0 else math.pi)
     g = float(ground_angle)
     in_abs = (t2[0] + sa + g, t2[1] + sa + g)
@@ -336,16 +360,16 @@ def four_bar_function(f, x_range, theta2_range, theta4_range, *, n_points: int =
     for br in ("open", "crossed"):
         th = probe.solve(th2_abs, branch=br)["theta4"]
         branches.append(np.abs(np.pi - np.mod(np.pi - (th - th4_abs), TWO_PI)))
-    branches = np.where(np.nan_to_num(branches[0], nan=np.inf) <= np.nan_to_num(branches[1], nan=np.inf),
-                        "open", "crossed")
+    branches = np.where(
+        np.nan_to_num(branches[0], nan=np.inf) <= np.nan_to_num(branches[1], nan=np.inf), "open", "crossed"
+    )
     names, counts = np.unique(branches, return_counts=True)
     main = str(names[np.argmax(counts)]) if len(xp) > 3 else str(branches[0])
     tmp = FourBarDesign((0.0, 0.0), O4, abs(a), math.sqrt(b2), abs(c), in_abs[0], main)
     defects = tmp.defects(th2_abs, branches=list(branches))
     direction = 1 if t2[1] > t2[0] else -1
     design = FourBarDesign((0.0, 0.0), O4, abs(a), math.sqrt(b2), abs(c), in_abs[0], main, direction=direction)
-    return FunctionSynthesis("four_bar", design, K, xp, th2_abs, th4_abs, res, (x0, x1), in_abs, out_abs, f,
-                             defects)
+    return FunctionSynthesis("four_bar", design, K, xp, th2_abs, th4_abs, res, (x0, x1), in_abs, out_abs, f, defects)
 
 
 def slider_crank_function(f, x_range, theta2_range, s_range, *, n_points: int = 3, points=None) -> FunctionSynthesis:
@@ -391,8 +415,10 @@ def slider_crank_function(f, x_range, theta2_range, s_range, *, n_points: int = 
     e = K2 / K1
     b2 = a * a + e * e - K3
     if not b2 > 0:
-        raise SynthesisError(f"no real slider-crank meets these precision points: the rod length squared is "
-                             f"{b2:.6g} m²; choose other ranges")
+        raise SynthesisError(
+            f"no real slider-crank meets these precision points: the rod length squared is "
+            f"{b2:.6g} m²; choose other ranges"
+        )
     shift = 0.0 if a > 0 else math.pi
     A_x = a * np.cos(th2)
     right = s - A_x
@@ -401,9 +427,11 @@ def slider_crank_function(f, x_range, theta2_range, s_range, *, n_points: int = 
     elif np.all(right < 0):
         branch = "left"
     else:
-        raise SynthesisError("the precision points put the slider on both sides of the crank pin (a branch "
-                             "defect); choose other ranges")
+        raise SynthesisError(
+            "the precision points put the slider on both sides of the crank pin (a branch defect); choose other ranges"
+        )
     direction = 1 if t2[1] > t2[0] else -1
     design = SliderCrankDesign(abs(a), math.sqrt(b2), float(e), t2[0] + shift, branch, direction)
-    return FunctionSynthesis("slider_crank", design, K, xp, th2 + shift, s, res, (x0, x1),
-                             (t2[0] + shift, t2[1] + shift), sr, f, None)
+    return FunctionSynthesis(
+        "slider_crank", design, K, xp, th2 + shift, s, res, (x0, x1), (t2[0] + shift, t2[1] + shift), sr, f, None
+    )

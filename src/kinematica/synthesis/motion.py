@@ -188,8 +188,10 @@ def two_position_dyad(poses, circle_point, centre_near) -> Dyad:
     A = _c(moving_point(P, circle_point))
     mid, t = 0.5 * (A[0] + A[1]), A[1] - A[0]
     if abs(t) < 1e-12 * (1 + abs(mid)):
-        raise SynthesisError(f"the circle point {list(circle_point)} does not move between the two poses "
-                             "(it is the pole): choose another")
+        raise SynthesisError(
+            f"the circle point {list(circle_point)} does not move between the two poses "
+            "(it is the pole): choose another"
+        )
     n = 1j * t / abs(t)
     g = _c(centre_near)
     c = mid + n * ((g - mid) * n.conjugate()).real
@@ -222,13 +224,17 @@ def three_position_dyad(poses, *, circle_point=None, centre_point=None) -> Dyad:
     if circle_point is not None:
         c = _circumcentre(_c(moving_point(P, circle_point)))
         if not np.isfinite(c):
-            raise SynthesisError(f"the three positions of the circle point {list(circle_point)} are collinear: "
-                                 "its centre point is at infinity (a slider); choose another")
+            raise SynthesisError(
+                f"the three positions of the circle point {list(circle_point)} are collinear: "
+                "its centre point is at infinity (a slider); choose another"
+            )
         return Dyad((float(c.real), float(c.imag)), tuple(float(v) for v in circle_point))
     c = _circumcentre(_c(inverted_point(P, centre_point)))
     if not np.isfinite(c):
-        raise SynthesisError(f"the inverted positions of the centre point {list(centre_point)} are collinear: "
-                             "its circle point is at infinity; choose another")
+        raise SynthesisError(
+            f"the inverted positions of the centre point {list(centre_point)} are collinear: "
+            "its circle point is at infinity; choose another"
+        )
     return Dyad(tuple(float(v) for v in centre_point), (float(c.real), float(c.imag)))
 
 
@@ -292,8 +298,10 @@ def motion_four_bar(poses, crank: Dyad, rocker: Dyad) -> MotionSynthesis:
     for nm, dy, pts in (("crank", crank, A), ("rocker", rocker, B)):
         r = np.hypot(*(pts - np.array(dy.centre)).T)
         if np.ptp(r) > 1e-8 * scale:
-            raise SynthesisError(f"the {nm} dyad does not fit the poses: its length varies from {r.min():.9g} m to "
-                                 f"{r.max():.9g} m over them")
+            raise SynthesisError(
+                f"the {nm} dyad does not fit the poses: its length varies from {r.min():.9g} m to "
+                f"{r.max():.9g} m over them"
+            )
     if np.hypot(*(O4 - O2)) < 1e-12 * scale:
         raise SynthesisError("the two dyads have the same centre point; choose different ones")
     if np.hypot(*(B[0] - A[0])) < 1e-12 * scale:
@@ -306,8 +314,17 @@ def motion_four_bar(poses, crank: Dyad, rocker: Dyad) -> MotionSynthesis:
     th3 = math.atan2(B[0, 1] - A[0, 1], B[0, 0] - A[0, 0])
     cp = (float(np.hypot(*(p1 - A[0]))), float(math.atan2(p1[1] - A[0, 1], p1[0] - A[0, 0]) - th3))
     defects = four_bar_defects(O2, O4, A, B)
-    design = FourBarDesign(tuple(O2), tuple(O4), crank.crank, float(np.hypot(*(B[0] - A[0]))), rocker.crank,
-                           float(th2[0]), branches[0], cp, direction=defects.direction or 1)
+    design = FourBarDesign(
+        tuple(O2),
+        tuple(O4),
+        crank.crank,
+        float(np.hypot(*(B[0] - A[0]))),
+        rocker.crank,
+        float(th2[0]),
+        branches[0],
+        cp,
+        direction=defects.direction or 1,
+    )
     return MotionSynthesis(P, (crank, rocker), design, th2, branches, defects)
 
 
@@ -360,6 +377,7 @@ def three_position(poses, *, circle_points=None, centre_points=None) -> MotionSy
 
 # ------------------------------------------------------------------ Burmester theory
 
+
 def _standard_form(P):
     """alpha_j, delta_j (j = 2..n) of the poses."""
     z = P[:, 0] + 1j * P[:, 1]
@@ -399,7 +417,7 @@ def _solve_WZ(alpha, delta, betas):
     """W, Z from the dyad equations for the rotations betas (shape (..., k)), by least squares."""
     Ma = np.exp(1j * betas) - 1
     Mb = np.broadcast_to(np.exp(1j * alpha[: betas.shape[-1]]) - 1, Ma.shape)
-    M = np.stack([Ma, Mb], axis=-1)                     # (..., k, 2)
+    M = np.stack([Ma, Mb], axis=-1)  # (..., k, 2)
     rhs = np.broadcast_to(delta[: betas.shape[-1]], Ma.shape)[..., None]
     with np.errstate(all="ignore"):
         ok = np.all(np.isfinite(M), axis=(-1, -2))
@@ -455,8 +473,10 @@ class BurmesterCurves:
         _, c0, c1 = _curves(self.poses, np.array([float(beta2)]))
         c0, c1 = c0[solution, 0], c1[solution, 0]
         if not (np.isfinite(c0) and np.isfinite(c1)):
-            raise SynthesisError(f"no dyad of solution {solution} at beta2 = {math.degrees(beta2):.6g} deg "
-                                 "(the compatibility triangle does not close there)")
+            raise SynthesisError(
+                f"no dyad of solution {solution} at beta2 = {math.degrees(beta2):.6g} deg "
+                "(the compatibility triangle does not close there)"
+            )
         return Dyad((float(c0.real), float(c0.imag)), (float(c1.real), float(c1.imag)))
 
 
@@ -464,7 +484,7 @@ def _curves(P, beta2):
     alpha, delta = _standard_form(P)
     D1, C = _cofactors(alpha, delta, (0, 1, 2))
     b3, b4 = _betas_four(D1, C, beta2)
-    betas = np.stack([np.broadcast_to(beta2, b3.shape), b3, b4], axis=-1)   # (2, m, 3)
+    betas = np.stack([np.broadcast_to(beta2, b3.shape), b3, b4], axis=-1)  # (2, m, 3)
     W, Z, _ = _solve_WZ(alpha, delta, betas)
     p1 = P[0, 0] + 1j * P[0, 1]
     return betas, p1 - W - Z, p1 - Z

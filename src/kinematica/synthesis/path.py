@@ -38,8 +38,15 @@ from .design import TWO_PI, FourBarDesign, SynthesisError
 __all__ = ["GRASHOF_TYPES", "PathSynthesis", "evaluate_population", "path_four_bar"]
 
 #: the Grashof types a design can be asked to be ("input-turns": crank-rocker or double-crank)
-GRASHOF_TYPES = ("crank-rocker", "double-crank", "rocker-crank", "double-rocker", "grashof", "non-grashof",
-                 "input-turns")
+GRASHOF_TYPES = (
+    "crank-rocker",
+    "double-crank",
+    "rocker-crank",
+    "double-rocker",
+    "grashof",
+    "non-grashof",
+    "input-turns",
+)
 
 #: weight of the constraint penalties against the (dimensionless) distance
 PENALTY = 10.0
@@ -103,6 +110,7 @@ class PathSynthesis:
 
 # --------------------------------------------------------------------- evaluation
 
+
 def _unpack(X):
     """Geometry of a population X (P, k): O2 (P, 2), d, gamma, a, b, c, dist, ang (P,)."""
     O2 = X[:, 0:2]
@@ -118,8 +126,17 @@ def _solve_pop(X, theta, branch):
     O2, d, g, a, b, c, dist, ang = _unpack(X)
     col = lambda v: v[:, None]
     with np.errstate(all="ignore"):
-        s = cf.four_bar(col(d), col(a), col(b), col(c), theta, branch=branch, ground_angle=col(g),
-                        coupler_point=(col(dist), col(ang)), engine="numpy")
+        s = cf.four_bar(
+            col(d),
+            col(a),
+            col(b),
+            col(c),
+            theta,
+            branch=branch,
+            ground_angle=col(g),
+            coupler_point=(col(dist), col(ang)),
+            engine="numpy",
+        )
     return s.C + O2[:, None, :], s.transmission
 
 
@@ -128,8 +145,8 @@ def _seg_dist(curve, T):
     and the index of the nearest vertex, (P, n)."""
     p0 = curve
     p1 = np.roll(curve, -1, axis=1)
-    e = p1 - p0                                               # (P, m, 2)
-    w = T[None, None, :, :] - p0[:, :, None, :]               # (P, m, n, 2)
+    e = p1 - p0  # (P, m, 2)
+    w = T[None, None, :, :] - p0[:, :, None, :]  # (P, m, n, 2)
     ee = np.einsum("pmk,pmk->pm", e, e)[:, :, None]
     with np.errstate(all="ignore"):
         t = np.clip(np.einsum("pmnk,pmk->pmn", w, e) / ee, 0.0, 1.0)
@@ -146,10 +163,15 @@ def _grashof_penalty(d, a, b, c, kind, L):
     if kind is None:
         return 0.0
     Ls = np.sort(np.stack([d, a, b, c]), axis=0)
-    g1 = (Ls[0] + Ls[3] - Ls[1] - Ls[2]) / L                 # < 0: Grashof
+    g1 = (Ls[0] + Ls[3] - Ls[1] - Ls[2]) / L  # < 0: Grashof
     lo = lambda *v: np.minimum.reduce(v)
-    shortest = {"crank-rocker": a - lo(d, b, c), "double-crank": d - lo(a, b, c), "rocker-crank": c - lo(d, a, b),
-                "double-rocker": b - lo(d, a, c), "input-turns": np.minimum(a, d) - lo(b, c)}
+    shortest = {
+        "crank-rocker": a - lo(d, b, c),
+        "double-crank": d - lo(a, b, c),
+        "rocker-crank": c - lo(d, a, b),
+        "double-rocker": b - lo(d, a, c),
+        "input-turns": np.minimum(a, d) - lo(b, c),
+    }
     if kind == "grashof":
         return np.maximum(g1, 0)
     if kind == "non-grashof":
@@ -219,7 +241,7 @@ class _Problem:
             dist = np.linalg.norm(diff, axis=-1)
             nan_frac = np.mean(~np.isfinite(C[:, :, 0]), axis=1)
             dist = np.where(np.isfinite(dist), dist, 10 * self.L)
-            err = np.sqrt(np.mean(dist ** 2, axis=1)) / self.L
+            err = np.sqrt(np.mean(dist**2, axis=1)) / self.L
             pen = 10 * nan_frac
             work_mu = mu[:, n:]
         if self.min_transmission is not None:
@@ -259,8 +281,9 @@ def _region(reg, name, default):
         (x0, x1), (y0, y1) = reg
         x0, x1, y0, y1 = map(float, (x0, x1, y0, y1))
     except (TypeError, ValueError):
-        raise SynthesisError(f"the pivot region of {name} must be ((x_min, x_max), (y_min, y_max)), m; got {reg!r}") \
-            from None
+        raise SynthesisError(
+            f"the pivot region of {name} must be ((x_min, x_max), (y_min, y_max)), m; got {reg!r}"
+        ) from None
     if not (x0 < x1 and y0 < y1):
         raise SynthesisError(f"the pivot region of {name} is empty: x in [{x0}, {x1}], y in [{y0}, {y1}] m")
     return [(x0, x1), (y0, y1)]
@@ -269,14 +292,28 @@ def _region(reg, name, default):
 def _design_from(x, branch, direction=1, theta=None):
     O2, O4 = (float(x[0]), float(x[1])), (float(x[2]), float(x[3]))
     cp = (float(math.hypot(x[7], x[8])), float(math.atan2(x[8], x[7])))
-    return FourBarDesign(O2, O4, float(x[4]), float(x[5]), float(x[6]), float(theta), branch, cp,
-                         direction=direction)
+    return FourBarDesign(O2, O4, float(x[4]), float(x[5]), float(x[6]), float(theta), branch, cp, direction=direction)
 
 
-def path_four_bar(targets, *, timing=None, pivot_regions=None, length_bounds=None, grashof=None,
-                  min_transmission=None, max_length_ratio=None, ordered=True, samples: int = 90,
-                  popsize: int = 15, maxiter: int = 300, seed=None, tol: float = 1e-3, polish: bool = True,
-                  n_polish: int = 8, de_tol: float = 1e-8) -> PathSynthesis:
+def path_four_bar(
+    targets,
+    *,
+    timing=None,
+    pivot_regions=None,
+    length_bounds=None,
+    grashof=None,
+    min_transmission=None,
+    max_length_ratio=None,
+    ordered=True,
+    samples: int = 90,
+    popsize: int = 15,
+    maxiter: int = 300,
+    seed=None,
+    tol: float = 1e-3,
+    polish: bool = True,
+    n_polish: int = 8,
+    de_tol: float = 1e-8,
+) -> PathSynthesis:
     """Synthesise a four-bar whose coupler point passes through (or near) target points.
 
     Parameters
@@ -372,9 +409,19 @@ def path_four_bar(targets, *, timing=None, pivot_regions=None, length_bounds=Non
     prob = _Problem(T, tau, int(samples), grashof, min_transmission, max_length_ratio, bool(ordered), L)
 
     rng = np.random.default_rng(seed)
-    res = differential_evolution(evaluate_population, bounds, args=(prob,), popsize=popsize, maxiter=maxiter,
-                                 rng=rng, tol=de_tol, polish=False, vectorized=True, updating="deferred",
-                                 init="latinhypercube")
+    res = differential_evolution(
+        evaluate_population,
+        bounds,
+        args=(prob,),
+        popsize=popsize,
+        maxiter=maxiter,
+        rng=rng,
+        tol=de_tol,
+        polish=False,
+        vectorized=True,
+        updating="deferred",
+        init="latinhypercube",
+    )
     x = np.array(res.x)
     f_best = float(prob.objective(x[None])[0])
     branch = prob.best_branch(x)
@@ -397,7 +444,7 @@ def path_four_bar(targets, *, timing=None, pivot_regions=None, length_bounds=Non
         pop = np.asarray(getattr(res, "population", x[None]))
         en = np.asarray(getattr(res, "population_energies", [f_best]))
         starts = [x] + [pop[i] for i in np.argsort(en)[:n_polish] if not np.allclose(pop[i], x)]
-        for xs in starts[:max(n_polish, 1)]:
+        for xs in starts[: max(n_polish, 1)]:
             br = prob.best_branch(xs)
             th0 = angles_of(xs, br)
             z0 = np.concatenate([np.clip(xs[:9], lo, hi), th0 if tau is None else [xs[9]]])
@@ -413,8 +460,15 @@ def path_four_bar(targets, *, timing=None, pivot_regions=None, length_bounds=Non
                 return np.where(np.isfinite(r), r, 10.0)
 
             try:
-                ls = least_squares(resid, z0, bounds=(lo_z, hi_z), xtol=1e-15, ftol=1e-15, gtol=1e-15,
-                                   max_nfev=(100 if tau is not None else 20) * len(z0))
+                ls = least_squares(
+                    resid,
+                    z0,
+                    bounds=(lo_z, hi_z),
+                    xtol=1e-15,
+                    ftol=1e-15,
+                    gtol=1e-15,
+                    max_nfev=(100 if tau is not None else 20) * len(z0),
+                )
             except ValueError:
                 continue
             xz = ls.x[:9] if tau is None else ls.x[:10]
@@ -428,9 +482,11 @@ def path_four_bar(targets, *, timing=None, pivot_regions=None, length_bounds=Non
     design0 = _design_from(x, branch, 1, th_t[0])
     Ls = sorted(design0.lengths.values())
     if not Ls[3] < Ls[0] + Ls[1] + Ls[2]:
-        raise SynthesisError("no four-bar within the bounds reaches the targets: the best design found cannot even "
-                             f"close its loop (links {', '.join(f'{v:.4g}' for v in Ls)} m); the targets are out of "
-                             "reach -- widen the pivot regions or the length bounds")
+        raise SynthesisError(
+            "no four-bar within the bounds reaches the targets: the best design found cannot even "
+            f"close its loop (links {', '.join(f'{v:.4g}' for v in Ls)} m); the targets are out of "
+            "reach -- widen the pivot regions or the length bounds"
+        )
     C = design0.solve(th_t)["C"]
     errors = np.linalg.norm(C - T, axis=1)
     errors = np.where(np.isfinite(errors), errors, np.inf)
@@ -442,14 +498,18 @@ def path_four_bar(targets, *, timing=None, pivot_regions=None, length_bounds=Non
     cons = _constraint_report(design, prob, th_t, tau)
     max_err = float(errors.max())
     ok = max_err <= tol and all(c["ok"] for c in cons.values())
-    msg = (f"the coupler point passes within {max_err:.3g} m of every target" if max_err <= tol else
-           f"the best design misses a target by {max_err:.3g} m (more than tol = {tol:g} m): the targets may be "
-           "out of reach of a four-bar under these constraints")
+    msg = (
+        f"the coupler point passes within {max_err:.3g} m of every target"
+        if max_err <= tol
+        else f"the best design misses a target by {max_err:.3g} m (more than tol = {tol:g} m): the targets may be "
+        "out of reach of a four-bar under these constraints"
+    )
     bad = [k for k, c in cons.items() if not c["ok"]]
     if bad:
         msg += f"; constraints not met: {', '.join(bad)}"
-    return PathSynthesis(design, T, th_t, errors, max_err, cons, defects, bool(ok), msg, int(res.nfev),
-                         int(res.nit), f_best, tau)
+    return PathSynthesis(
+        design, T, th_t, errors, max_err, cons, defects, bool(ok), msg, int(res.nfev), int(res.nit), f_best, tau
+    )
 
 
 def _constraint_report(design, prob, th_t, tau):
@@ -457,8 +517,9 @@ def _constraint_report(design, prob, th_t, tau):
     d, a, b, c = design.ground, design.crank, design.coupler, design.rocker
     if prob.grashof is not None:
         kind = design.classify().kind
-        pen = float(_grashof_penalty(np.array([d]), np.array([a]), np.array([b]), np.array([c]), prob.grashof,
-                                     prob.L)[0])
+        pen = float(
+            _grashof_penalty(np.array([d]), np.array([a]), np.array([b]), np.array([c]), prob.grashof, prob.L)[0]
+        )
         out["grashof"] = {"value": kind, "limit": prob.grashof, "ok": pen <= 1e-12}
     if prob.max_length_ratio is not None:
         r = max(d, a, b, c) / min(d, a, b, c)
@@ -471,6 +532,9 @@ def _constraint_report(design, prob, th_t, tau):
         mu = design.solve(th)["transmission"]
         dev = np.minimum(mu, np.pi - mu)
         worst = float(np.nanmin(dev)) if np.any(np.isfinite(dev)) else 0.0
-        out["min_transmission"] = {"value": worst, "limit": prob.min_transmission,
-                                   "ok": worst >= prob.min_transmission - 1e-3}
+        out["min_transmission"] = {
+            "value": worst,
+            "limit": prob.min_transmission,
+            "ok": worst >= prob.min_transmission - 1e-3,
+        }
     return out

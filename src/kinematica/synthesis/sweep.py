@@ -30,9 +30,10 @@ import math
 import os
 import time
 import warnings
+from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Callable, Literal, Optional, Union
+from typing import Literal, Union
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
@@ -42,8 +43,20 @@ from ..model.files import read_file_data, validate_and_compile
 from ..units import SI_UNITS, UnitError, check_unit, parse_quantity, ureg
 from . import sweep_metrics as SM
 
-__all__ = ["SweepError", "SweepFileSpec", "SweepPlan", "SweepResult", "load_sweep", "plan_from_data",
-           "design_parameters", "evaluate_designs", "run_sweep", "read_results", "pareto_front", "FORMAT_VERSION"]
+__all__ = [
+    "SweepError",
+    "SweepFileSpec",
+    "SweepPlan",
+    "SweepResult",
+    "load_sweep",
+    "plan_from_data",
+    "design_parameters",
+    "evaluate_designs",
+    "run_sweep",
+    "read_results",
+    "pareto_front",
+    "FORMAT_VERSION",
+]
 
 #: version of the result folder's layout (manifest.json, chunks/part-NNNNNN.parquet)
 FORMAT_VERSION = 1
@@ -66,6 +79,7 @@ class SweepError(ModelError):
 
 
 # ============================================================================ the file
+
 
 class _S(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
@@ -90,17 +104,17 @@ class FourBarTemplate(_S):
     coupler: Quantity = Field(description="|AB|, length")
     rocker: Quantity = Field(description="|O4B|, length")
     ground_angle: Quantity = Field(0.0, description="angle of O2->O4")
-    coupler_distance: Optional[Quantity] = Field(None, description="coupler point C: distance from A")
+    coupler_distance: Quantity | None = Field(None, description="coupler point C: distance from A")
     coupler_angle: Quantity = Field(0.0, description="coupler point C: angle from the line AB")
     branch: Literal["open", "crossed"] = "open"
     speed: Quantity = Field(2 * math.pi, description="crank speed, angular velocity (constant)")
-    crank_mass: Optional[Quantity] = None
-    coupler_mass: Optional[Quantity] = None
-    rocker_mass: Optional[Quantity] = None
-    crank_inertia: Optional[Quantity] = Field(None, description="about the centre of mass; default m L²/12")
-    coupler_inertia: Optional[Quantity] = None
-    rocker_inertia: Optional[Quantity] = None
-    linear_density: Optional[Quantity] = Field(None, description="mass per length of slender links, instead of masses")
+    crank_mass: Quantity | None = None
+    coupler_mass: Quantity | None = None
+    rocker_mass: Quantity | None = None
+    crank_inertia: Quantity | None = Field(None, description="about the centre of mass; default m L²/12")
+    coupler_inertia: Quantity | None = None
+    rocker_inertia: Quantity | None = None
+    linear_density: Quantity | None = Field(None, description="mass per length of slender links, instead of masses")
     gravity: Quantity = Field(0.0, description="gravitational acceleration along -y")
 
 
@@ -118,30 +132,31 @@ class SliderCrankTemplate(_S):
 class ParameterSpec(_S):
     """How one template field varies from design to design."""
 
-    min: Optional[Quantity] = None
-    max: Optional[Quantity] = None
-    steps: Optional[int] = Field(None, description="grid points from min to max (grid sampling)")
+    min: Quantity | None = None
+    max: Quantity | None = None
+    steps: int | None = Field(None, description="grid points from min to max (grid sampling)")
     log: bool = Field(False, description="geometric spacing / log-uniform sampling")
-    values: Optional[list[Quantity]] = None
-    nominal: Optional[Quantity] = None
-    tolerance: Optional[Quantity] = Field(None, description="Monte-Carlo scatter around the value")
-    distribution: Literal["uniform", "normal"] = Field("uniform", description="uniform: +-tolerance; normal: "
-                                                                              "tolerance is 3 sigma")
+    values: list[Quantity] | None = None
+    nominal: Quantity | None = None
+    tolerance: Quantity | None = Field(None, description="Monte-Carlo scatter around the value")
+    distribution: Literal["uniform", "normal"] = Field(
+        "uniform", description="uniform: +-tolerance; normal: tolerance is 3 sigma"
+    )
 
 
 class SamplingSpec(_S):
     method: Literal["grid", "random", "lhs", "sobol", "halton"] = "grid"
-    samples: Optional[int] = Field(None, description="number of sampled points (not for grid)")
+    samples: int | None = Field(None, description="number of sampled points (not for grid)")
     seed: int = 0
     repeats: int = Field(1, description="Monte-Carlo draws per grid / sample point")
 
 
 class FilterSpec(_S):
     metric: str
-    min: Optional[Quantity] = None
-    max: Optional[Quantity] = None
-    equals: Optional[Union[bool, str, float]] = None
-    in_: Optional[list[Union[str, float]]] = Field(None, alias="in")
+    min: Quantity | None = None
+    max: Quantity | None = None
+    equals: Union[bool, str, float] | None = None
+    in_: list[Union[str, float]] | None = Field(None, alias="in")
 
 
 class ParetoSpec(_S):
@@ -161,17 +176,30 @@ class SweepFileSpec(_S):
     angles: int = Field(72, description="crank angles per cycle")
     metrics: list[str] = Field(min_length=1)
     filters: list[FilterSpec] = []
-    pareto: Optional[ParetoSpec] = None
+    pareto: ParetoSpec | None = None
     chunk_size: int = Field(20000, description="designs per task")
 
 
 #: unit kind of each template field
 _FIELD_KINDS = {
-    "four_bar": {"ground": "length", "crank": "length", "coupler": "length", "rocker": "length",
-                 "ground_angle": "angle", "coupler_distance": "length", "coupler_angle": "angle",
-                 "speed": "angular_velocity", "crank_mass": "mass", "coupler_mass": "mass", "rocker_mass": "mass",
-                 "crank_inertia": "inertia", "coupler_inertia": "inertia", "rocker_inertia": "inertia",
-                 "linear_density": "linear_density", "gravity": "acceleration"},
+    "four_bar": {
+        "ground": "length",
+        "crank": "length",
+        "coupler": "length",
+        "rocker": "length",
+        "ground_angle": "angle",
+        "coupler_distance": "length",
+        "coupler_angle": "angle",
+        "speed": "angular_velocity",
+        "crank_mass": "mass",
+        "coupler_mass": "mass",
+        "rocker_mass": "mass",
+        "crank_inertia": "inertia",
+        "coupler_inertia": "inertia",
+        "rocker_inertia": "inertia",
+        "linear_density": "linear_density",
+        "gravity": "acceleration",
+    },
     "slider_crank": {"crank": "length", "rod": "length", "offset": "length", "speed": "angular_velocity"},
 }
 _POSITIVE = {"ground", "crank", "coupler", "rocker", "rod"}
@@ -180,10 +208,21 @@ _SI_EXTRA = {"linear_density": "kg/m"}
 
 def _default_unit(kind, u: SweepUnits):
     L, A, T, M, F = u.length, u.angle, u.time, u.mass, u.force
-    return {"length": L, "angle": A, "time": T, "mass": M, "force": F, "angular_velocity": f"({A})/({T})",
-            "velocity": f"({L})/({T})", "acceleration": f"({L})/({T})**2",
-            "angular_acceleration": f"({A})/({T})**2", "inertia": f"({M})*({L})**2", "torque": f"({F})*({L})",
-            "linear_density": f"({M})/({L})", "dimensionless": ""}[kind]
+    return {
+        "length": L,
+        "angle": A,
+        "time": T,
+        "mass": M,
+        "force": F,
+        "angular_velocity": f"({A})/({T})",
+        "velocity": f"({L})/({T})",
+        "acceleration": f"({L})/({T})**2",
+        "angular_acceleration": f"({A})/({T})**2",
+        "inertia": f"({M})*({L})**2",
+        "torque": f"({F})*({L})",
+        "linear_density": f"({M})/({L})",
+        "dimensionless": "",
+    }[kind]
 
 
 def _quantity(value, kind, units: SweepUnits) -> float:
@@ -202,6 +241,7 @@ def _quantity(value, kind, units: SweepUnits) -> float:
 
 
 # ============================================================================ the compiled plan
+
 
 @dataclass(frozen=True)
 class ParameterDef:
@@ -336,8 +376,16 @@ def load_sweep(path: str | os.PathLike) -> SweepPlan:
 
 def plan_from_data(data, source: str | None = None, lines=None) -> SweepPlan:
     """Validate plain data (a parsed sweep file) into a :class:`SweepPlan`; see :func:`load_sweep`."""
-    return validate_and_compile(data, SweepFileSpec, lambda spec: _compile(spec, source), SweepError, source, lines,
-                                compile_errors=(SweepError,), what="the sweep file")
+    return validate_and_compile(
+        data,
+        SweepFileSpec,
+        lambda spec: _compile(spec, source),
+        SweepError,
+        source,
+        lines,
+        compile_errors=(SweepError,),
+        what="the sweep file",
+    )
 
 
 def _compile(spec: SweepFileSpec, source) -> SweepPlan:
@@ -371,12 +419,17 @@ def _compile(spec: SweepFileSpec, source) -> SweepPlan:
         loc = ("parameters", name)
         if name not in kinds:
             close = difflib.get_close_matches(name, list(kinds), n=1)
-            problems.append(Problem(loc, f"{name!r} is not a field of the {mk} template"
-                                         + (f" (did you mean {close[0]!r}?)" if close else "")
-                                         + f"; choose from {', '.join(kinds)}"))
+            problems.append(
+                Problem(
+                    loc,
+                    f"{name!r} is not a field of the {mk} template"
+                    + (f" (did you mean {close[0]!r}?)" if close else "")
+                    + f"; choose from {', '.join(kinds)}",
+                )
+            )
             continue
         kind = kinds[name]
-        if not isinstance(ps, ParameterSpec):          # a plain value overrides the template
+        if not isinstance(ps, ParameterSpec):  # a plain value overrides the template
             fixed[name] = q(ps, kind, loc)
             continue
         tol = 0.0 if ps.tolerance is None else q(ps.tolerance, kind, (*loc, "tolerance"))
@@ -385,8 +438,13 @@ def _compile(spec: SweepFileSpec, source) -> SweepPlan:
         has_range = ps.min is not None or ps.max is not None
         forms = sum([has_range, ps.values is not None, ps.nominal is not None])
         if forms != 1:
-            problems.append(Problem(loc, "give exactly one of a range (min and max), values, or a nominal value "
-                                         "(with a tolerance)" + ("" if forms else "; found none")))
+            problems.append(
+                Problem(
+                    loc,
+                    "give exactly one of a range (min and max), values, or a nominal value "
+                    "(with a tolerance)" + ("" if forms else "; found none"),
+                )
+            )
             continue
         if has_range:
             if ps.min is None or ps.max is None:
@@ -394,43 +452,66 @@ def _compile(spec: SweepFileSpec, source) -> SweepPlan:
                 continue
             lo, hi = q(ps.min, kind, (*loc, "min")), q(ps.max, kind, (*loc, "max"))
             if not lo < hi:
-                problems.append(Problem(loc, f"the range is empty: min ({ps.min!r}) must be below max ({ps.max!r}); "
-                                             "write a single value to fix the parameter"))
+                problems.append(
+                    Problem(
+                        loc,
+                        f"the range is empty: min ({ps.min!r}) must be below max ({ps.max!r}); "
+                        "write a single value to fix the parameter",
+                    )
+                )
                 continue
             if ps.log and not lo > 0:
                 problems.append(Problem((*loc, "min"), "a log range needs min > 0"))
                 continue
             if sampled:
                 if ps.steps is not None:
-                    problems.append(Problem((*loc, "steps"), f"steps applies to grid sampling, not "
-                                                             f"{spec.sampling.method!r}"))
+                    problems.append(
+                        Problem((*loc, "steps"), f"steps applies to grid sampling, not {spec.sampling.method!r}")
+                    )
                     continue
                 params.append(ParameterDef(name, kind, "range", (), lo, hi, ps.log, tol, ps.distribution))
             else:
                 if ps.steps is None:
-                    problems.append(Problem(loc, "a range on a grid needs steps (or choose sampling.method "
-                                                 "random, lhs, sobol or halton)"))
+                    problems.append(
+                        Problem(
+                            loc,
+                            "a range on a grid needs steps (or choose sampling.method random, lhs, sobol or halton)",
+                        )
+                    )
                     continue
                 if ps.steps < 2:
-                    problems.append(Problem((*loc, "steps"), f"the range is empty: a grid range needs at least 2 "
-                                                             f"steps, got {ps.steps}"))
+                    problems.append(
+                        Problem(
+                            (*loc, "steps"), f"the range is empty: a grid range needs at least 2 steps, got {ps.steps}"
+                        )
+                    )
                     continue
                 vals = np.geomspace(lo, hi, ps.steps) if ps.log else np.linspace(lo, hi, ps.steps)
-                params.append(ParameterDef(name, kind, "grid", tuple(float(v) for v in vals), lo, hi, ps.log, tol,
-                                           ps.distribution))
+                params.append(
+                    ParameterDef(
+                        name, kind, "grid", tuple(float(v) for v in vals), lo, hi, ps.log, tol, ps.distribution
+                    )
+                )
         elif ps.values is not None:
             if not ps.values:
                 problems.append(Problem((*loc, "values"), "the list of values is empty"))
                 continue
             vals = tuple(q(v, kind, (*loc, "values", k)) for k, v in enumerate(ps.values))
-            params.append(ParameterDef(name, kind, "choice" if sampled else "grid", vals, tolerance=tol,
-                                       distribution=ps.distribution))
+            params.append(
+                ParameterDef(
+                    name, kind, "choice" if sampled else "grid", vals, tolerance=tol, distribution=ps.distribution
+                )
+            )
         else:
             v = q(ps.nominal, kind, (*loc, "nominal"))
             fixed[name] = v
             if not tol > 0:
-                problems.append(Problem((*loc, "tolerance"), "a nominal value needs a positive tolerance "
-                                                             "(or write the value alone to fix it)"))
+                problems.append(
+                    Problem(
+                        (*loc, "tolerance"),
+                        "a nominal value needs a positive tolerance (or write the value alone to fix it)",
+                    )
+                )
                 continue
             params.append(ParameterDef(name, kind, "fixed", (v,), tolerance=tol, distribution=ps.distribution))
     varied = {p.name for p in params}
@@ -450,17 +531,26 @@ def _compile(spec: SweepFileSpec, source) -> SweepPlan:
         problems.append(Problem(("sampling", "repeats"), f"must be at least 1, got {sm.repeats}"))
     if sampled:
         if sm.samples is None or sm.samples < 1:
-            problems.append(Problem(("sampling", "samples"), f"{sm.method!r} sampling needs samples >= 1"
-                                                             + ("" if sm.samples is None else f", got {sm.samples}")))
+            problems.append(
+                Problem(
+                    ("sampling", "samples"),
+                    f"{sm.method!r} sampling needs samples >= 1"
+                    + ("" if sm.samples is None else f", got {sm.samples}"),
+                )
+            )
         n_base = sm.samples or 0
     else:
         if sm.samples is not None:
-            problems.append(Problem(("sampling", "samples"), "a grid has as many points as the product of its steps; "
-                                                             "leave samples out"))
+            problems.append(
+                Problem(
+                    ("sampling", "samples"), "a grid has as many points as the product of its steps; leave samples out"
+                )
+            )
         n_base = int(np.prod([len(p.values) for p in grid])) if grid else 1
     if not params:
-        problems.append(Problem(("parameters",), "nothing varies: give at least one parameter a range, values or a "
-                                                 "tolerance"))
+        problems.append(
+            Problem(("parameters",), "nothing varies: give at least one parameter a range, values or a tolerance")
+        )
     if spec.angles < 4:
         problems.append(Problem(("angles",), f"at least 4 crank angles per cycle, got {spec.angles}"))
     if spec.chunk_size < 1:
@@ -472,8 +562,11 @@ def _compile(spec: SweepFileSpec, source) -> SweepPlan:
         masses = [fixed[k] is not None or k in varied for k in ("crank_mass", "coupler_mass", "rocker_mass")]
         dens = fixed["linear_density"] is not None or "linear_density" in varied
         if any(masses) and not all(masses):
-            problems.append(Problem(("mechanism",), "give all three of crank_mass, coupler_mass and rocker_mass "
-                                                    "(or linear_density)"))
+            problems.append(
+                Problem(
+                    ("mechanism",), "give all three of crank_mass, coupler_mass and rocker_mass (or linear_density)"
+                )
+            )
         if dens and any(masses):
             problems.append(Problem(("mechanism", "linear_density"), "give masses or linear_density, not both"))
         dynamic = all(masses) or dens
@@ -483,20 +576,38 @@ def _compile(spec: SweepFileSpec, source) -> SweepPlan:
         m = SM.METRICS.get(name)
         if m is None:
             close = difflib.get_close_matches(name, list(SM.METRICS), n=1)
-            problems.append(Problem(loc, f"no metric {name!r}" + (f" (did you mean {close[0]!r}?)" if close else "")
-                                         + "; available for " + mk + ": "
-                                         + ", ".join(k for k, v in SM.METRICS.items() if mk in v.mechanisms)))
+            problems.append(
+                Problem(
+                    loc,
+                    f"no metric {name!r}"
+                    + (f" (did you mean {close[0]!r}?)" if close else "")
+                    + "; available for "
+                    + mk
+                    + ": "
+                    + ", ".join(k for k, v in SM.METRICS.items() if mk in v.mechanisms),
+                )
+            )
             return None
         if mk not in m.mechanisms:
             extra = " (slider-crank metrics are kinematic only)" if m.dynamic else ""
             problems.append(Problem(loc, f"the metric {name!r} is not available for a {mk}{extra}"))
             return None
         if m.dynamic and not dynamic:
-            problems.append(Problem(loc, f"the metric {name!r} needs masses: give crank_mass, coupler_mass and "
-                                         "rocker_mass (or linear_density) in the mechanism"))
+            problems.append(
+                Problem(
+                    loc,
+                    f"the metric {name!r} needs masses: give crank_mass, coupler_mass and "
+                    "rocker_mass (or linear_density) in the mechanism",
+                )
+            )
         if m.coupler and fixed.get("coupler_distance") is None and "coupler_distance" not in varied:
-            problems.append(Problem(loc, f"the metric {name!r} needs a coupler point: give coupler_distance "
-                                         "(and coupler_angle) in the mechanism"))
+            problems.append(
+                Problem(
+                    loc,
+                    f"the metric {name!r} needs a coupler point: give coupler_distance "
+                    "(and coupler_angle) in the mechanism",
+                )
+            )
         if numeric and m.kind in ("category", "bool"):
             problems.append(Problem(loc, f"the metric {name!r} is not a number; a Pareto objective must be one"))
         return m
@@ -541,12 +652,30 @@ def _compile(spec: SweepFileSpec, source) -> SweepPlan:
             problems.append(Problem(("pareto",), "name at least one objective to minimize or maximize"))
     if problems:
         raise SweepError(problems, source)
-    return SweepPlan(spec.name, mk, tpl.branch, fixed, tuple(params), sm.method, int(n_base), int(sm.repeats),
-                     int(n_base) * int(sm.repeats), int(sm.seed), int(spec.angles), tuple(stored), tuple(spec.metrics),
-                     tuple(filters), tuple(objectives), dynamic, source, int(spec.chunk_size))
+    return SweepPlan(
+        spec.name,
+        mk,
+        tpl.branch,
+        fixed,
+        tuple(params),
+        sm.method,
+        int(n_base),
+        int(sm.repeats),
+        int(n_base) * int(sm.repeats),
+        int(sm.seed),
+        int(spec.angles),
+        tuple(stored),
+        tuple(spec.metrics),
+        tuple(filters),
+        tuple(objectives),
+        dynamic,
+        source,
+        int(spec.chunk_size),
+    )
 
 
 # ============================================================================ sampling
+
 
 def _qmc_engine(method, d, seed):
     from scipy.stats import qmc
@@ -590,7 +719,7 @@ def _blocks(seed, stream, start, stop, d, kind):
         g = np.random.default_rng([seed, stream, blk])
         parts.append(g.random((BLOCK, d)) if kind == "uniform" else g.standard_normal((BLOCK, d)))
     allv = np.concatenate(parts) if parts else np.zeros((0, d))
-    return allv[start - b0 * BLOCK: stop - b0 * BLOCK]
+    return allv[start - b0 * BLOCK : stop - b0 * BLOCK]
 
 
 def design_parameters(plan: SweepPlan, start: int, stop: int, unit: np.ndarray | None = None) -> dict:
@@ -639,13 +768,16 @@ def design_parameters(plan: SweepPlan, start: int, stop: int, unit: np.ndarray |
         uni = _blocks(plan.seed, 1, start, stop, len(tol), "uniform")
         nrm = _blocks(plan.seed, 2, start, stop, len(tol), "normal")
         for j, p in enumerate(tol):
-            dev = p.tolerance * (2.0 * uni[:, j] - 1.0) if p.distribution == "uniform" else p.tolerance / 3.0 * nrm[:, j]
+            dev = (
+                p.tolerance * (2.0 * uni[:, j] - 1.0) if p.distribution == "uniform" else p.tolerance / 3.0 * nrm[:, j]
+            )
             out[p.name] = out[p.name] + dev
     order = ["design"] + [p.name for p in plan.parameters]
     return {k: out[k] for k in order}
 
 
 # ============================================================================ evaluation
+
 
 def _template_arrays(plan: SweepPlan, params: dict) -> dict:
     """Every template field as an array (n,) or a scalar, SI, with the mass model filled in."""
@@ -688,8 +820,13 @@ def evaluate_designs(plan: SweepPlan, params: dict, *, engine: str = "auto") -> 
         ex = SM.four_bar_exact(col["ground"], col["crank"], col["coupler"], col["rocker"], branch=plan.branch)
         out.update(ex)
         if need & (set(SM.FOUR_BAR_COLUMNS) | {"peak_joint_force"}):
-            cyc = SM.four_bar_cycle({k: col[k] for k in SM.FOUR_BAR_INPUTS}, plan.angles, branch=plan.branch,
-                                    dynamics=plan.dynamic, engine=engine)
+            cyc = SM.four_bar_cycle(
+                {k: col[k] for k in SM.FOUR_BAR_INPUTS},
+                plan.angles,
+                branch=plan.branch,
+                dynamics=plan.dynamic,
+                engine=engine,
+            )
             valid = ex["valid"]
             for k, v in cyc.items():
                 out[k] = np.where(valid, v, np.nan) if k != "assembled_fraction" else np.where(valid, v, 0.0)
@@ -698,8 +835,9 @@ def evaluate_designs(plan: SweepPlan, params: dict, *, engine: str = "auto") -> 
         ex = SM.slider_crank_exact(col["crank"], col["rod"], col["offset"], branch=plan.branch)
         out.update(ex)
         if need & set(SM.SLIDER_CRANK_COLUMNS):
-            out.update(SM.slider_crank_cycle({k: col[k] for k in SM.SLIDER_CRANK_INPUTS}, plan.angles,
-                                             branch=plan.branch))
+            out.update(
+                SM.slider_crank_cycle({k: col[k] for k in SM.SLIDER_CRANK_INPUTS}, plan.angles, branch=plan.branch)
+            )
     return {"valid": out["valid"], **{k: out[k] for k in plan.metrics}}
 
 
@@ -758,6 +896,7 @@ def evaluate_chunk(plan: SweepPlan, start: int, stop: int, unit=None, engine: st
 
 # ============================================================================ running
 
+
 @dataclass(frozen=True)
 class SweepResult:
     """What :func:`run_sweep` did.
@@ -811,6 +950,7 @@ def _write_atomic_bytes(path: Path, writer):
 def _write_json(path: Path, obj):
     def w(tmp):
         tmp.write_text(json.dumps(obj, indent=2, sort_keys=True, default=str) + "\n", encoding="utf-8")
+
     _write_atomic_bytes(path, w)
 
 
@@ -832,8 +972,10 @@ def connect_scheduler(scheduler: str, timeout: float):
         return Client(scheduler, timeout=timeout, set_as_default=False)
     except Exception as exc:  # noqa: BLE001 - whatever stops the connection (an unroutable address ends
         # in a MemoryError inside the comm layer), the address is what to check
-        raise SweepError(f"cannot reach the Dask scheduler at {scheduler!r} within {timeout:g} s "
-                         f"({type(exc).__name__}: {exc}); is it running, and is the address right?") from None
+        raise SweepError(
+            f"cannot reach the Dask scheduler at {scheduler!r} within {timeout:g} s "
+            f"({type(exc).__name__}: {exc}); is it running, and is the address right?"
+        ) from None
 
 
 def _prepare_out(plan: SweepPlan, out: Path, chunk_size: int, overwrite: bool):
@@ -849,11 +991,15 @@ def _prepare_out(plan: SweepPlan, out: Path, chunk_size: int, overwrite: bool):
         if overwrite:
             return set(), m
         if m.get("fingerprint") != plan.fingerprint:
-            raise SweepError(f"{out} holds the results of a different sweep ({m.get('name')!r}); choose another "
-                             "folder or overwrite it")
+            raise SweepError(
+                f"{out} holds the results of a different sweep ({m.get('name')!r}); choose another "
+                "folder or overwrite it"
+            )
         if m.get("chunk_size") != chunk_size:
-            raise SweepError(f"{out} was started with chunk_size {m.get('chunk_size')}; resume with the same "
-                             f"chunk size (got {chunk_size})")
+            raise SweepError(
+                f"{out} was started with chunk_size {m.get('chunk_size')}; resume with the same "
+                f"chunk size (got {chunk_size})"
+            )
         import pyarrow.parquet as pq
 
         done = set()
@@ -881,13 +1027,29 @@ class _Progress:
         self.total, self.done = total, done
         if progress is True:
             from rich.console import Console
-            from rich.progress import (BarColumn, MofNCompleteColumn, Progress, TaskProgressColumn, TextColumn,
-                                       TimeElapsedColumn, TimeRemainingColumn)
+            from rich.progress import (
+                BarColumn,
+                MofNCompleteColumn,
+                Progress,
+                TaskProgressColumn,
+                TextColumn,
+                TimeElapsedColumn,
+                TimeRemainingColumn,
+            )
 
-            self.bar = Progress(TextColumn("[bold]{task.description}"), BarColumn(), TaskProgressColumn(),
-                                MofNCompleteColumn(), TextColumn("designs"),
-                                TextColumn("{task.fields[rate]}"), TimeElapsedColumn(), TextColumn("ETA"),
-                                TimeRemainingColumn(), console=Console(stderr=True), transient=False)
+            self.bar = Progress(
+                TextColumn("[bold]{task.description}"),
+                BarColumn(),
+                TaskProgressColumn(),
+                MofNCompleteColumn(),
+                TextColumn("designs"),
+                TextColumn("{task.fields[rate]}"),
+                TimeElapsedColumn(),
+                TextColumn("ETA"),
+                TimeRemainingColumn(),
+                console=Console(stderr=True),
+                transient=False,
+            )
             self.bar.start()
             self.task = self.bar.add_task(label, total=total, completed=done, rate="")
         self.t0 = time.perf_counter()
@@ -907,9 +1069,19 @@ class _Progress:
             self.bar.stop()
 
 
-def run_sweep(sweep, out, *, workers: int | None = None, scheduler: str | None = None, chunk_size: int | None = None,
-              progress: Union[bool, Callable[[int, int], None]] = False, overwrite: bool = False,
-              timeout: float = 10.0, engine: str = "auto", max_in_flight: int | None = None) -> SweepResult:
+def run_sweep(
+    sweep,
+    out,
+    *,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    chunk_size: int | None = None,
+    progress: Union[bool, Callable[[int, int], None]] = False,
+    overwrite: bool = False,
+    timeout: float = 10.0,
+    engine: str = "auto",
+    max_in_flight: int | None = None,
+) -> SweepResult:
     """Evaluate a sweep into a folder of Parquet chunks, resuming what an earlier run left.
 
     Each chunk of ``chunk_size`` designs is one task (its designs evaluated as arrays of shape
@@ -978,24 +1150,34 @@ def run_sweep(sweep, out, *, workers: int | None = None, scheduler: str | None =
             if (out / name).exists():
                 (out / name).unlink()
     (out / "chunks").mkdir(parents=True, exist_ok=True)
-    for p in (out / "chunks").glob(".*.tmp"):   # left by a killed run
+    for p in (out / "chunks").glob(".*.tmp"):  # left by a killed run
         p.unlink()
-    manifest = {"format": FORMAT_VERSION, "name": plan.name, "fingerprint": plan.fingerprint, "source": plan.source,
-                "n_designs": plan.n_designs, "chunk_size": cs, "n_chunks": n_chunks, "mechanism": plan.mechanism,
-                "parameters": [p.name for p in plan.parameters], "metrics": list(plan.metrics),
-                "objectives": [list(o) for o in plan.objectives], "complete": False}
+    manifest = {
+        "format": FORMAT_VERSION,
+        "name": plan.name,
+        "fingerprint": plan.fingerprint,
+        "source": plan.source,
+        "n_designs": plan.n_designs,
+        "chunk_size": cs,
+        "n_chunks": n_chunks,
+        "mechanism": plan.mechanism,
+        "parameters": [p.name for p in plan.parameters],
+        "metrics": list(plan.metrics),
+        "objectives": [list(o) for o in plan.objectives],
+        "complete": False,
+    }
     _write_json(out / "manifest.json", manifest)
 
     todo = [k for k in range(n_chunks) if k not in done]
     lhs = None
     if plan.method == "lhs" and todo:
-        lhs = unit_samples(plan)                     # one hypercube for the whole sweep; tasks get their slices
+        lhs = unit_samples(plan)  # one hypercube for the whole sweep; tasks get their slices
 
     def task_args(k):
         s, e = k * cs, min((k + 1) * cs, plan.n_designs)
         unit = None
         if lhs is not None:
-            unit = lhs[s // plan.repeats:(e - 1) // plan.repeats + 1]
+            unit = lhs[s // plan.repeats : (e - 1) // plan.repeats + 1]
         return s, e, unit
 
     done_designs = sum(min(cs, plan.n_designs - k * cs) for k in done)
@@ -1015,8 +1197,14 @@ def run_sweep(sweep, out, *, workers: int | None = None, scheduler: str | None =
             futs = {}
 
             def submit_dask(k):
-                f = client.submit(evaluate_chunk, plan_f, *task_args(k), engine, pure=False,
-                                  key=f"kinematica-sweep-{plan.fingerprint[:12]}-{k}-{time.time_ns()}")
+                f = client.submit(
+                    evaluate_chunk,
+                    plan_f,
+                    *task_args(k),
+                    engine,
+                    pure=False,
+                    key=f"kinematica-sweep-{plan.fingerprint[:12]}-{k}-{time.time_ns()}",
+                )
                 futs[f] = k
                 return f
 
@@ -1072,16 +1260,26 @@ def run_sweep(sweep, out, *, workers: int | None = None, scheduler: str | None =
     elapsed = time.perf_counter() - t0
     rate = (plan.n_designs - done_designs) / elapsed if computed and elapsed > 0 else 0.0
     front, passing = _finish(plan, out, cs)
-    summary = {"name": plan.name, "n_designs": plan.n_designs, "passing": passing,
-               "pareto_front": None if front is None else front.num_rows, "objectives": [list(o) for o in plan.objectives],
-               "filters": [asdict(f) for f in plan.filters], "last_run": {"executor": executor, "elapsed_s": elapsed,
-                                                                        "computed_chunks": computed,
-                                                                        "resumed_chunks": len(done),
-                                                                        "designs_per_second": rate}}
+    summary = {
+        "name": plan.name,
+        "n_designs": plan.n_designs,
+        "passing": passing,
+        "pareto_front": None if front is None else front.num_rows,
+        "objectives": [list(o) for o in plan.objectives],
+        "filters": [asdict(f) for f in plan.filters],
+        "last_run": {
+            "executor": executor,
+            "elapsed_s": elapsed,
+            "computed_chunks": computed,
+            "resumed_chunks": len(done),
+            "designs_per_second": rate,
+        },
+    }
     _write_json(out / "summary.json", summary)
     _write_json(out / "manifest.json", {**manifest, "complete": True})
-    return SweepResult(out, plan.n_designs, n_chunks, computed, len(done), elapsed, rate, passing, front, executor,
-                       summary)
+    return SweepResult(
+        out, plan.n_designs, n_chunks, computed, len(done), elapsed, rate, passing, front, executor, summary
+    )
 
 
 def _finish(plan: SweepPlan, out: Path, cs: int):
@@ -1104,8 +1302,9 @@ def _finish(plan: SweepPlan, out: Path, cs: int):
         return None, passing
     if cands:
         table = pa.concat_tables(cands, promote_options="permissive")
-        keep = SM.pareto_mask(_objective_matrix(plan, {k: table[k].to_numpy(zero_copy_only=False)
-                                                       for k, _ in plan.objectives}))
+        keep = SM.pareto_mask(
+            _objective_matrix(plan, {k: table[k].to_numpy(zero_copy_only=False) for k, _ in plan.objectives})
+        )
         front = table.filter(pa.array(keep)).sort_by("design").drop_columns(["pareto_candidate"])
     else:
         front = pq.read_table(_chunk_path(out, 0)).schema.empty_table().drop_columns(["pareto_candidate"])
@@ -1141,8 +1340,10 @@ def read_results(out, columns=None):
     paths = [_chunk_path(out, k) for k in range(m["n_chunks"])]
     missing = [p.name for p in paths if not p.exists()]
     if missing:
-        raise SweepError(f"{out}: {len(missing)} of {len(paths)} chunks are missing (e.g. {missing[0]}); "
-                         "run the sweep again to finish it")
+        raise SweepError(
+            f"{out}: {len(missing)} of {len(paths)} chunks are missing (e.g. {missing[0]}); "
+            "run the sweep again to finish it"
+        )
     return pa.concat_tables([pq.read_table(p, columns=columns) for p in paths], promote_options="permissive")
 
 

@@ -35,8 +35,18 @@ try:  # numba is a required dependency of kinematica; the NumPy engine is the re
 except ImportError:  # pragma: no cover
     _nb = None
 
-__all__ = ["Metric", "METRICS", "FOUR_BAR_COLUMNS", "four_bar_exact", "four_bar_cycle", "four_bar_inverse_dynamics",
-           "slider_crank_exact", "slider_crank_cycle", "pareto_mask", "COMPILED"]
+__all__ = [
+    "Metric",
+    "METRICS",
+    "FOUR_BAR_COLUMNS",
+    "four_bar_exact",
+    "four_bar_cycle",
+    "four_bar_inverse_dynamics",
+    "slider_crank_exact",
+    "slider_crank_cycle",
+    "pareto_mask",
+    "COMPILED",
+]
 
 COMPILED = _nb is not None
 TWO_PI = 2.0 * math.pi
@@ -79,51 +89,109 @@ class Metric:
 _FB, _SC, _BOTH = ("four_bar",), ("slider_crank",), ("four_bar", "slider_crank")
 
 #: every metric, by name
-METRICS: dict[str, Metric] = {m.name: m for m in [
-    Metric("grashof", "category", _FB, "Barker's class code (GCRR, RRR1, SCCC, S2X, ...); 'invalid' when the loop cannot close"),
-    Metric("linkage_kind", "category", _FB, "crank-rocker, double-crank, triple-rocker (longest: ground), ... as grashof.classify_four_bar"),
-    Metric("crank_turns_fully", "bool", _BOTH, "the crank can turn fully relative to the ground (exact)"),
-    Metric("rocker_turns_fully", "bool", _FB, "the rocker can turn fully relative to the ground (exact)"),
-    Metric("rocker_swing", "angle", _FB, "rocker swing between its dead centres (exact; NaN unless a crank-rocker)"),
-    Metric("time_ratio", "dimensionless", _BOTH, "quick-return time ratio >= 1 at constant crank speed (exact; NaN "
-                                                 "unless a crank-rocker / the crank turns fully)"),
-    Metric("imbalance_angle", "angle", _BOTH, "|crank travel between the dead centres - pi| (exact)"),
-    Metric("stroke", "length", _SC, "slider stroke between the dead centres (exact)"),
-    Metric("assembled_fraction", "dimensionless", _BOTH, "fraction of the sampled crank angles that assemble"),
-    Metric("transmission_min", "angle", _BOTH, "smallest transmission angle over the sampled cycle"),
-    Metric("transmission_max", "angle", _BOTH, "largest transmission angle over the sampled cycle"),
-    Metric("coupler_travel_x", "length", _FB, "x range of the coupler point over the sampled cycle", coupler=True),
-    Metric("coupler_travel_y", "length", _FB, "y range of the coupler point over the sampled cycle", coupler=True),
-    Metric("coupler_path_length", "length", _FB, "length of the sampled coupler curve (polygon through the samples)",
-           coupler=True),
-    Metric("peak_rocker_velocity", "angular_velocity", _FB, "max |omega4| over the sampled cycle"),
-    Metric("peak_rocker_acceleration", "angular_acceleration", _FB, "max |alpha4| over the sampled cycle"),
-    Metric("peak_slider_velocity", "velocity", _SC, "max |xdot| over the sampled cycle"),
-    Metric("peak_slider_acceleration", "acceleration", _SC, "max |xddot| over the sampled cycle"),
-    Metric("peak_input_torque", "torque", _FB, "max |driving torque on the crank| over the cycle", dynamic=True),
-    Metric("peak_joint_force", "force", _FB, "max joint force over O2, A, B, O4 and the cycle", dynamic=True),
-    Metric("peak_force_O2", "force", _FB, "max |force in the crank pivot O2|", dynamic=True),
-    Metric("peak_force_A", "force", _FB, "max |force in the crank pin A|", dynamic=True),
-    Metric("peak_force_B", "force", _FB, "max |force in the coupler-rocker pin B|", dynamic=True),
-    Metric("peak_force_O4", "force", _FB, "max |force in the rocker pivot O4|", dynamic=True),
-    Metric("peak_shaking_force", "force", _FB, "max |net force of the linkage on the frame|", dynamic=True),
-    Metric("peak_shaking_moment", "torque", _FB, "max |moment on the frame about O2| (driver reaction included)",
-           dynamic=True),
-]}
+METRICS: dict[str, Metric] = {
+    m.name: m
+    for m in [
+        Metric(
+            "grashof",
+            "category",
+            _FB,
+            "Barker's class code (GCRR, RRR1, SCCC, S2X, ...); 'invalid' when the loop cannot close",
+        ),
+        Metric(
+            "linkage_kind",
+            "category",
+            _FB,
+            "crank-rocker, double-crank, triple-rocker (longest: ground), ... as grashof.classify_four_bar",
+        ),
+        Metric("crank_turns_fully", "bool", _BOTH, "the crank can turn fully relative to the ground (exact)"),
+        Metric("rocker_turns_fully", "bool", _FB, "the rocker can turn fully relative to the ground (exact)"),
+        Metric(
+            "rocker_swing", "angle", _FB, "rocker swing between its dead centres (exact; NaN unless a crank-rocker)"
+        ),
+        Metric(
+            "time_ratio",
+            "dimensionless",
+            _BOTH,
+            "quick-return time ratio >= 1 at constant crank speed (exact; NaN "
+            "unless a crank-rocker / the crank turns fully)",
+        ),
+        Metric("imbalance_angle", "angle", _BOTH, "|crank travel between the dead centres - pi| (exact)"),
+        Metric("stroke", "length", _SC, "slider stroke between the dead centres (exact)"),
+        Metric("assembled_fraction", "dimensionless", _BOTH, "fraction of the sampled crank angles that assemble"),
+        Metric("transmission_min", "angle", _BOTH, "smallest transmission angle over the sampled cycle"),
+        Metric("transmission_max", "angle", _BOTH, "largest transmission angle over the sampled cycle"),
+        Metric("coupler_travel_x", "length", _FB, "x range of the coupler point over the sampled cycle", coupler=True),
+        Metric("coupler_travel_y", "length", _FB, "y range of the coupler point over the sampled cycle", coupler=True),
+        Metric(
+            "coupler_path_length",
+            "length",
+            _FB,
+            "length of the sampled coupler curve (polygon through the samples)",
+            coupler=True,
+        ),
+        Metric("peak_rocker_velocity", "angular_velocity", _FB, "max |omega4| over the sampled cycle"),
+        Metric("peak_rocker_acceleration", "angular_acceleration", _FB, "max |alpha4| over the sampled cycle"),
+        Metric("peak_slider_velocity", "velocity", _SC, "max |xdot| over the sampled cycle"),
+        Metric("peak_slider_acceleration", "acceleration", _SC, "max |xddot| over the sampled cycle"),
+        Metric("peak_input_torque", "torque", _FB, "max |driving torque on the crank| over the cycle", dynamic=True),
+        Metric("peak_joint_force", "force", _FB, "max joint force over O2, A, B, O4 and the cycle", dynamic=True),
+        Metric("peak_force_O2", "force", _FB, "max |force in the crank pivot O2|", dynamic=True),
+        Metric("peak_force_A", "force", _FB, "max |force in the crank pin A|", dynamic=True),
+        Metric("peak_force_B", "force", _FB, "max |force in the coupler-rocker pin B|", dynamic=True),
+        Metric("peak_force_O4", "force", _FB, "max |force in the rocker pivot O4|", dynamic=True),
+        Metric("peak_shaking_force", "force", _FB, "max |net force of the linkage on the frame|", dynamic=True),
+        Metric(
+            "peak_shaking_moment",
+            "torque",
+            _FB,
+            "max |moment on the frame about O2| (driver reaction included)",
+            dynamic=True,
+        ),
+    ]
+}
 
 #: the columns the cycle evaluator of the four-bar fills (in this order)
-FOUR_BAR_COLUMNS = ("assembled_fraction", "transmission_min", "transmission_max", "coupler_travel_x",
-                    "coupler_travel_y", "coupler_path_length", "peak_rocker_velocity", "peak_rocker_acceleration",
-                    "peak_input_torque", "peak_force_O2", "peak_force_A", "peak_force_B", "peak_force_O4",
-                    "peak_shaking_force", "peak_shaking_moment")
+FOUR_BAR_COLUMNS = (
+    "assembled_fraction",
+    "transmission_min",
+    "transmission_max",
+    "coupler_travel_x",
+    "coupler_travel_y",
+    "coupler_path_length",
+    "peak_rocker_velocity",
+    "peak_rocker_acceleration",
+    "peak_input_torque",
+    "peak_force_O2",
+    "peak_force_A",
+    "peak_force_B",
+    "peak_force_O4",
+    "peak_shaking_force",
+    "peak_shaking_moment",
+)
 
 #: the per-design input columns of the four-bar evaluators, SI
-FOUR_BAR_INPUTS = ("ground", "crank", "coupler", "rocker", "ground_angle", "coupler_distance", "coupler_angle",
-                   "speed", "crank_mass", "coupler_mass", "rocker_mass", "crank_inertia", "coupler_inertia",
-                   "rocker_inertia", "gravity")
+FOUR_BAR_INPUTS = (
+    "ground",
+    "crank",
+    "coupler",
+    "rocker",
+    "ground_angle",
+    "coupler_distance",
+    "coupler_angle",
+    "speed",
+    "crank_mass",
+    "coupler_mass",
+    "rocker_mass",
+    "crank_inertia",
+    "coupler_inertia",
+    "rocker_inertia",
+    "gravity",
+)
 
 
 # ============================================================================ exact metrics
+
 
 def four_bar_exact(ground, crank, coupler, rocker, *, branch="open", rtol=1e-12):
     """Grashof class, full-turn pivots, rocker swing and time ratio of many four-bars, exactly.
@@ -156,7 +224,7 @@ def four_bar_exact(ground, crank, coupler, rocker, *, branch="open", rtol=1e-12)
     diff = (srt[..., 0] + srt[..., 3]) - (srt[..., 1] + srt[..., 2])
     change = np.abs(diff) <= eps
     gras = ~change & (diff < 0)
-    shortest = np.argmax(L <= (lmin + eps)[..., None], axis=-1)   # first of LINKS within eps
+    shortest = np.argmax(L <= (lmin + eps)[..., None], axis=-1)  # first of LINKS within eps
     longest = np.argmax(L >= (lmax - eps)[..., None], axis=-1)
     in_full = (g + a <= b + c + eps) & (np.abs(g - a) >= np.abs(b - c) - eps)
     out_full = (g + c <= a + b + eps) & (np.abs(g - c) >= np.abs(a - b) - eps)
@@ -164,19 +232,23 @@ def four_bar_exact(ground, crank, coupler, rocker, *, branch="open", rtol=1e-12)
     g_code = np.array(["GCCC", "GCRR", "GRCR", "GRRC"], dtype=object)
     g_kind = np.array(["double-crank", "crank-rocker", "double-rocker", "rocker-crank"], dtype=object)
     s_code = np.array(["SCCC", "SCRR", "SRCR", "SRRC"], dtype=object)
-    motion = np.where(in_full, np.where(out_full, "double-crank", "crank-rocker"),
-                      np.where(out_full, "rocker-crank", "double-rocker")).astype(object)
+    motion = np.where(
+        in_full, np.where(out_full, "double-crank", "crank-rocker"), np.where(out_full, "rocker-crank", "double-rocker")
+    ).astype(object)
     same = lambda x, y: np.abs(x - y) <= eps  # noqa: E731
     rhombus = same(g, a) & same(a, b) & same(b, c)
     para = same(g, b) & same(a, c)
     delt = (same(g, a) & same(b, c)) | (same(g, c) & same(a, b))
-    cp_prefix = np.select([rhombus, para, delt], ["rhombus ", "parallelogram ", "deltoid "],
-                          "change point ").astype(object)
+    cp_prefix = np.select([rhombus, para, delt], ["rhombus ", "parallelogram ", "deltoid "], "change point ").astype(
+        object
+    )
     cp_code = np.where(rhombus | para | delt, "S2X", s_code[shortest]).astype(object)
-    code = np.where(change, cp_code, np.where(gras, g_code[shortest],
-                                              np.char.add("RRR", (longest + 1).astype(str)).astype(object)))
-    kind = np.where(change, cp_prefix + motion,
-                    np.where(gras, g_kind[shortest], "triple-rocker (longest: " + names[longest] + ")"))
+    code = np.where(
+        change, cp_code, np.where(gras, g_code[shortest], np.char.add("RRR", (longest + 1).astype(str)).astype(object))
+    )
+    kind = np.where(
+        change, cp_prefix + motion, np.where(gras, g_kind[shortest], "triple-rocker (longest: " + names[longest] + ")")
+    )
     code = np.where(valid, code, "invalid").astype(object)
     kind = np.where(valid, kind, "invalid").astype(object)
     in_full &= valid
@@ -187,7 +259,7 @@ def four_bar_exact(ground, crank, coupler, rocker, *, branch="open", rtol=1e-12)
         betas, rockers = [], []
         for r in (a + b, b - a):
             cosv = (g * g + r * r - c * c) / (2 * g * r)
-            beta = sgn * np.arccos(np.clip(cosv, -1.0, 1.0))    # angle of O2 -> B from O2 -> O4
+            beta = sgn * np.arccos(np.clip(cosv, -1.0, 1.0))  # angle of O2 -> B from O2 -> O4
             rockers.append(np.arctan2(r * np.sin(beta), r * np.cos(beta) - g))
             betas.append(beta)
         swing = np.abs(cf._wrap_any(rockers[0] - rockers[1]))
@@ -196,9 +268,16 @@ def four_bar_exact(ground, crank, coupler, rocker, *, branch="open", rtol=1e-12)
         ratio = slow / fast
         imb = np.abs(travel - math.pi)
     nan = np.nan
-    return {"valid": valid, "grashof": code, "linkage_kind": kind, "crank_turns_fully": in_full,
-            "rocker_turns_fully": out_full, "rocker_swing": np.where(cr, swing, nan),
-            "time_ratio": np.where(cr, ratio, nan), "imbalance_angle": np.where(cr, imb, nan)}
+    return {
+        "valid": valid,
+        "grashof": code,
+        "linkage_kind": kind,
+        "crank_turns_fully": in_full,
+        "rocker_turns_fully": out_full,
+        "rocker_swing": np.where(cr, swing, nan),
+        "time_ratio": np.where(cr, ratio, nan),
+        "imbalance_angle": np.where(cr, imb, nan),
+    }
 
 
 def slider_crank_exact(crank, rod, offset, *, branch="right"):
@@ -236,14 +315,19 @@ def slider_crank_exact(crank, rod, offset, *, branch="right"):
         ratio = np.maximum(travel, TWO_PI - travel) / np.minimum(travel, TWO_PI - travel)
         stroke = np.abs(xs[0] - xs[1])
     nan = np.nan
-    return {"valid": valid, "crank_turns_fully": full, "stroke": np.where(full, stroke, nan),
-            "time_ratio": np.where(full, ratio, nan), "imbalance_angle": np.where(full, np.abs(travel - math.pi), nan)}
+    return {
+        "valid": valid,
+        "crank_turns_fully": full,
+        "stroke": np.where(full, stroke, nan),
+        "time_ratio": np.where(full, ratio, nan),
+        "imbalance_angle": np.where(full, np.abs(travel - math.pi), nan),
+    }
 
 
 # ============================================================================ inverse dynamics
 
-def four_bar_inverse_dynamics(sol, ground, crank, coupler, rocker, ground_angle, omega2, masses, inertias,
-                              gravity=0.0):
+
+def four_bar_inverse_dynamics(sol, ground, crank, coupler, rocker, ground_angle, omega2, masses, inertias, gravity=0.0):
     """Joint forces, driving torque and shaking force of four-bars at constant crank speed.
 
     Newton–Euler for the three moving links, solved in closed form (no matrix): the coupler's
@@ -300,11 +384,19 @@ def four_bar_inverse_dynamics(sol, ground, crank, coupler, rocker, ground_angle,
     Sx, Sy = -(F2x + F4x), -(F2y + F4y)
     Ms = -T - (O4x * F4y - O4y * F4x)
     v = cf._vec
-    return {"torque": T, "F_O2": v(F2x, F2y), "F_A": v(FAx, FAy), "F_B": v(FBx, FBy), "F_O4": v(F4x, F4y),
-            "shaking_force": v(Sx, Sy), "shaking_moment": Ms}
+    return {
+        "torque": T,
+        "F_O2": v(F2x, F2y),
+        "F_A": v(FAx, FAy),
+        "F_B": v(FBx, FBy),
+        "F_O4": v(F4x, F4y),
+        "shaking_force": v(Sx, Sy),
+        "shaking_moment": Ms,
+    }
 
 
 # ============================================================================ cycle metrics
+
 
 def _crank_phases(m):
     k = np.arange(m)
@@ -362,14 +454,19 @@ def _fb_reduce(R, m):
     with np.errstate(invalid="ignore"):
         out = {
             "assembled_fraction": cnt / m,
-            "transmission_min": np.arctan2(R[:, 2], R[:, 1]),   # at the largest cos: |X|, dot
+            "transmission_min": np.arctan2(R[:, 2], R[:, 1]),  # at the largest cos: |X|, dot
             "transmission_max": np.arctan2(R[:, 4], R[:, 3]),
             "coupler_travel_x": R[:, 6] - R[:, 5],
             "coupler_travel_y": R[:, 8] - R[:, 7],
             "coupler_path_length": R[:, 9],
-            "peak_rocker_velocity": R[:, 10], "peak_rocker_acceleration": R[:, 11],
-            "peak_input_torque": R[:, 12], "peak_force_O2": R[:, 13], "peak_force_A": R[:, 14],
-            "peak_force_B": R[:, 15], "peak_force_O4": R[:, 16], "peak_shaking_force": R[:, 17],
+            "peak_rocker_velocity": R[:, 10],
+            "peak_rocker_acceleration": R[:, 11],
+            "peak_input_torque": R[:, 12],
+            "peak_force_O2": R[:, 13],
+            "peak_force_A": R[:, 14],
+            "peak_force_B": R[:, 15],
+            "peak_force_O4": R[:, 16],
+            "peak_shaking_force": R[:, 17],
             "peak_shaking_moment": R[:, 18],
         }
     for k, v in out.items():
@@ -383,9 +480,19 @@ def _fb_cycle_numpy(P, m, branch, dynamics):
     col = {k: P[:, i][:, None] for i, k in enumerate(FOUR_BAR_INPUTS)}
     phi, _, _ = _crank_phases(m)
     th2 = col["ground_angle"] + phi[None, :]
-    sol = cf.four_bar(col["ground"], col["crank"], col["coupler"], col["rocker"], th2, col["speed"], 0.0,
-                      branch=branch, ground_angle=col["ground_angle"],
-                      coupler_point=(col["coupler_distance"], col["coupler_angle"]), engine="numpy")
+    sol = cf.four_bar(
+        col["ground"],
+        col["crank"],
+        col["coupler"],
+        col["rocker"],
+        th2,
+        col["speed"],
+        0.0,
+        branch=branch,
+        ground_angle=col["ground_angle"],
+        coupler_point=(col["coupler_distance"], col["coupler_angle"]),
+        engine="numpy",
+    )
     ok = np.isfinite(sol.theta4)
     n = P.shape[0]
     R = np.full((n, 19), np.nan)
@@ -408,13 +515,21 @@ def _fb_cycle_numpy(P, m, branch, dynamics):
         R[any_ok, 10] = np.nanmax(np.abs(sol.omega4[any_ok]), axis=1)
         R[any_ok, 11] = np.nanmax(np.abs(sol.alpha4[any_ok]), axis=1)
         if dynamics:
-            f = four_bar_inverse_dynamics(sol, col["ground"], col["crank"], col["coupler"], col["rocker"],
-                                          col["ground_angle"], col["speed"],
-                                          (col["crank_mass"], col["coupler_mass"], col["rocker_mass"]),
-                                          (col["crank_inertia"], col["coupler_inertia"], col["rocker_inertia"]),
-                                          P[0, FOUR_BAR_INPUTS.index("gravity")] if n else 0.0)
-            mags = [np.abs(f["torque"])] + [np.hypot(*np.moveaxis(f[k], -1, 0)) for k in ("F_O2", "F_A", "F_B", "F_O4",
-                                                                                      "shaking_force")]
+            f = four_bar_inverse_dynamics(
+                sol,
+                col["ground"],
+                col["crank"],
+                col["coupler"],
+                col["rocker"],
+                col["ground_angle"],
+                col["speed"],
+                (col["crank_mass"], col["coupler_mass"], col["rocker_mass"]),
+                (col["crank_inertia"], col["coupler_inertia"], col["rocker_inertia"]),
+                P[0, FOUR_BAR_INPUTS.index("gravity")] if n else 0.0,
+            )
+            mags = [np.abs(f["torque"])] + [
+                np.hypot(*np.moveaxis(f[k], -1, 0)) for k in ("F_O2", "F_A", "F_B", "F_O4", "shaking_force")
+            ]
             mags.append(np.abs(f["shaking_moment"]))
             for j, v in zip(range(12, 19), mags):
                 R[any_ok, j] = np.nanmax(v[any_ok], axis=1)
@@ -423,6 +538,7 @@ def _fb_cycle_numpy(P, m, branch, dynamics):
 
 
 if COMPILED:
+
     @_nb.njit(cache=True, error_model="numpy", nogil=True, fastmath=False)
     def _fb_cycle_kernel(P, cph, sph, sigma, dyn, R):  # pragma: no cover - compiled
         """Closed form + inverse dynamics + reductions over the crank angles, one design at a time.
@@ -510,7 +626,7 @@ if COMPILED:
                     M3 = I3 * al3 + 0.5 * b * m3 * (c3 * g3y - s3 * g3x)
                     M4 = 0.5 * c * m4 * (c4 * gy - s4 * gx) - IO4 * al4
                     ux, uy, wx, wy = b * c3, b * s3, c * c4, c * s4
-                    iD = iX * ib * ic          # 1 / (u x w), u x w = b c X
+                    iD = iX * ib * ic  # 1 / (u x w), u x w = b c X
                     FBx, FBy = (M3 * wx - ux * M4) * iD, (wy * M3 - uy * M4) * iD
                     FAx, FAy = m3 * g3x - FBx, m3 * g3y - FBy
                     F4x, F4y = m4 * (0.5 * aBx - gx) + FBx, m4 * (0.5 * aBy - gy) + FBy
@@ -518,14 +634,14 @@ if COMPILED:
                     T = (Ax * FAy - Ay * FAx) - 0.5 * m2 * (Ax * gy - Ay * gx)
                     Sx, Sy = -(F2x + F4x), -(F2y + F4y)
                     Ms = -T - (O4x * F4y - O4y * F4x)
-                    pT = max(pT, abs(T))               # the forces' squares; roots at the end
+                    pT = max(pT, abs(T))  # the forces' squares; roots at the end
                     p2 = max(p2, F2x * F2x + F2y * F2y)
                     pA = max(pA, FAx * FAx + FAy * FAy)
                     pB = max(pB, FBx * FBx + FBy * FBy)
                     p4 = max(p4, F4x * F4x + F4y * F4y)
                     pS = max(pS, Sx * Sx + Sy * Sy)
                     pM = max(pM, abs(Ms))
-            if prev_ok and first_ok and m > 1:   # close the curve: last sample back to the first
+            if prev_ok and first_ok and m > 1:  # close the curve: last sample back to the first
                 path += math.sqrt((fx - px) * (fx - px) + (fy - py) * (fy - py))
             R[i, 0] = cnt
             if cnt == 0:
@@ -543,8 +659,13 @@ if COMPILED:
                     R[i, j] = nan
 
 
-SLIDER_CRANK_COLUMNS = ("assembled_fraction", "transmission_min", "transmission_max", "peak_slider_velocity",
-                        "peak_slider_acceleration")
+SLIDER_CRANK_COLUMNS = (
+    "assembled_fraction",
+    "transmission_min",
+    "transmission_max",
+    "peak_slider_velocity",
+    "peak_slider_acceleration",
+)
 SLIDER_CRANK_INPUTS = ("crank", "rod", "offset", "speed")
 
 
@@ -587,6 +708,7 @@ def slider_crank_cycle(params, n_angles=72, *, branch="right"):
 
 # ============================================================================ Pareto front
 
+
 def pareto_mask(values):
     """Which rows are not dominated (all objectives minimised).
 
@@ -609,7 +731,7 @@ def pareto_mask(values):
     if idx.size == 0:
         return out
     W = V[idx]
-    order = np.lexsort(W.T[::-1])            # lexicographic: no row dominates one before it
+    order = np.lexsort(W.T[::-1])  # lexicographic: no row dominates one before it
     W = np.ascontiguousarray(W[order])
     keep = _skyline(W) if COMPILED else _skyline_py(W)
     out[idx[order[keep]]] = True
@@ -629,6 +751,7 @@ def _skyline_py(W):
 
 
 if COMPILED:
+
     @_nb.njit(cache=True, nogil=True)
     def _skyline(W):  # pragma: no cover - compiled
         n, k = W.shape
