@@ -5,9 +5,9 @@
 
     I(theta) theta'' + 1/2 I'(theta) theta'^2 = Q_theta(theta) + u
 
-but with the pose and the velocity coefficients of the four-bar from closed forms (the
-circle-circle intersection of the dyad A-B-O4 on the sketch's branch, the 2x2 linear
-systems of the first and second order coefficients) inside a numba kernel, and the
+but with the pose and the velocity coefficients of the four-bar from the one four-bar closed
+form (:func:`kinematica.kinematics.closed_form.four_bar_nb` at unit crank rate, on the
+sketch's branch) inside a numba kernel, and the
 integration by a compiled DOP853 (the coefficients, error norm and step control of
 :class:`scipy.integrate.DOP853`), so no Python runs per step.
 
@@ -36,6 +36,8 @@ import numpy as np
 from scipy.integrate._ivp import dop853_coefficients as _DC
 
 from ..errors import UnsupportedError
+from ..kinematics.closed_form import four_bar_nb
+from ..kinematics.geometry import rotate_nb as _rot
 from ..model.mechanism import GROUND, AngleDriver, Mechanism, Revolute
 
 _NS = _DC.N_STAGES
@@ -70,11 +72,6 @@ class FastResult:
 
 
 @nb.njit(cache=True)
-def _rot(c, s, x, y):
-    return c * x - s * y, s * x + c * y
-
-
-@nb.njit(cache=True)
 def _pose(theta, P):
     """Pose and coefficients.  P: parameter vector (see :func:`_parameters`).
 
@@ -93,20 +90,18 @@ def _pose(theta, P):
     r1x, r1y = o2x - rx, o2y - ry
     ux, uy = _rot(c1, s1, s1ax, s1ay)
     ax, ay = r1x + ux, r1y + uy
-    # dyad A-B-O4
+    # the dyad A-B-O4 by the one four-bar closed form, O2 at the origin; at unit crank rate its
+    # rates are the first-order coefficients and its accelerations the second-order ones
+    gx, gy = o4x - o2x, o4y - o2y
+    d = math.hypot(gx, gy)
+    a = math.hypot(ax - o2x, ay - o2y)
     b = math.hypot(s2bx - s2ax, s2by - s2ay)
     c = math.hypot(s3bx - s3ox, s3by - s3oy)
-    ex, ey = o4x - ax, o4y - ay
-    e2 = ex * ex + ey * ey
-    e = math.sqrt(e2)
-    along = (b * b - c * c + e2) / (2.0 * e)
-    h2 = b * b - along * along
-    h = math.sqrt(h2) if h2 > 0.0 else 0.0
-    bx = ax + (along * ex - sigma * h * ey) / e
-    by = ay + (along * ey + sigma * h * ex) / e
+    fb = four_bar_nb(-sigma, a, b, c, d, gx / d, gy / d, (ax - o2x) / a, (ay - o2y) / a, 1.0, 0.0)
+    w2, w3, w2t, w3t = fb[2], fb[3], fb[4], fb[5]
     # body rotations from the sketch
-    phi2 = math.atan2(by - ay, bx - ax) - math.atan2(s2by - s2ay, s2bx - s2ax)
-    phi3 = math.atan2(by - o4y, bx - o4x) - math.atan2(s3by - s3oy, s3bx - s3ox)
+    phi2 = fb[0] - math.atan2(s2by - s2ay, s2bx - s2ax)
+    phi3 = fb[1] - math.atan2(s3by - s3oy, s3bx - s3ox)
     phi2 = math.pi - ((math.pi - phi2) % (2.0 * math.pi))
     phi3 = math.pi - ((math.pi - phi3) % (2.0 * math.pi))
     c2, s2 = math.cos(phi2), math.sin(phi2)
@@ -115,19 +110,7 @@ def _pose(theta, P):
     r2x, r2y = ax - vx, ay - vy
     vx, vy = _rot(c3, s3, s3ox, s3oy)
     r3x, r3y = o4x - vx, o4y - vy
-    # first-order coefficients (unit crank rate)
     dax, day = -(ay - o2y), ax - o2x  # A' = perp(A - O2)
-    pbx, pby = -(by - ay), bx - ax  # perp(B - A)
-    qbx, qby = -(by - o4y), bx - o4x  # perp(B - O4)
-    det = pbx * (-qby) - (-qbx) * pby
-    # w2 perp(BA) - w3 perp(BO4) = -A'
-    w2 = ((-dax) * (-qby) - (-qbx) * (-day)) / det
-    w3 = (pbx * (-day) - pby * (-dax)) / det
-    # second order: w2' perp(BA) - w3' perp(BO4) = -A'' + w2^2 (B-A) - w3^2 (B-O4), A'' = -(A-O2)
-    rhx = (ax - o2x) + w2 * w2 * (bx - ax) - w3 * w3 * (bx - o4x)
-    rhy = (ay - o2y) + w2 * w2 * (by - ay) - w3 * w3 * (by - o4y)
-    w2t = (rhx * (-qby) - (-qbx) * rhy) / det
-    w3t = (pbx * rhy - pby * rhx) / det
     w = np.array([1.0, w2, w3])
     wt = np.array([0.0, w2t, w3t])
     # centres of mass: G = P + R (cg - s_pivot); pivots O2 (fixed), A, O4 (fixed)

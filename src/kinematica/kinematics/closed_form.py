@@ -8,8 +8,10 @@ assembly branches come out of the same expression with a sign.  A pose that cann
 assembled is NaN in every output of that sample (no exception).
 
 * :func:`four_bar` — the tangent half-angle (Freudenstein) solution of the four-bar,
-  ``branch="open" | "crossed" | "both"``; a numba kernel (``engine="compiled"``) evaluates
-  every output of both branches in one pass, with the NumPy expression as the reference.
+  ``branch="open" | "crossed" | "both"``, written once as the scalar numba function
+  :func:`four_bar_nb` (which other kernels call too); a chunked kernel evaluates every output of
+  both branches in one pass for scalar geometry, a per-sample loop over the same function serves
+  broadcasting geometry (a batch of designs).
 * :func:`slider_crank` (crank driving) and :func:`slider_crank_inverse` (slider driving:
   an engine).
 * :func:`inverted_slider_crank` — with the sliding velocity and the Coriolis term.
@@ -25,6 +27,8 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+
+from . import geometry as G
 
 try:  # numba is a required dependency; the NumPy path stays the reference and fallback
     import numba as _nb
@@ -117,62 +121,36 @@ class FourBarSolution:
 _FB_SIGN = {"open": -1.0, "crossed": 1.0}
 
 
-def _fourbar_numpy(a, b, c, d, gamma, th2, w2, a2, sigma, cpd, cpa):
-    """The reference NumPy closed form, one branch (sigma = -1 open, +1 crossed)."""
-    c2, s2 = np.cos(th2), np.sin(th2)
-    cg, sg = np.cos(gamma), np.sin(gamma)
-    cp, sp = c2 * cg + s2 * sg, s2 * cg - c2 * sg  # crank angle from the ground line
-    K1, K2, K3 = d / a, d / c, (a * a - b * b + c * c + d * d) / (2 * a * c)
-    Aq = cp - K1 - K2 * cp + K3
-    Bq = -2 * sp
-    Cq = K1 - (K2 + 1) * cp + K3
-    with np.errstate(invalid="ignore", divide="ignore"):
-        root = np.sqrt(Bq * Bq - 4 * Aq * Cq)
-        # tan(theta4/2) = y/x, the root written without cancellation
-        direct = sigma * Bq <= 0
-        y = np.where(direct, -Bq + sigma * root, 2 * Cq)
-        x = np.where(direct, 2 * Aq, -Bq - sigma * root)
-        r = 1.0 / (x * x + y * y)
-        c4p, s4p = (x * x - y * y) * r, 2 * x * y * r  # rocker direction in the ground frame
-        c4, s4 = c4p * cg - s4p * sg, c4p * sg + s4p * cg
-        Ax, Ay = a * c2, a * s2
-        Bx, By = d * cg + c * c4, d * sg + c * s4
-        c3, s3 = (Bx - Ax) / b, (By - Ay) / b
-        X = c3 * s4 - s3 * c4  # sin(theta4 - theta3)
-        vAx, vAy = -a * w2 * s2, a * w2 * c2
-        w3 = -(vAx * c4 + vAy * s4) / (b * X)
-        w4 = -(vAx * c3 + vAy * s3) / (c * X)
-        aAx = -a * (a2 * s2 + w2 * w2 * c2)
-        aAy = a * (a2 * c2 - w2 * w2 * s2)
-        Rx = aAx - b * w3 * w3 * c3 + c * w4 * w4 * c4
-        Ry = aAy - b * w3 * w3 * s3 + c * w4 * w4 * s4
-        al3 = -(Rx * c4 + Ry * s4) / (b * X)
-        al4 = -(Rx * c3 + Ry * s3) / (c * X)
-        th3, th4 = np.arctan2(s3, c3), np.arctan2(s4, c4)
-        mu = np.arctan2(np.abs(X), c3 * c4 + s3 * s4)
-        out = dict(
-            theta3=th3,
-            theta4=th4,
-            omega3=w3,
-            omega4=w4,
-            alpha3=al3,
-            alpha4=al4,
-            A=_vec(Ax, Ay),
-            B=_vec(Bx, By),
-            transmission=mu,
-        )
-        if cpd is not None:
-            cc, sc = np.cos(cpa), np.sin(cpa)
-            ux, uy = cpd * (c3 * cc - s3 * sc), cpd * (s3 * cc + c3 * sc)  # A->C
-            out["C"] = _vec(Ax + ux, Ay + uy)
-            out["vC"] = _vec(vAx - w3 * uy, vAy + w3 * ux)
-            out["aC"] = _vec(aAx - al3 * uy - w3 * w3 * ux, aAy + al3 * ux - w3 * w3 * uy)
-    bad = ~np.isfinite(out["theta4"] + out["omega3"] + out["alpha3"] + np.zeros_like(mu))
-    if np.any(bad):  # a sample is assembled whole or not at all
-        for k, v in out.items():
-            v = np.array(v, dtype=float)
-            v[bad] = np.nan
-            out[k] = v
+def _fourbar_general(a, b, c, d, gamma, th2, w2, a2, sigma, cpd, cpa):
+    """One branch (sigma = -1 open, +1 crossed) for broadcasting arrays (lengths, angles, coupler
+    point per sample: a batch of designs): the inputs flattened to one common shape and every
+    sample evaluated by :func:`four_bar_nb`, the one four-bar closed form."""
+    has_cp = cpd is not None
+    ins = [a, b, c, d, gamma, th2, w2, a2] + ([cpd, cpa] if has_cp else [])
+    ins = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in ins))
+    shape = ins[0].shape
+    flat = [np.ascontiguousarray(v).reshape(-1) for v in ins]
+    if not has_cp:
+        z = np.zeros_like(flat[0])
+        flat += [z, z]
+    rows = np.empty((18, flat[0].size))
+    _fourbar_general_kernel(sigma, *flat, has_cp, rows)
+    rows = rows.reshape((18,) + shape)
+    out = dict(
+        theta3=rows[0],
+        theta4=rows[1],
+        omega3=rows[2],
+        omega4=rows[3],
+        alpha3=rows[4],
+        alpha4=rows[5],
+        A=np.stack((rows[9], rows[10]), axis=-1),
+        B=np.stack((rows[7], rows[8]), axis=-1),
+        transmission=rows[6],
+    )
+    if has_cp:
+        out["C"] = np.stack((rows[12], rows[13]), axis=-1)
+        out["vC"] = np.stack((rows[14], rows[15]), axis=-1)
+        out["aC"] = np.stack((rows[16], rows[17]), axis=-1)
     return out
 
 
@@ -241,7 +219,7 @@ if COMPILED:
         x = 2.0 * Aq if direct else (-Bq - sigma * root)
         r = 1.0 / (x * x + y * y)
         c4p, s4p = (x * x - y * y) * r, 2.0 * x * y * r
-        c4, s4 = c4p * cg - s4p * sg, c4p * sg + s4p * cg
+        c4, s4 = G.rotate_nb(cg, sg, c4p, s4p)  # the rocker direction from the ground frame
         Bx, By = d * cg + c * c4, d * sg + c * s4
         c3, s3 = (Bx - Ax) * ib, (By - Ay) * ib
         X = c3 * s4 - s3 * c4
@@ -268,6 +246,43 @@ if COMPILED:
             s4,
         )
 
+    @_nb.njit(cache=True, error_model="numpy", inline="always")
+    def _fb_quadratic(c2, s2, cg, sg, K1, K2, K3):  # pragma: no cover
+        """Freudenstein's quadratic A t² + B t + C = 0 in t = tan(theta4'/2) and the root of its discriminant."""
+        cp_, sp = c2 * cg + s2 * sg, s2 * cg - c2 * sg  # crank angle from the ground line
+        Aq = cp_ - K1 - K2 * cp_ + K3
+        Bq = -2.0 * sp
+        Cq = K1 - (K2 + 1.0) * cp_ + K3
+        return Aq, Bq, Cq, math.sqrt(Bq * Bq - 4.0 * Aq * Cq)  # the intrinsic (np.sqrt: a libm call)
+
+    @_nb.njit(cache=True, error_model="numpy", inline="always")
+    def _crank_pin(a, c2, s2, w2, al2):  # pragma: no cover
+        """The crank pin A = a (cos, sin) theta2 and its velocity and acceleration: 6 scalars."""
+        return (
+            a * c2,
+            a * s2,
+            -a * w2 * s2,
+            a * w2 * c2,
+            -a * (al2 * s2 + w2 * w2 * c2),
+            a * (al2 * c2 - w2 * w2 * s2),
+        )
+
+    @_nb.njit(cache=True, error_model="numpy", inline="always")
+    def four_bar_nb(sigma, a, b, c, d, cg, sg, c2, s2, w2, al2):  # pragma: no cover
+        """The four-bar closed form for one sample, for numba kernels (scalars; O2 at the origin).
+
+        sigma : -1 open, +1 crossed (as :data:`_FB_SIGN`); a, b, c, d the crank, coupler, rocker and
+        ground (m); cg, sg : cos and sin of the ground angle; c2, s2 : cos and sin of the crank angle;
+        w2, al2 : crank rate (rad/s) and acceleration (rad/s²).  Returns (theta3, theta4, omega3,
+        omega4, alpha3, alpha4, transmission, Bx, By, cos theta3, sin theta3, cos theta4, sin theta4,
+        Ax, Ay, vAx, vAy, aAx, aAy); NaN where it does not assemble.
+        """
+        K1, K2, K3 = d / a, d / c, (a * a - b * b + c * c + d * d) / (2.0 * a * c)
+        Aq, Bq, Cq, root = _fb_quadratic(c2, s2, cg, sg, K1, K2, K3)
+        Ax, Ay, vAx, vAy, aAx, aAy = _crank_pin(a, c2, s2, w2, al2)
+        v = _fb_branch(sigma, Aq, Bq, Cq, root, cg, sg, c, d, 1.0 / b, 1.0 / c, b, Ax, Ay, vAx, vAy, aAx, aAy)
+        return v + (Ax, Ay, vAx, vAy, aAx, aAy)
+
     #: samples per chunk of the kernel: its scratch block (rows x _CH) stays in L1
     _CH = 128
 
@@ -289,13 +304,30 @@ if COMPILED:
     def _fb_put_cp(buf, j, k, v, pc, ps, Ax, Ay, vAx, vAy, aAx, aAy):  # pragma: no cover
         """The 6 coupler-point rows from row k: Cx, Cy, vCx, vCy, aCx, aCy."""
         w3, al3, c3, s3 = v[2], v[4], v[9], v[10]
-        ux, uy = c3 * pc - s3 * ps, s3 * pc + c3 * ps
+        ux, uy = G.rotate_nb(c3, s3, pc, ps)  # A->C
         buf[k, j] = Ax + ux
         buf[k + 1, j] = Ay + uy
         buf[k + 2, j] = vAx - w3 * uy
         buf[k + 3, j] = vAy + w3 * ux
         buf[k + 4, j] = aAx - al3 * uy - w3 * w3 * ux
         buf[k + 5, j] = aAy + al3 * ux - w3 * w3 * uy
+
+    @_jit
+    def _fourbar_general_kernel(sigma, a, b, c, d, g, th2, w2, al2, cpd, cpa, has_cp, rows):  # pragma: no cover
+        """Per-sample geometry (flat arrays (n,)) into rows (18, n): the 9 rows of :func:`_fb_put`,
+        Ax, Ay, an unused row, then Cx, Cy, vCx, vCy, aCx, aCy; a sample that is not finite in
+        theta4, omega3 and alpha3 is NaN throughout (assembled whole or not at all)."""
+        for i in range(th2.shape[0]):
+            c2, s2 = math.cos(th2[i]), math.sin(th2[i])
+            v = four_bar_nb(sigma, a[i], b[i], c[i], d[i], math.cos(g[i]), math.sin(g[i]), c2, s2, w2[i], al2[i])
+            _fb_put(rows, i, 0, v)
+            rows[9, i], rows[10, i], rows[11, i] = v[13], v[14], 0.0
+            if has_cp:
+                pc, ps = cpd[i] * math.cos(cpa[i]), cpd[i] * math.sin(cpa[i])
+                _fb_put_cp(rows, i, 12, v, pc, ps, v[13], v[14], v[15], v[16], v[17], v[18])
+            if not math.isfinite(v[1] + v[2] + v[4]):
+                for k in range(rows.shape[0]):
+                    rows[k, i] = np.nan
 
     @_nb.njit(cache=True, error_model="numpy", inline="always")
     def _fb_chunk(
@@ -307,18 +339,11 @@ if COMPILED:
             i = i0 + j
             c2, s2 = out[0, i], out[1, i]
             w2, al2 = _get(w2a, i), _get(a2a, i)
-            cp_, sp = c2 * cg + s2 * sg, s2 * cg - c2 * sg
-            Aq = cp_ - K1 - K2 * cp_ + K3
-            Bq = -2.0 * sp
-            Cq = K1 - (K2 + 1.0) * cp_ + K3
-            root = math.sqrt(Bq * Bq - 4.0 * Aq * Cq)  # the intrinsic (np.sqrt: a libm call)
-            Ax, Ay = a * c2, a * s2
+            Aq, Bq, Cq, root = _fb_quadratic(c2, s2, cg, sg, K1, K2, K3)
+            Ax, Ay, vAx, vAy, aAx, aAy = _crank_pin(a, c2, s2, w2, al2)
             ok = root == root  # a sample is assembled whole or not at all
             buf[0, j] = Ax if ok else np.nan
             buf[1, j] = Ay if ok else np.nan
-            vAx, vAy = -a * w2 * s2, a * w2 * c2
-            aAx = -a * (al2 * s2 + w2 * w2 * c2)
-            aAy = a * (al2 * c2 - w2 * w2 * s2)
             v = _fb_branch(sig0, Aq, Bq, Cq, root, cg, sg, c, d, ib, ic, b, Ax, Ay, vAx, vAy, aAx, aAy)
             _fb_put(buf, j, 2, v)
             if cpc is not None:
@@ -466,8 +491,9 @@ def four_bar(
     coupler_point : (distance, angle), optional
         A coupler point C at ``distance`` (m) from A and ``angle`` (rad) from the line AB.
     engine : {"auto", "numpy", "compiled"}
-        "compiled": the numba kernel (lengths, ground angle and coupler point scalars);
-        "numpy": the vectorised NumPy expression (any broadcasting); "auto": compiled where it applies.
+        "compiled": the chunked kernel (lengths, ground angle and coupler point scalars, 1-D theta2);
+        "numpy": any broadcasting (a batch of designs), each sample by the same closed form
+        (:func:`four_bar_nb`) in a compiled loop; "auto": "compiled" where it applies.
 
     Returns
     -------
@@ -507,21 +533,10 @@ def four_bar(
             None if cpa is None else float(cpa),
         )
     else:
-        a, b, c, d, g = (np.asarray(v, dtype=float) for v in (crank, coupler, rocker, ground, ground_angle))
         sols = []
         for br in branches:
-            o = _fourbar_numpy(
-                a,
-                b,
-                c,
-                d,
-                g,
-                th2,
-                np.asarray(omega2, float),
-                np.asarray(alpha2, float),
-                _FB_SIGN[br],
-                None if cpd is None else np.asarray(cpd, float),
-                None if cpa is None else np.asarray(cpa, float),
+            o = _fourbar_general(
+                crank, coupler, rocker, ground, ground_angle, th2, omega2, alpha2, _FB_SIGN[br], cpd, cpa
             )
             sols.append(FourBarSolution(br, **o))
     return tuple(sols) if branch == "both" else sols[0]
@@ -560,8 +575,10 @@ class SliderCrankSolution:
 def slider_crank(crank, rod, offset, theta2, omega2=0.0, alpha2=0.0, *, branch="right"):
     """Offset slider-crank driven by the crank (as :func:`kinematica.model.catalogue.slider_crank`).
 
-    ``sin theta3 = (offset - a sin theta2)/b``, ``cos theta3 = ±sqrt(1 - sin² theta3)``,
-    ``x = a cos theta2 + b cos theta3``; the rates from the derivatives of the loop.
+    B is where the circle about A (radius b) meets the slider line
+    (:func:`kinematica.kinematics.geometry.circle_line`): ``sin theta3 = (offset - a sin theta2)/b``,
+    ``x = a cos theta2 + b cos theta3``, ``cos theta3 = ±sqrt(1 - sin² theta3)``; the rates from the
+    derivatives of the loop.
 
     Parameters
     ----------
@@ -581,9 +598,9 @@ def slider_crank(crank, rod, offset, theta2, omega2=0.0, alpha2=0.0, *, branch="
     sgn = 1.0 if branch == "right" else -1.0
     c2, s2 = np.cos(th2), np.sin(th2)
     with np.errstate(invalid="ignore", divide="ignore"):
-        s3 = (e - a * s2) / b
-        c3 = sgn * np.sqrt((1.0 - s3) * (1.0 + s3))
-        x = a * c2 + b * c3
+        # B: where the circle about A (radius b) meets the slider line (0, e) + s (1, 0)
+        x, _, _, _ = G.circle_line_xy(a * c2, a * s2, b, 0.0, e, 1.0, 0.0, sgn)
+        c3, s3 = (x - a * c2) / b, (e - a * s2) / b
         w3 = -a * w2 * c2 / (b * c3)
         xd = -a * w2 * s2 - b * w3 * s3
         al3 = (a * w2 * w2 * s2 - a * a2 * c2 + b * w3 * w3 * s3) / (b * c3)
@@ -629,8 +646,7 @@ def slider_crank_inverse(crank, rod, offset, x, xdot=0.0, xddot=0.0, *, branch="
     """The slider-crank with the slider driving the crank: crank angle and rates from x, ẋ, ẍ.
 
     The crank pin is where the circles about O2 (radius a) and about B = (x, offset) (radius
-    b) meet; ``theta2 = psi ± beta`` with ``psi`` the angle of O2->B and ``beta`` the triangle's
-    angle at O2 (by atan2 of twice the triangle's area against the law-of-cosines term).
+    b) meet (:func:`kinematica.kinematics.geometry.circle_circle`).
     The rates solve the derivatives of ``a e2 + b e3 = (x, offset)``; they are singular at the
     dead centres (crank and rod in line).
 
@@ -652,14 +668,9 @@ def slider_crank_inverse(crank, rod, offset, x, xdot=0.0, xddot=0.0, *, branch="
     a, b, e, x, xd, xdd = (np.asarray(v, dtype=float) for v in (crank, rod, offset, x, xdot, xddot))
     sgn = 1.0 if branch == "above" else -1.0
     with np.errstate(invalid="ignore", divide="ignore"):
-        r2 = x * x + e * e
-        k = a * a + r2 - b * b
-        area2 = np.sqrt(4 * a * a * r2 - k * k)  # 4 * area of O2-A-B
-        # e2 = rotation of (O2->B)/r by beta: cos beta = k/(2 a r), sin beta = area2/(2 a r)
-        ux, uy = x, e + 0 * x
-        c2 = (ux * k - sgn * uy * area2) / (2 * a * r2)
-        s2 = (uy * k + sgn * ux * area2) / (2 * a * r2)
-        Ax, Ay = a * c2, a * s2
+        # A: where the circle about O2 (radius a) meets the circle about B (radius b), left of O2->B "above"
+        Ax, Ay, _ = G.circle_circle_xy(0.0, 0.0, a, x, e, b, sgn)
+        c2, s2 = Ax / a, Ay / a
         c3, s3 = (x - Ax) / b, (e - Ay) / b
         S = c2 * s3 - s2 * c3  # sin(theta3 - theta2)
         w2 = xd * c3 / (a * S)
