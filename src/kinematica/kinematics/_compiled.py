@@ -40,7 +40,11 @@ AVAILABLE = _nb is not None
 
 
 def _c(v):
-    return complex(v[0], v[1])
+    """A point or vector (x, y) as a complex number; (..., 2) arrays (a batch of designs) as complex arrays."""
+    if isinstance(v, tuple) and not isinstance(v[0], np.ndarray):
+        return complex(v[0], v[1])
+    v = np.asarray(v, dtype=float)
+    return v[..., 0] + 1j * v[..., 1]
 
 
 def _ends(jt, body):
@@ -55,13 +59,18 @@ def _slot(b):
 
 
 class _Encoder:
-    def __init__(self, plan):
+    def __init__(self, plan, geometry=None):
         mech = plan.mechanism
-        self.origin = {b.index: complex(*b.origin) for b in mech.bodies}
+        if geometry is None:
+            self.origin = {b.index: complex(*b.origin) for b in mech.bodies}
+            self.n_designs = 1
+        else:  # a batch of designs: every geometric value an array (n_designs,)
+            self.origin = dict(geometry.origins)
+            self.n_designs = geometry.n_designs
         self.origin[GROUND] = 0j
         n = len(plan.groups)
         self.gi = np.zeros((n, NI), dtype=np.int64)
-        self.gf = np.zeros((n, NF), dtype=np.float64)
+        self.gf = np.zeros((self.n_designs, n, NF), dtype=np.float64)
         self.motions = []
         self.driver_names = []
         self.solved = np.zeros(mech.n_bodies, dtype=np.int64)
@@ -73,7 +82,8 @@ class _Encoder:
         for z in cplx:
             f += [z.real, z.imag]
         f += list(reals)
-        self.gf[k, : len(f)] = f
+        for c, v in enumerate(f):  # a number, or one value per design
+            self.gf[:, k, c] = v
 
     def driver(self, d):
         self.motions.append(d.motion)
@@ -81,16 +91,22 @@ class _Encoder:
         return len(self.motions) - 1
 
     def origin_local(self, b, at):
-        return complex(*at) - self.origin[b] if b != GROUND else complex(*at)
+        return _c(at) - self.origin[b] if b != GROUND else _c(at)
 
 
-def _encode(plan):
-    """Flat arrays of the plan, or None when a group kind is not compiled."""
-    en = _Encoder(plan)
-    for k, g in enumerate(plan.groups):
-        code = KIND_CODES.get(g.kind)
+def _encode(plan, geometry=None):
+    """Flat arrays of the plan, or None when a group kind is not compiled.
+
+    *geometry* (a batch of designs, :class:`~.designs.DesignBatch`) gives each joint and driver with
+    its geometric values as arrays over the designs (``geometry.element(e)``) and the bodies' origins
+    (``geometry.origins``); the float encoding is then one row per design, shape (n_designs, G, NF).
+    """
+    en = _Encoder(plan, geometry)
+    for k, g0 in enumerate(plan.groups):
+        code = KIND_CODES.get(g0.kind)
         if code is None:
             return None
+        g = g0 if geometry is None else geometry.group(g0)
         if code == ROTOR:
             d, jt = g.elements
             if g.bodies[0] == d.j:
@@ -118,7 +134,7 @@ def _encode(plan):
                 k,
                 [code, _slot(b1), _slot(b2), _slot(k1), _slot(k2)],
                 [s1a, sk1, s2b, sk2, l1.conjugate() / L1s, l2.conjugate() / L2s],
-                [L1s, L2s, float(np.sqrt(L1s * L2s))],
+                [L1s, L2s, np.sqrt(L1s * L2s)],
             )
             bodies = [b1, b2]
         elif code == RRP:
@@ -129,13 +145,13 @@ def _encode(plan):
             l1 = s1m - s1a
             L1s = abs(l1) ** 2
             k2 = jp.i if jp.j == sl else jp.j
-            ck = complex(*jp.at) - en.origin[k2]
+            ck = _c(jp.at) - en.origin[k2]
             dl = en.origin_local(sl, jm.at) - en.origin_local(sl, jp.at)
             en.put(
                 k,
                 [code, _slot(rod), _slot(sl), _slot(k1), _slot(k2)],
                 [s1a, sk1, ck, _c(jp.axis), dl, s2m, l1.conjugate() / L1s],
-                [L1s, float(np.sqrt(L1s))],
+                [L1s, np.sqrt(L1s)],
             )
             bodies = [rod, sl]
         else:  # RPR, two bodies on a slide or one slotted body on a known pin
@@ -164,7 +180,7 @@ def _encode(plan):
                 k,
                 [code, _slot(gi), _slot(sj), _slot(kg), _slot(ks), set_g, set_s],
                 [sg if sg is not None else 0j, skg, ss if ss is not None else 0j, sks, h],
-                [float(np.angle(h)), c],
+                [np.angle(h), c],
             )
             bodies = list(g.bodies)
         for b in bodies:
@@ -225,9 +241,10 @@ if AVAILABLE:
         return math.sqrt(_fma(ratio, ratio, 1.0)) * larger
 
     @_jit
-    def _kernel(gi, gf, signs, ps, drv, trig, solved, nb, fm, fa, q, qim, qd, qdd, sing, gs):
+    def _kernel(gi, gf, per, signs, ps, drv, trig, solved, nb, fm, fa, q, qim, qd, qdd, sing, gs):
         """All groups at every sample, in one pass: q, qd, qdd (n, nq), the groups' measures gs
         (n, G) and their minimum per sample sing (n,) (NaN where the sample failed), filled in place;
+        gf (D, G, NF) the groups' geometry per design, sample i of design i // per (D = 1: one design);
         signs (G, n) per sample (ps = 1) or (G, 1) for all samples (ps = 0).
         Returns (smallest measure over the assembled samples, number of failed samples)."""
         n = q.shape[0]
@@ -243,14 +260,15 @@ if AVAILABLE:
         nfail = 0
         for i in range(n):
             smin = 1.0
+            dz = i // per
             for g in range(ng):
                 kind = gi[g, 0]
                 gs[i, g] = 1.0
                 if kind == 0:  # Rotor
                     dr, kn, b = gi[g, 1], gi[g, 2], gi[g, 3]
-                    sgn = gf[g, 4]
+                    sgn = gf[dz, g, 4]
                     wk, ak, Ek = W[kn], AL[kn], EE[kn]
-                    As = _mul(Ek, complex(gf[g, 0], gf[g, 1]), fm)
+                    As = _mul(Ek, complex(gf[dz, g, 0], gf[dz, g, 1]), fm)
                     p = R[kn] + As
                     v = RD[kn] + complex(0.0, wk) * As
                     a = RDD[kn] + _mul(complex(-wk * wk, ak), As, fm)
@@ -258,7 +276,7 @@ if AVAILABLE:
                     E = _mul(Ek, complex(trig[rr, 0, i], trig[rr, 1, i]), fm)
                     w = wk + sgn * drv[dr, 1, i]
                     al = ak + sgn * drv[dr, 2, i]
-                    As = _mul(E, complex(gf[g, 2], gf[g, 3]), fm)
+                    As = _mul(E, complex(gf[dz, g, 2], gf[dz, g, 3]), fm)
                     EE[b], W[b], AL[b] = E, w, al
                     R[b] = p - As
                     RD[b] = v - complex(0.0, w) * As
@@ -267,31 +285,31 @@ if AVAILABLE:
                     dr, ki, b = gi[g, 1], gi[g, 2], gi[g, 3]
                     fv, fd, fdd = drv[dr, 0, i], drv[dr, 1, i], drv[dr, 2, i]
                     w, al, E = W[ki], AL[ki], EE[ki]
-                    As = _mul(E, complex(gf[g, 0], gf[g, 1]), fm)
+                    As = _mul(E, complex(gf[dz, g, 0], gf[dz, g, 1]), fm)
                     p = R[ki] + As
                     v = RD[ki] + complex(0.0, w) * As
                     c2 = complex(-w * w, al)
                     a = RDD[ki] + _mul(c2, As, fm)
-                    u = _mul(E, complex(gf[g, 2], gf[g, 3]), fm)
+                    u = _mul(E, complex(gf[dz, g, 2], gf[dz, g, 3]), fm)
                     pj = p + fv * u
                     vj = v + fd * u + complex(0.0, fv * w) * u
                     aj = a + fdd * u + complex(0.0, 2.0 * w * fd) * u + _mul(fv * c2, u, fm)
-                    As = _mul(E, complex(gf[g, 4], gf[g, 5]), fm)
+                    As = _mul(E, complex(gf[dz, g, 4], gf[dz, g, 5]), fm)
                     EE[b], W[b], AL[b] = E, w, al
                     R[b] = pj - As
                     RD[b] = vj - complex(0.0, w) * As
                     RDD[b] = aj - _mul(c2, As, fm)
                 elif kind == 2:  # RRR
                     b1, b2, k1, k2 = gi[g, 1], gi[g, 2], gi[g, 3], gi[g, 4]
-                    L1s, L2s, sq = gf[g, 12], gf[g, 13], gf[g, 14]
+                    L1s, L2s, sq = gf[dz, g, 12], gf[dz, g, 13], gf[dz, g, 14]
                     sign = signs[g, i * ps]
                     w0, a0 = W[k1], AL[k1]
-                    As = _mul(EE[k1], complex(gf[g, 2], gf[g, 3]), fm)
+                    As = _mul(EE[k1], complex(gf[dz, g, 2], gf[dz, g, 3]), fm)
                     p1 = R[k1] + As
                     v1 = RD[k1] + complex(0.0, w0) * As
                     a1 = RDD[k1] + _mul(complex(-w0 * w0, a0), As, fm)
                     w0, a0 = W[k2], AL[k2]
-                    As = _mul(EE[k2], complex(gf[g, 6], gf[g, 7]), fm)
+                    As = _mul(EE[k2], complex(gf[dz, g, 6], gf[dz, g, 7]), fm)
                     p2 = R[k2] + As
                     v2 = RD[k2] + complex(0.0, w0) * As
                     a2 = RDD[k2] + _mul(complex(-w0 * w0, a0), As, fm)
@@ -312,14 +330,14 @@ if AVAILABLE:
                     da = a2 - a1 - (w2 * w2) * e2 + (w1 * w1) * e1
                     al1 = (e2.real * da.real + e2.imag * da.imag) / c
                     al2 = (e1.real * da.real + e1.imag * da.imag) / c
-                    E1 = _mul(e1, complex(gf[g, 8], gf[g, 9]), fm)
-                    E2 = _mul(e2, complex(gf[g, 10], gf[g, 11]), fm)
-                    As = _mul(E1, complex(gf[g, 0], gf[g, 1]), fm)
+                    E1 = _mul(e1, complex(gf[dz, g, 8], gf[dz, g, 9]), fm)
+                    E2 = _mul(e2, complex(gf[dz, g, 10], gf[dz, g, 11]), fm)
+                    As = _mul(E1, complex(gf[dz, g, 0], gf[dz, g, 1]), fm)
                     EE[b1], W[b1], AL[b1] = E1, w1, al1
                     R[b1] = p1 - As
                     RD[b1] = v1 - complex(0.0, w1) * As
                     RDD[b1] = a1 - _mul(complex(-w1 * w1, al1), As, fm)
-                    As = _mul(E2, complex(gf[g, 4], gf[g, 5]), fm)
+                    As = _mul(E2, complex(gf[dz, g, 4], gf[dz, g, 5]), fm)
                     EE[b2], W[b2], AL[b2] = E2, w2, al2
                     R[b2] = p2 - As
                     RD[b2] = v2 - complex(0.0, w2) * As
@@ -330,21 +348,21 @@ if AVAILABLE:
                         smin = mm
                 elif kind == 3:  # RRP
                     rod, sl, k1, k2 = gi[g, 1], gi[g, 2], gi[g, 3], gi[g, 4]
-                    L1s, sq = gf[g, 14], gf[g, 15]
+                    L1s, sq = gf[dz, g, 14], gf[dz, g, 15]
                     sign = signs[g, i * ps]
                     w0, a0 = W[k1], AL[k1]
-                    As = _mul(EE[k1], complex(gf[g, 2], gf[g, 3]), fm)
+                    As = _mul(EE[k1], complex(gf[dz, g, 2], gf[dz, g, 3]), fm)
                     p1 = R[k1] + As
                     v1 = RD[k1] + complex(0.0, w0) * As
                     a1 = RDD[k1] + _mul(complex(-w0 * w0, a0), As, fm)
                     wK, alK, EK = W[k2], AL[k2], EE[k2]
                     cK = complex(-wK * wK, alK)
-                    As = _mul(EK, complex(gf[g, 4], gf[g, 5]), fm)
+                    As = _mul(EK, complex(gf[dz, g, 4], gf[dz, g, 5]), fm)
                     pc = R[k2] + As
                     vc = RD[k2] + complex(0.0, wK) * As
                     ac = RDD[k2] + _mul(cK, As, fm)
-                    u = _mul(EK, complex(gf[g, 6], gf[g, 7]), fm)
-                    off = _mul(EK, complex(gf[g, 8], gf[g, 9]), fm)
+                    u = _mul(EK, complex(gf[dz, g, 6], gf[dz, g, 7]), fm)
+                    off = _mul(EK, complex(gf[dz, g, 8], gf[dz, g, 9]), fm)
                     L0 = pc + off
                     vL = vc + complex(0.0, wK) * off
                     aL = ac + _mul(cK, off, fm)
@@ -370,13 +388,13 @@ if AVAILABLE:
                     ra = am - a1
                     w1 = (e1.real * rel.imag - e1.imag * rel.real) / L1s
                     al1 = (e1.real * ra.imag - e1.imag * ra.real) / L1s
-                    E1 = _mul(e1, complex(gf[g, 12], gf[g, 13]), fm)
-                    As = _mul(E1, complex(gf[g, 0], gf[g, 1]), fm)
+                    E1 = _mul(e1, complex(gf[dz, g, 12], gf[dz, g, 13]), fm)
+                    As = _mul(E1, complex(gf[dz, g, 0], gf[dz, g, 1]), fm)
                     EE[rod], W[rod], AL[rod] = E1, w1, al1
                     R[rod] = p1 - As
                     RD[rod] = v1 - complex(0.0, w1) * As
                     RDD[rod] = a1 - _mul(complex(-w1 * w1, al1), As, fm)
-                    As = _mul(EK, complex(gf[g, 10], gf[g, 11]), fm)
+                    As = _mul(EK, complex(gf[dz, g, 10], gf[dz, g, 11]), fm)
                     EE[sl], W[sl], AL[sl] = EK, wK, alK
                     R[sl] = m - As
                     RD[sl] = vm - complex(0.0, wK) * As
@@ -388,15 +406,15 @@ if AVAILABLE:
                 else:  # RPR
                     bg, bs, kg, ks = gi[g, 1], gi[g, 2], gi[g, 3], gi[g, 4]
                     set_g, set_s = gi[g, 5], gi[g, 6]
-                    angh, c = gf[g, 10], gf[g, 11]
+                    angh, c = gf[dz, g, 10], gf[dz, g, 11]
                     sign = signs[g, i * ps]
                     w0, a0 = W[kg], AL[kg]
-                    As = _mul(EE[kg], complex(gf[g, 2], gf[g, 3]), fm)
+                    As = _mul(EE[kg], complex(gf[dz, g, 2], gf[dz, g, 3]), fm)
                     gp = R[kg] + As
                     gv = RD[kg] + complex(0.0, w0) * As
                     ga = RDD[kg] + _mul(complex(-w0 * w0, a0), As, fm)
                     w0, a0 = W[ks], AL[ks]
-                    As = _mul(EE[ks], complex(gf[g, 6], gf[g, 7]), fm)
+                    As = _mul(EE[ks], complex(gf[dz, g, 6], gf[dz, g, 7]), fm)
                     sp = R[ks] + As
                     sv = RD[ks] + complex(0.0, w0) * As
                     sa = RDD[ks] + _mul(complex(-w0 * w0, a0), As, fm)
@@ -409,7 +427,7 @@ if AVAILABLE:
                         cosx = 1.0 if cosx > 0 else -1.0
                     phi = math.atan2(D.imag, D.real) - angh + sign * np.arccos(cosx)
                     E = complex(math.cos(phi), math.sin(phi))
-                    Eh = _mul(E, complex(gf[g, 8], gf[g, 9]), fm)
+                    Eh = _mul(E, complex(gf[dz, g, 8], gf[dz, g, 9]), fm)
                     den = Eh.real * D.imag - Eh.imag * D.real
                     w = -(Eh.real * Dd.real + Eh.imag * Dd.imag) / den
                     al = (
@@ -419,13 +437,13 @@ if AVAILABLE:
                     ) / den
                     cw = complex(-w * w, al)
                     if set_g:
-                        As = _mul(E, complex(gf[g, 0], gf[g, 1]), fm)
+                        As = _mul(E, complex(gf[dz, g, 0], gf[dz, g, 1]), fm)
                         EE[bg], W[bg], AL[bg] = E, w, al
                         R[bg] = gp - As
                         RD[bg] = gv - complex(0.0, w) * As
                         RDD[bg] = ga - _mul(cw, As, fm)
                     if set_s:
-                        As = _mul(E, complex(gf[g, 4], gf[g, 5]), fm)
+                        As = _mul(E, complex(gf[dz, g, 4], gf[dz, g, 5]), fm)
                         EE[bs], W[bs], AL[bs] = E, w, al
                         R[bs] = sp - As
                         RD[bs] = sv - complex(0.0, w) * As
@@ -487,6 +505,12 @@ if AVAILABLE:
         _unwrap_rows(q, rows, m)
 
     @_jit
+    def unwrap_rotations_batch(q3):
+        """:func:`unwrap_rotations` of each sweep q3[k] (B, n, nq), in place."""
+        for k in range(q3.shape[0]):
+            unwrap_rotations(q3[k])
+
+    @_jit
     def unwrap_rotations_finite(q):
         """:func:`unwrap_rotations` of a sweep whose rotations are all finite (no search for the rows)."""
         n = q.shape[0]
@@ -529,11 +553,13 @@ if AVAILABLE:
 
 
 class CompiledPlan:
-    """A dyad plan encoded for the compiled kernel."""
+    """A dyad plan encoded for the compiled kernel: one design, or a batch of designs (``n_designs``
+    rows of geometry; the samples are then design-major, ``n_designs`` sweeps of equal length)."""
 
     def __init__(self, plan, enc):
         self.nb = plan.mechanism.n_bodies
         self.gi, self.gf = enc.gi, enc.gf
+        self.n_designs = enc.n_designs
         self.motions = tuple(enc.motions)
         index = {d.name: k for k, d in enumerate(plan.mechanism.drivers)}
         self.driver_rows = np.array([index[n] for n in enc.driver_names], dtype=np.int64)
@@ -541,8 +567,13 @@ class CompiledPlan:
         self.n_groups = len(plan.groups)
         self._identity_rows = bool(np.array_equal(self.driver_rows, np.arange(len(plan.mechanism.drivers))))
         self._full = bool(self.solved.all())
-        self._rotors = [
-            (int(self.gi[g, 1]), float(self.gf[g, 4]), float(self.gf[g, 5]))
+        single = self.n_designs == 1
+        self._rotors = [  # (driver row, sign, offset: a number, or one per design (D, 1))
+            (
+                int(self.gi[g, 1]),
+                float(self.gf[0, g, 4]),
+                float(self.gf[0, g, 5]) if single else self.gf[:, g, 5].reshape(-1, 1).copy(),
+            )
             for g in range(self.n_groups)
             if self.gi[g, 0] == ROTOR
         ]
@@ -585,6 +616,10 @@ class CompiledPlan:
         if drv.dtype != np.float64 or not drv.flags.c_contiguous:
             drv = np.ascontiguousarray(drv, dtype=np.float64)
         n = drv.shape[-1]
+        D = self.n_designs
+        if D > 1 and n % D:
+            raise ValueError(f"expected samples of {D} designs (a multiple of {D}), got {n}")
+        per = max(1, n // D)
         signs = np.asarray(signs, dtype=np.float64)
         if signs.ndim == 1:  # one sign per group for all samples: read as (G, 1), no copy per sample
             if signs.shape != (self.n_groups,):
@@ -608,12 +643,16 @@ class CompiledPlan:
         # the rotors' cos/sin by NumPy's vectorised (SIMD) loops: cheaper than libm per sample
         trig = np.empty((len(self._rotors), 2, n))
         for r, (dr, sgn, offset) in enumerate(self._rotors):
-            phi = sgn * (drv[dr, 0] - offset)
+            if D == 1:
+                phi = sgn * (drv[dr, 0] - offset)
+            else:  # each design's own sketch offset
+                phi = (sgn * (drv[dr, 0].reshape(D, per) - offset)).reshape(n)
             np.cos(phi, out=trig[r, 0])
             np.sin(phi, out=trig[r, 1])
         smin, nfail = _kernel(
             self.gi,
             self.gf,
+            per,
             signs,
             ps,
             drv,
@@ -645,11 +684,14 @@ class CompiledPlan:
         return q, qd, qdd, sing
 
 
-def compile_plan(plan):
-    """The compiled form of *plan*, or None (numba missing, or a group kind not compiled)."""
+def compile_plan(plan, geometry=None):
+    """The compiled form of *plan*, or None (numba missing, or a group kind not compiled).
+
+    *geometry*: a batch of designs (:class:`~.designs.DesignBatch`) whose geometry the kernel reads
+    per design, instead of the plan's mechanism's."""
     if not AVAILABLE or plan is None:
         return None
-    enc = _encode(plan)
+    enc = _encode(plan, geometry)
     if enc is None:
         return None
     return CompiledPlan(plan, enc)

@@ -18,6 +18,7 @@ from . import branches as B
 from . import newton as N_
 from ._cache import cached as _cached
 from .classic import classic_description, closed_form_values, recognize
+from .designs import DesignBatch
 from .dyads import DyadPlan, _unwrap_rotations, build_plan
 from .mobility import mobility
 from .results import NEAR_SINGULAR, NOT_ASSEMBLED, NOT_CONVERGED, OK, KinematicResult, Passage
@@ -225,7 +226,9 @@ def solve_positions(
 
     Parameters
     ----------
-    mech : Mechanism
+    mech : Mechanism or DesignBatch
+        A batch of designs (:func:`~.designs.with_designs`) is solved design by design through the
+        same compiled kernel: results have a leading design axis (see :func:`_solve_designs`).
     inputs : array_like, shape (..., n_drivers), or (...) for one driver
         Driver values: rad for angle drivers (relative rotation plus the sketch offset, as the
         driver's motion gives it), m for travel drivers (0 at the sketch).  The last batch axis is
@@ -250,6 +253,8 @@ def solve_positions(
         (+1 as sketched, -1 mirrored, 0 unknown); ``passages`` the change points passed and the modes
         resumed on after gaps; rotations continuous along the sweep, the first in (-pi, pi].
     """
+    if isinstance(mech, DesignBatch):
+        return _solve_designs(mech, inputs, method, assembly, rates, rates2)
     check_drivers(mech)
     solver = _pick(mech, method)
     modes = _modes(mech, solver, assembly)
@@ -282,6 +287,89 @@ def solve_positions(
     if len(shape) == 1:
         return res
     return _reshape(res, shape)
+
+
+def _solve_designs(batch, inputs, method="auto", assembly=None, rates=None, rates2=None) -> KinematicResult:
+    """:func:`solve_positions` of a :class:`~.designs.DesignBatch`.
+
+    *inputs*: shape (n,) / (n, n_drivers) -- the same driver values for every design -- or
+    (n_designs, n) / (n_designs, n, n_drivers).  Each design is one sweep on the nominal
+    mechanism's modes (fixed: see :mod:`.designs`).  The result's arrays have shape
+    (n_designs, n, ...); ``mechanism`` is the nominal one.
+    """
+    mech = batch.mechanism
+    check_drivers(mech)
+    if method not in ("auto", "dyads"):
+        raise KinematicaError(
+            f"a batch of designs is solved by method='dyads' (the compiled kernel reads each design's geometry); "
+            f"got method={method!r}"
+        )
+    solver = _pick(mech, "dyads")
+    cp = batch.compiled()
+    if cp is None:
+        raise KinematicaError(
+            f"{mech.name!r} cannot be solved as a batch of designs: it needs numba and groups the compiled "
+            "kernel solves (Rotor, Slider, RRR, RRP, RPR)"
+        )
+    modes = _modes(mech, solver, assembly)
+    nd, D = len(mech.drivers), batch.n_designs
+    x = np.asarray(inputs, dtype=float)
+    if nd == 1:
+        x = x[..., None]
+    if x.ndim == 2:
+        x = x[None]
+    if x.ndim != 3 or x.shape[0] not in (1, D) or x.shape[-1] != nd:
+        raise KinematicaError(
+            f"inputs of {D} designs must have shape (n,) or ({D}, n) for one driver, (n, {nd}) or ({D}, n, {nd}) "
+            f"for {nd}; got shape {np.shape(inputs)}"
+        )
+    x = np.broadcast_to(x, (D,) + x.shape[1:])
+    n = x.shape[1]
+    xd = np.ones_like(x) if rates is None else _rates(rates, x, nd, "rates")
+    xdd = np.zeros_like(x) if rates2 is None else _rates(rates2, x, nd, "rates2")
+    N = D * n
+    drv = np.empty((nd, 3, N))
+    drv[:, 0] = x.reshape(N, nd).T
+    drv[:, 1] = xd.reshape(N, nd).T
+    drv[:, 2] = xdd.reshape(N, nd).T
+    keys, keyed, signs0, mode_row = _cached(
+        mech, ("setup", solver.name, tuple(modes.items())), lambda: _setup(mech, solver, modes)
+    )
+    with np.errstate(all="ignore"):
+        q, qd, qdd, _, sing, smin, n_failed = cp.solve_all(drv, signs0)
+    status = np.zeros(N, dtype=np.int8)
+    ok = np.isfinite(sing)
+    if n_failed:
+        status[~ok] = NOT_ASSEMBLED
+        q[~ok] = qd[~ok] = qdd[~ok] = np.nan
+    singular = ok & (np.where(ok, sing, 1.0) < SINGULAR_TOL)
+    status[singular] = NEAR_SINGULAR
+    q3 = q.reshape(D, n, -1)
+    _compiled.unwrap_rotations_batch(q3)
+    mode_keys = tuple(k for k in keys if k is not None)
+    mode_arr = np.empty((N, len(mode_keys)), dtype=np.int8)
+    mode_arr[:] = mode_row
+    mode_arr[~ok | singular] = 0
+    shp = (D, n)
+    res = KinematicResult(
+        mech,
+        np.arange(n, dtype=float),
+        q3,
+        qd.reshape(shp + (-1,)),
+        qdd.reshape(shp + (-1,)),
+        np.array(x),
+        np.array(xd),
+        np.array(xdd),
+        status.reshape(shp),
+        sing.reshape(shp),
+        modes,
+        solver.name,
+        "",
+        mode_keys,
+        mode_arr.reshape(shp + (len(mode_keys),)),
+        (),
+    )
+    return dataclasses.replace(res, message=_batch_message(res))
 
 
 def _rates(v, x, nd, what):

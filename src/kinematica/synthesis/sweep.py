@@ -38,7 +38,8 @@ from typing import Literal, Union
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
-from ..errors import ModelError, Problem
+from ..budget import check_allocation, check_count
+from ..errors import ModelError, Problem, ResourceLimitError
 from ..model.files import read_file_data, validate_and_compile
 from ..units import SI_UNITS, UnitError, check_unit, parse_quantity, ureg
 from . import sweep_metrics as SM
@@ -62,6 +63,10 @@ __all__ = [
 FORMAT_VERSION = 1
 #: designs per block of the random streams: design i's random numbers depend only on (seed, i // BLOCK)
 BLOCK = 1024
+#: most designs one sweep may hold (they are computed chunk by chunk; the count is checked before anything is built)
+MAX_DESIGNS = 10**12
+#: bytes per stored grid value (a Python float in a tuple) and per LHS hypercube entry (with the working copies)
+_BYTES_PER_VALUE, _BYTES_PER_UNIT = 32, 24
 
 Quantity = Union[float, str]
 
@@ -486,6 +491,16 @@ def _compile(spec: SweepFileSpec, source) -> SweepPlan:
                         )
                     )
                     continue
+                try:  # counted before anything is built: steps 1e9 must not allocate
+                    check_count(ps.steps, MAX_DESIGNS, f"parameters.{name}.steps")
+                    check_allocation(
+                        float(ps.steps) * _BYTES_PER_VALUE,
+                        f"parameters.{name}.steps = {ps.steps:,}",
+                        "use fewer steps (or sample the range: sampling.method random, lhs, sobol or halton)",
+                    )
+                except ResourceLimitError as exc:
+                    problems.append(Problem((*loc, "steps"), str(exc)))
+                    continue
                 vals = np.geomspace(lo, hi, ps.steps) if ps.log else np.linspace(lo, hi, ps.steps)
                 params.append(
                     ParameterDef(
@@ -546,8 +561,27 @@ def _compile(spec: SweepFileSpec, source) -> SweepPlan:
                     ("sampling", "samples"), "a grid has as many points as the product of its steps; leave samples out"
                 )
             )
-        n_base = int(np.prod([len(p.values) for p in grid])) if grid else 1
-    if not params:
+        n_base = math.prod(len(p.values) for p in grid) if grid else 1  # exact: no int64 overflow
+    n_total = n_base * max(1, sm.repeats)
+    if n_base >= 1 and n_total > MAX_DESIGNS:
+        problems.append(
+            Problem(
+                ("sampling",),
+                f"the sweep would hold {n_total:,} designs, more than the limit of {MAX_DESIGNS:,}; "
+                "use fewer steps, samples or repeats",
+            )
+        )
+    elif sampled and sm.method == "lhs" and n_base >= 1:
+        d = sum(p.mode in ("range", "choice") for p in params)
+        try:  # the Latin hypercube is made whole, once per run
+            check_allocation(
+                float(n_base) * max(d, 1) * _BYTES_PER_UNIT,
+                f"an LHS of {n_base:,} samples x {d} parameters",
+                "use fewer samples, or sampling.method sobol, halton or random (made chunk by chunk)",
+            )
+        except ResourceLimitError as exc:
+            problems.append(Problem(("sampling", "samples"), str(exc)))
+    if not params and not any(isinstance(ps, ParameterSpec) for ps in spec.parameters.values()):
         problems.append(
             Problem(("parameters",), "nothing varies: give at least one parameter a range, values or a tolerance")
         )
