@@ -27,6 +27,12 @@ solved :class:`~kinematica.kinematics.results.KinematicResult` (``source="solver
 The results equal those of the Lagrange multipliers (:func:`kinematica.dynamics.inverse_dynamics`)
 to round-off.
 
+This module is a cross-check **by design**: it is the seeds' own method, kept independent of
+:mod:`kinematica.dynamics.inverse` (its own equations, its own unknowns, kinematics from the closed
+forms), so that the tests can compare two formulations.  Do not route it through
+:func:`~kinematica.dynamics.inverse_dynamics`; code that needs the joint forces and the driving
+torque of a swept mechanism calls that function instead.
+
 Supported loads: gravity, :class:`~kinematica.model.mechanism.PointForce`,
 :class:`~kinematica.model.mechanism.BodyTorque`, and Coulomb friction
 (:class:`~kinematica.model.mechanism.JointFriction`) at the slider's guide.
@@ -242,6 +248,29 @@ def _ext(n, ext, k):
     return np.broadcast_to(np.asarray(F, float), (n, 2)), np.broadcast_to(np.asarray(M, float), (n,))
 
 
+def _pinned_links(A, b, n, links, r, m, I, aG, alpha, g, ext):
+    """The three Newton–Euler rows of each link pinned at both ends: ``links`` holds (first row,
+    link number k, column of the force in, its r key, column of the force out, its r key)."""
+    for row, k, cin, rin, cout, rout in links:
+        FE, ME = _ext(n, ext, k)
+        _link_rows(
+            A,
+            b,
+            row,
+            cin,
+            np.asarray(r[rin], float),
+            cout,
+            np.asarray(r[rout], float),
+            m[k - 2],
+            I[k - 2],
+            np.asarray(aG[k - 2], float),
+            np.asarray(alpha[k - 2], float),
+            g,
+            FE,
+            ME,
+        )
+
+
 def four_bar_system(r, m, I, aG, alpha, g=(0.0, -9.81), ext=None):
     """``[A]``, ``{b}`` of the four-bar (Williams' 9 × 9 system).
 
@@ -264,28 +293,19 @@ def four_bar_system(r, m, I, aG, alpha, g=(0.0, -9.81), ext=None):
     """
     n = np.asarray(r["r12"]).shape[0]
     A, b = _rows(n, 9)
-    for row, k, cin, rin, cout, rout in (
-        (0, 2, 0, "r12", 2, "r32"),
-        (3, 3, 2, "r23", 4, "r43"),
-        (6, 4, 4, "r34", 6, "r14"),
-    ):
-        FE, ME = _ext(n, ext, k)
-        _link_rows(
-            A,
-            b,
-            row,
-            cin,
-            np.asarray(r[rin], float),
-            cout,
-            np.asarray(r[rout], float),
-            m[k - 2],
-            I[k - 2],
-            np.asarray(aG[k - 2], float),
-            np.asarray(alpha[k - 2], float),
-            g,
-            FE,
-            ME,
-        )
+    _pinned_links(
+        A,
+        b,
+        n,
+        ((0, 2, 0, "r12", 2, "r32"), (3, 3, 2, "r23", 4, "r43"), (6, 4, 4, "r34", 6, "r14")),
+        r,
+        m,
+        I,
+        aG,
+        alpha,
+        g,
+        ext,
+    )
     A[:, 2, 8] = 1.0
     return A, b
 
@@ -305,24 +325,7 @@ def slider_crank_system(r, m, I, aG, alpha, g=(0.0, -9.81), ext=None, mu_signed=
     """
     n = np.asarray(r["r12"]).shape[0]
     A, b = _rows(n, 8)
-    for row, k, cin, rin, cout, rout in ((0, 2, 0, "r12", 2, "r32"), (3, 3, 2, "r23", 4, "r43")):
-        FE, ME = _ext(n, ext, k)
-        _link_rows(
-            A,
-            b,
-            row,
-            cin,
-            np.asarray(r[rin], float),
-            cout,
-            np.asarray(r[rout], float),
-            m[k - 2],
-            I[k - 2],
-            np.asarray(aG[k - 2], float),
-            np.asarray(alpha[k - 2], float),
-            g,
-            FE,
-            ME,
-        )
+    _pinned_links(A, b, n, ((0, 2, 0, "r12", 2, "r32"), (3, 3, 2, "r23", 4, "r43")), r, m, I, aG, alpha, g, ext)
     FE, _ = _ext(n, ext, 4)
     _link_rows(A, b, 6, 4, None, None, None, m[2], 0.0, np.asarray(aG[2], float), 0.0, g, FE, 0.0, moment=False)
     u = np.asarray(axis, float)
