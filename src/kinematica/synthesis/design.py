@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..kinematics import closed_form as cf
+from ..kinematics.geometry import circle_circle_xy
 from .defects import DefectReport, four_bar_defects
 from .errors import SynthesisError
 
@@ -35,18 +36,14 @@ def _pt(p, what="point") -> np.ndarray:
 
 
 def _circle_circle(p1, r1, p2, r2, left: bool):
-    """The intersection of two circles left (or right) of the directed line p1 -> p2."""
-    dx, dy = p2[0] - p1[0], p2[1] - p1[1]
-    d2 = dx * dx + dy * dy
-    a = 0.5 + (r1 * r1 - r2 * r2) / (2 * d2)
-    h2 = r1 * r1 / d2 - a * a
-    if not h2 >= -1e-12:
+    """The intersection of two circles left (or right) of the directed line p1 -> p2 (by geometry.circle_circle_xy)."""
+    px, py, _ = circle_circle_xy(p1[0], p1[1], r1, p2[0], p2[1], r2, 1.0 if left else -1.0)
+    if not (math.isfinite(px) and math.isfinite(py)):
         raise SynthesisError(
             f"the linkage cannot be assembled at its sketch position (circles of radius {r1:.6g} m "
-            f"and {r2:.6g} m, {math.sqrt(d2):.6g} m apart, do not meet)"
+            f"and {r2:.6g} m, {math.dist(p1, p2):.6g} m apart, do not meet)"
         )
-    h = math.sqrt(max(h2, 0.0)) * (1 if left else -1)
-    return np.array([p1[0] + a * dx - h * dy, p1[1] + a * dy + h * dx])
+    return np.array([px, py])
 
 
 def _driver(speed):
