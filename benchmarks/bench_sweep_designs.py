@@ -23,7 +23,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from kinematica.synthesis.sweep import plan_from_data, read_results, run_sweep
+from kinematica.synthesis.sweep import plan_from_data, read_results, run_sweep, warm_workers
 
 
 def sweep_data(n, chunk_size):
@@ -109,6 +109,7 @@ def main():
     )
     # warm the numba cache in this process (compile time is not sweep time)
     run_sweep(plan_from_data(sweep_data(2000, 1000), "warm"), root / "warm", workers=1)
+    warm_workers(2)  # the local pool's processes started, package imported, kernels loaded (kept between sweeps)
 
     rows = []
 

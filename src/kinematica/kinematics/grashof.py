@@ -42,6 +42,7 @@ from dataclasses import dataclass
 import numpy as np
 
 LINKS = ("ground", "crank", "coupler", "rocker")
+__all__ = ["LINKS", "FourBarClass", "classify_four_bar", "classify_four_bars"]
 
 #: Barker's codes (input, coupler, output: C = crank, R = rocker) for each kind of linkage
 _GRASHOF_KIND = {
@@ -255,27 +256,8 @@ def classify_four_bar(ground, crank, coupler, rocker, *, rtol: float = 1e-12) ->
     }
     coupler_full = grashof is not False and bool({"ground", "coupler"} & set(shortest))
 
-    if grashof:
-        kind, code = _GRASHOF_KIND[shortest[0]]
-    elif grashof is False:
-        code = _NON_GRASHOF_CODE[longest[0]]
-        kind = f"triple-rocker (longest: {longest[0]})"
-    else:
-        motion = {
-            (True, True): "double-crank",
-            (True, False): "crank-rocker",
-            (False, True): "rocker-crank",
-            (False, False): "double-rocker",
-        }[(in_full, out_full)]
-        same = lambda x, y: abs(x - y) <= eps  # noqa: E731
-        if same(g, a) and same(a, b) and same(b, c):
-            kind, code = f"rhombus {motion}", "S2X"
-        elif same(g, b) and same(a, c):
-            kind, code = f"parallelogram {motion}", "S2X"
-        elif (same(g, a) and same(b, c)) or (same(g, c) and same(a, b)):
-            kind, code = f"deltoid {motion}", "S2X"
-        else:
-            kind, code = f"change point {motion}", _CHANGE_POINT_CODE[shortest[0]]
+    names = classify_four_bars(g, a, b, c, rtol=rtol)  # the one naming of the classes, for arrays and numbers
+    kind, code = str(names["kind"][()]), str(names["barker"][()])
     return FourBarClass(
         L,
         grashof,
@@ -294,3 +276,72 @@ def classify_four_bar(ground, crank, coupler, rocker, *, rtol: float = 1e-12) ->
         out_l,
         out_k,
     )
+
+
+def classify_four_bars(ground, crank, coupler, rocker, *, rtol: float = 1e-12) -> dict:
+    """Grashof class of many four-bars at once: the array form of :func:`classify_four_bar`'s names.
+
+    :func:`classify_four_bar` takes its ``kind`` and ``barker`` from here (one implementation).
+
+    Parameters
+    ----------
+    ground, crank, coupler, rocker : array_like, broadcastable to (...)
+        Link lengths ``|O2O4|``, ``|O2A|``, ``|AB|``, ``|O4B|``, m.
+    rtol : float
+        As in :func:`classify_four_bar`.
+
+    Returns
+    -------
+    dict of ndarray, shape (...)
+        ``valid`` (bool: positive, finite lengths whose loop can close), ``barker`` and ``kind``
+        (str, object arrays; ``"invalid"`` where not valid), ``grashof`` (float: 1 Grashof, 0
+        non-Grashof, NaN at the change point or invalid), ``crank_turns_fully`` and
+        ``rocker_turns_fully`` (bool, False where not valid).
+    """
+    g, a, b, c = (np.asarray(v, dtype=float) for v in np.broadcast_arrays(ground, crank, coupler, rocker))
+    L = np.stack([g, a, b, c], axis=-1)
+    total = L.sum(axis=-1)
+    lmax, lmin = L.max(axis=-1), L.min(axis=-1)
+    valid = np.all(np.isfinite(L) & (L > 0), axis=-1) & (lmax < (total - lmax) * (1 - rtol))
+    eps = rtol * total
+    srt = np.sort(L, axis=-1)
+    diff = (srt[..., 0] + srt[..., 3]) - (srt[..., 1] + srt[..., 2])
+    change = np.abs(diff) <= eps
+    gras = ~change & (diff < 0)
+    shortest = np.argmax(L <= (lmin + eps)[..., None], axis=-1)  # first of LINKS within eps
+    longest = np.argmax(L >= (lmax - eps)[..., None], axis=-1)
+    # each ground pivot turns fully when its dyad can both stretch and fold (see _pivot_ranges)
+    in_full = (g + a <= b + c + eps) & (np.abs(g - a) >= np.abs(b - c) - eps)
+    out_full = (g + c <= a + b + eps) & (np.abs(g - c) >= np.abs(a - b) - eps)
+    names = np.array(LINKS, dtype=object)
+    g_code = np.array([_GRASHOF_KIND[k][1] for k in LINKS], dtype=object)
+    g_kind = np.array([_GRASHOF_KIND[k][0] for k in LINKS], dtype=object)
+    s_code = np.array([_CHANGE_POINT_CODE[k] for k in LINKS], dtype=object)
+    motion = np.where(
+        in_full, np.where(out_full, "double-crank", "crank-rocker"), np.where(out_full, "rocker-crank", "double-rocker")
+    ).astype(object)
+
+    def same(x, y):
+        return np.abs(x - y) <= eps
+
+    rhombus = same(g, a) & same(a, b) & same(b, c)
+    para = same(g, b) & same(a, c)
+    delt = (same(g, a) & same(b, c)) | (same(g, c) & same(a, b))
+    cp_prefix = np.select([rhombus, para, delt], ["rhombus ", "parallelogram ", "deltoid "], "change point ").astype(
+        object
+    )
+    cp_code = np.where(rhombus | para | delt, "S2X", s_code[shortest]).astype(object)
+    code = np.where(
+        change, cp_code, np.where(gras, g_code[shortest], np.char.add("RRR", (longest + 1).astype(str)).astype(object))
+    )
+    kind = np.where(
+        change, cp_prefix + motion, np.where(gras, g_kind[shortest], "triple-rocker (longest: " + names[longest] + ")")
+    )
+    return {
+        "valid": valid,
+        "barker": np.where(valid, code, "invalid").astype(object),
+        "kind": np.where(valid, kind, "invalid").astype(object),
+        "grashof": np.where(valid & ~change, gras.astype(float), np.nan),
+        "crank_turns_fully": in_full & valid,
+        "rocker_turns_fully": out_full & valid,
+    }

@@ -23,6 +23,7 @@ random streams are deterministic (the random numbers of design ``i`` depend only
 
 from __future__ import annotations
 
+import atexit
 import difflib
 import hashlib
 import json
@@ -57,6 +58,7 @@ __all__ = [
     "read_results",
     "pareto_front",
     "FORMAT_VERSION",
+    "warm_workers",
 ]
 
 #: version of the result folder's layout (manifest.json, chunks/part-NNNNNN.parquet)
@@ -1103,6 +1105,61 @@ class _Progress:
             self.bar.stop()
 
 
+#: a small sweep every local worker evaluates once when it starts: imports the package and loads the
+#: compiled kernels from numba's cache (cache=True: loaded, not recompiled) before the first real task
+_WARM_SWEEP = {
+    "mechanism": {
+        "type": "four_bar",
+        "ground": 1.0,
+        "crank": 0.25,
+        "coupler": 0.9,
+        "rocker": 0.7,
+        "coupler_distance": 0.4,
+        "linear_density": 1.0,
+        "gravity": 9.81,
+    },
+    "parameters": {"crank": {"min": 0.1, "max": 0.4}},
+    "sampling": {"method": "random", "samples": 64},
+    "angles": 8,
+    "metrics": ["grashof", "rocker_swing", "transmission_min", "coupler_path_length", "peak_input_torque"],
+    "pareto": {"minimize": ["peak_input_torque"]},
+}
+#: local process pools by worker count, kept warm between sweeps (shut down at exit)
+_POOLS: dict = {}
+
+
+def _warm_worker():  # pragma: no cover - runs in the worker processes
+    evaluate_chunk(plan_from_data(_WARM_SWEEP, "warm-up"), 0, 64)
+
+
+def _process_pool(nw: int):
+    """A spawned pool of *nw* warm workers, made once and reused by later sweeps (a broken one is replaced)."""
+    import concurrent.futures as cfu
+    import multiprocessing as mp
+
+    pool = _POOLS.get(nw)
+    if pool is None or getattr(pool, "_broken", False) or getattr(pool, "_shutdown_thread", False):
+        pool = cfu.ProcessPoolExecutor(max_workers=nw, mp_context=mp.get_context("spawn"), initializer=_warm_worker)
+        _POOLS[nw] = pool
+    return pool
+
+
+@atexit.register
+def _close_pools():
+    for pool in _POOLS.values():
+        pool.shutdown(wait=False, cancel_futures=True)
+    _POOLS.clear()
+
+
+def warm_workers(workers: int) -> None:
+    """Start (or keep) the pool of *workers* local processes that :func:`run_sweep` uses, each with the
+    package imported and its compiled kernels loaded, so that the next sweep's time is compute time."""
+    if workers > 1:
+        pool = _process_pool(int(workers))
+        for f in [pool.submit(os.getpid) for _ in range(int(workers))]:
+            f.result()
+
+
 def run_sweep(
     sweep,
     out,
@@ -1263,10 +1320,9 @@ def run_sweep(
                     prog.advance(table.num_rows)
             else:
                 import concurrent.futures as cfu
-                import multiprocessing as mp
 
                 executor = f"processes({nw})"
-                pool = cfu.ProcessPoolExecutor(max_workers=nw, mp_context=mp.get_context("spawn"))
+                pool = _process_pool(nw)  # warm workers, kept for the next sweep
                 window = max_in_flight or 2 * nw + 2
                 it = iter(todo)
                 futs = {}
@@ -1287,8 +1343,10 @@ def run_sweep(
                             futs[pool.submit(evaluate_chunk, plan, *task_args(nxt), engine)] = nxt
     finally:
         prog.close()
-        if pool is not None:
-            pool.shutdown(wait=True, cancel_futures=True)
+        if pool is not None and futs:  # interrupted: drop the tasks not started (the pool stays warm)
+            for f in futs:
+                f.cancel()
+            cfu.wait(list(futs))  # the running ones finish; their results are not written
         if own_client:
             client.close()
     elapsed = time.perf_counter() - t0

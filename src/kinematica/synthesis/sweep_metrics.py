@@ -29,6 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..kinematics import closed_form as cf
+from ..kinematics.grashof import classify_four_bars
 
 try:  # numba is a required dependency of kinematica; the NumPy engine is the reference
     import numba as _nb
@@ -215,44 +216,9 @@ def four_bar_exact(ground, crank, coupler, rocker, *, branch="open", rtol=1e-12)
         ``time_ratio`` (1), ``imbalance_angle`` (rad); NaN where not a crank-rocker.
     """
     g, a, b, c = (np.asarray(v, dtype=float) for v in np.broadcast_arrays(ground, crank, coupler, rocker))
-    L = np.stack([g, a, b, c], axis=-1)
-    total = L.sum(axis=-1)
-    lmax, lmin = L.max(axis=-1), L.min(axis=-1)
-    valid = np.all(np.isfinite(L) & (L > 0), axis=-1) & (lmax < (total - lmax) * (1 - rtol))
-    eps = rtol * total
-    srt = np.sort(L, axis=-1)
-    diff = (srt[..., 0] + srt[..., 3]) - (srt[..., 1] + srt[..., 2])
-    change = np.abs(diff) <= eps
-    gras = ~change & (diff < 0)
-    shortest = np.argmax(L <= (lmin + eps)[..., None], axis=-1)  # first of LINKS within eps
-    longest = np.argmax(L >= (lmax - eps)[..., None], axis=-1)
-    in_full = (g + a <= b + c + eps) & (np.abs(g - a) >= np.abs(b - c) - eps)
-    out_full = (g + c <= a + b + eps) & (np.abs(g - c) >= np.abs(a - b) - eps)
-    names = np.array(["ground", "crank", "coupler", "rocker"], dtype=object)
-    g_code = np.array(["GCCC", "GCRR", "GRCR", "GRRC"], dtype=object)
-    g_kind = np.array(["double-crank", "crank-rocker", "double-rocker", "rocker-crank"], dtype=object)
-    s_code = np.array(["SCCC", "SCRR", "SRCR", "SRRC"], dtype=object)
-    motion = np.where(
-        in_full, np.where(out_full, "double-crank", "crank-rocker"), np.where(out_full, "rocker-crank", "double-rocker")
-    ).astype(object)
-    same = lambda x, y: np.abs(x - y) <= eps  # noqa: E731
-    rhombus = same(g, a) & same(a, b) & same(b, c)
-    para = same(g, b) & same(a, c)
-    delt = (same(g, a) & same(b, c)) | (same(g, c) & same(a, b))
-    cp_prefix = np.select([rhombus, para, delt], ["rhombus ", "parallelogram ", "deltoid "], "change point ").astype(
-        object
-    )
-    cp_code = np.where(rhombus | para | delt, "S2X", s_code[shortest]).astype(object)
-    code = np.where(
-        change, cp_code, np.where(gras, g_code[shortest], np.char.add("RRR", (longest + 1).astype(str)).astype(object))
-    )
-    kind = np.where(
-        change, cp_prefix + motion, np.where(gras, g_kind[shortest], "triple-rocker (longest: " + names[longest] + ")")
-    )
-    code = np.where(valid, code, "invalid").astype(object)
-    kind = np.where(valid, kind, "invalid").astype(object)
-    in_full &= valid
-    out_full &= valid
+    cls = classify_four_bars(g, a, b, c, rtol=rtol)  # the one Grashof classification (kinematics.grashof)
+    valid, code, kind = cls["valid"], cls["barker"], cls["kind"]
+    in_full, out_full = cls["crank_turns_fully"], cls["rocker_turns_fully"]
     cr = in_full & ~out_full
     sgn = 1.0 if branch == "open" else -1.0
     with np.errstate(invalid="ignore", divide="ignore"):
