@@ -137,3 +137,40 @@ def test_bad_designs_say_what_is_wrong():
         solve_positions(with_designs(m, **{"A.x": [0.5]}), [0.0, 1.0], method="newton")
     with pytest.raises(KinematicaError, match="inputs of 2 designs"):
         solve_positions(with_designs(m, **{"A.x": [0.5, 0.6]}), np.zeros((3, 4)))
+
+
+@pytest.mark.parametrize("branch", ["open", "crossed"])
+def test_sweep_cycle_metrics_through_the_engine_match_the_closed_form(branch):
+    """four_bar_cycle(engine="dyads") -- the catalogue four-bar batched over the designs, solved by
+    solve_positions -- against the closed-form reference, design by design."""
+    import kinematica.synthesis.sweep_metrics as SM
+
+    rng = np.random.default_rng(3)
+    n = 400
+    p = {
+        "ground": rng.uniform(0.8, 1.2, n),
+        "crank": rng.uniform(0.1, 0.6, n),
+        "coupler": rng.uniform(0.4, 1.5, n),
+        "rocker": rng.uniform(0.3, 1.3, n),
+        "ground_angle": rng.uniform(-0.5, 0.5, n),
+        "coupler_distance": rng.uniform(0.0, 0.8, n),
+        "coupler_angle": rng.uniform(-1.5, 1.5, n),
+        "speed": rng.uniform(1.0, 20.0, n),
+        "crank_mass": 0.3,
+        "coupler_mass": 0.8,
+        "rocker_mass": 0.6,
+        "crank_inertia": 0.01,
+        "coupler_inertia": 0.05,
+        "rocker_inertia": 0.03,
+        "gravity": 9.81,
+    }
+    ref = SM.four_bar_cycle(p, 72, branch=branch, engine="numpy")
+    got = SM.four_bar_cycle(p, 72, branch=branch, engine="dyads")
+    assert 0.2 < np.mean(ref["assembled_fraction"] == 1.0) < 0.9  # full cycles, partial ones and none
+    for k in SM.FOUR_BAR_COLUMNS:
+        r, g = ref[k], got[k]
+        np.testing.assert_array_equal(np.isnan(r), np.isnan(g), err_msg=k)
+        f = np.isfinite(r)
+        # kinematics to round-off; the forces grow without bound near a toggle, so relative to their size
+        tol = 1e-9 if not k.startswith("peak_") or k.startswith("peak_rocker") else 1e-7
+        np.testing.assert_allclose(g[f], r[f], rtol=tol, atol=tol, err_msg=k)

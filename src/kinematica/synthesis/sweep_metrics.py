@@ -400,12 +400,18 @@ def four_bar_cycle(params, n_angles=72, *, branch="open", dynamics=True, engine=
     dict of ndarray, shape (n,)
         The metrics of :data:`FOUR_BAR_COLUMNS` (SI); NaN where no sampled angle assembles.
     """
-    if engine not in ("auto", "compiled", "numpy"):
-        raise ValueError(f"engine must be 'auto', 'compiled' or 'numpy', got {engine!r}")
+    if engine not in ("auto", "compiled", "numpy", "dyads"):
+        raise ValueError(f"engine must be 'auto', 'compiled', 'numpy' or 'dyads', got {engine!r}")
     P = _four_bar_inputs(params)
     sigma = cf._FB_SIGN[branch]
     _, cph, sph = _crank_phases(int(n_angles))
-    if engine != "numpy" and COMPILED:
+    if engine == "dyads":
+        R = np.empty((P.shape[0], 19))
+        for s in range(0, P.shape[0], _DYAD_CHUNK):  # (designs, angles) arrays of a bounded size
+            R[s : s + _DYAD_CHUNK] = _fb_cycle_numpy(
+                P[s : s + _DYAD_CHUNK], int(n_angles), branch, dynamics, solve=_four_bar_dyads
+            )
+    elif engine != "numpy" and COMPILED:
         R = np.empty((P.shape[0], 19))
         _fb_cycle_kernel(P, cph, sph, sigma, bool(dynamics), R)
     else:
@@ -441,24 +447,98 @@ def _fb_reduce(R, m):
     return out
 
 
-def _fb_cycle_numpy(P, m, branch, dynamics):
-    """The reference: closed_form.four_bar on (n, m) arrays, then reductions over axis 1 -> R (n, 19)."""
+#: designs per call of the dyad engine in four_bar_cycle(engine="dyads")
+_DYAD_CHUNK = 4096
+_NOMINAL: dict = {}
+
+
+def _four_bar_dyads(col, th2, branch):
+    """Positions, rates and the coupler point of four-bars (n, m) through the one kinematic engine:
+    the catalogue four-bar batched over the designs (:func:`kinematica.kinematics.designs.with_designs`)
+    and :func:`kinematica.kinematics.sweep.solve_positions`.  A FourBarSolution-like namespace."""
+    from types import SimpleNamespace
+
+    from ..kinematics.designs import with_designs
+    from ..kinematics.sweep import solve_positions
+    from ..model import catalogue
+
+    if branch not in _NOMINAL:
+        _NOMINAL[branch] = catalogue.four_bar(3.0, 1.0, 3.5, 2.5, coupler_point=(1.0, 0.3), branch=branch)
+    mech = _NOMINAL[branch]
+    n = th2.shape[0]
+    d, a, b, c = (np.broadcast_to(col[k], (n, 1))[:, 0] for k in ("ground", "crank", "coupler", "rocker"))
+    gam, cpd, cpa, w2 = (
+        np.broadcast_to(col[k], (n, 1))[:, 0] for k in ("ground_angle", "coupler_distance", "coupler_angle", "speed")
+    )
+    O4 = np.stack([d * np.cos(gam), d * np.sin(gam)], axis=-1)
+    # each design sketched at the sampled crank angle farthest from its limits
+    Ak = a[:, None, None] * np.stack([np.cos(th2), np.sin(th2)], axis=-1)
+    dist = np.hypot(*np.moveaxis(O4[:, None, :] - Ak, -1, 0))
+    margin = np.minimum(dist - np.abs(b - c)[:, None], (b + c)[:, None] - dist)
+    ks = np.argmax(margin, axis=1)
+    rows = np.arange(n)
+    can = margin[rows, ks] > 0
+    A = Ak[rows, ks]
+    u = O4 - A
+    L = np.hypot(u[:, 0], u[:, 1])
+    with np.errstate(invalid="ignore", divide="ignore"):
+        u = u / L[:, None]
+        x = (b * b - c * c + L * L) / (2 * L)
+        h = np.sqrt(np.maximum(b * b - x * x, 0.0)) * (1.0 if branch == "open" else -1.0)  # open: left of A->O4
+    B = A + x[:, None] * u + h[:, None] * np.stack([-u[:, 1], u[:, 0]], axis=-1)
+    th3 = np.arctan2(B[:, 1] - A[:, 1], B[:, 0] - A[:, 0])
+    C = A + cpd[:, None] * np.stack([np.cos(th3 + cpa), np.sin(th3 + cpa)], axis=-1)
+    # designs that assemble nowhere: any valid geometry in their place, their samples NaN afterwards
+    ref = {
+        k: np.asarray(mech.point(k).at if k != "O4" else next(j.at for j in mech.joints if j.name == "O4"))
+        for k in ("A", "B", "C", "O4")
+    }
+    geo = {"A": A, "B": B, "C": C, "O4": O4}
+    for k, v in geo.items():
+        v[~can] = ref[k]
+    batch = with_designs(mech, **geo)
+    res = solve_positions(batch, th2, rates=w2[:, None], rates2=0.0)
+    pA, _, _ = batch.point_state(res, "A")
+    pB, _, _ = batch.point_state(res, "B")
+    pC, _, _ = batch.point_state(res, "C")
+    bad = ~can[:, None] | (res.status >= 2)
+    nan = np.where(bad, np.nan, 0.0)
+    o4 = O4[:, None, :]
+    return SimpleNamespace(
+        theta3=np.arctan2(pB[..., 1] - pA[..., 1], pB[..., 0] - pA[..., 0]) + nan,
+        theta4=np.arctan2(pB[..., 1] - o4[..., 1], pB[..., 0] - o4[..., 0]) + nan,
+        omega3=res.qd[..., 5] + nan,
+        omega4=res.qd[..., 8] + nan,
+        alpha3=res.qdd[..., 5] + nan,
+        alpha4=res.qdd[..., 8] + nan,
+        A=pA + nan[..., None],
+        B=pB + nan[..., None],
+        C=pC + nan[..., None],
+    )
+
+
+def _fb_cycle_numpy(P, m, branch, dynamics, solve=None):
+    """The reference: closed_form.four_bar on (n, m) arrays (or *solve*, the same numbers from another
+    engine), then reductions over axis 1 -> R (n, 19)."""
     col = {k: P[:, i][:, None] for i, k in enumerate(FOUR_BAR_INPUTS)}
     phi, _, _ = _crank_phases(m)
     th2 = col["ground_angle"] + phi[None, :]
-    sol = cf.four_bar(
-        col["ground"],
-        col["crank"],
-        col["coupler"],
-        col["rocker"],
-        th2,
-        col["speed"],
-        0.0,
-        branch=branch,
-        ground_angle=col["ground_angle"],
-        coupler_point=(col["coupler_distance"], col["coupler_angle"]),
-        engine="numpy",
-    )
+    if solve is not None:
+        sol = solve(col, th2, branch)
+    else:
+        sol = cf.four_bar(
+            col["ground"],
+            col["crank"],
+            col["coupler"],
+            col["rocker"],
+            th2,
+            col["speed"],
+            0.0,
+            branch=branch,
+            ground_angle=col["ground_angle"],
+            coupler_point=(col["coupler_distance"], col["coupler_angle"]),
+            engine="numpy",
+        )
     ok = np.isfinite(sol.theta4)
     n = P.shape[0]
     R = np.full((n, 19), np.nan)
