@@ -996,6 +996,30 @@ def _write_table(path: Path, table):
     _write_atomic_bytes(path, lambda tmp: pq.write_table(table, tmp, compression="zstd"))
 
 
+def _parquet_bytes(table) -> bytes:
+    """The chunk file's bytes, as :func:`_write_table` writes them."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    sink = pa.BufferOutputStream()
+    pq.write_table(table, sink, compression="zstd")
+    return sink.getvalue().to_pybytes()
+
+
+def evaluate_chunk_file(plan: SweepPlan, start: int, stop: int, unit=None, engine: str = "auto"):
+    """A worker's task: :func:`evaluate_chunk` encoded as the chunk's Parquet file, ``(bytes, rows)``.
+
+    The worker compresses its own table, so the result sent back is the small file (not the Arrow
+    table) and the collecting process only writes bytes: it does not compete with the workers."""
+    table = evaluate_chunk(plan, start, stop, unit, engine)
+    return _parquet_bytes(table), table.num_rows
+
+
+def _write_chunk_bytes(path: Path, result):
+    data, _ = result
+    _write_atomic_bytes(path, lambda tmp: tmp.write_bytes(data))
+
+
 def connect_scheduler(scheduler: str, timeout: float):
     """A Dask client of the scheduler at *scheduler*; :class:`SweepError` when it cannot be reached in *timeout* s."""
     try:
@@ -1289,7 +1313,7 @@ def run_sweep(
 
             def submit_dask(k):
                 f = client.submit(
-                    evaluate_chunk,
+                    evaluate_chunk_file,
                     plan_f,
                     *task_args(k),
                     engine,
@@ -1302,10 +1326,10 @@ def run_sweep(
             ac = dask_as_completed([submit_dask(k) for _, k in zip(range(window), it)], loop=client.loop)
             for f in ac:
                 k = futs.pop(f)
-                table = f.result()
-                _write_table(_chunk_path(out, k), table)
+                result = f.result()
+                _write_chunk_bytes(_chunk_path(out, k), result)
                 computed += 1
-                prog.advance(table.num_rows)
+                prog.advance(result[1])
                 nxt = next(it, None)
                 if nxt is not None:
                     ac.add(submit_dask(nxt))
@@ -1314,10 +1338,10 @@ def run_sweep(
             if nw <= 1 or len(todo) <= 1:
                 executor = "serial"
                 for k in todo:
-                    table = evaluate_chunk(plan, *task_args(k), engine)
-                    _write_table(_chunk_path(out, k), table)
+                    result = evaluate_chunk_file(plan, *task_args(k), engine)  # the same bytes as the workers'
+                    _write_chunk_bytes(_chunk_path(out, k), result)
                     computed += 1
-                    prog.advance(table.num_rows)
+                    prog.advance(result[1])
             else:
                 import concurrent.futures as cfu
 
@@ -1327,20 +1351,20 @@ def run_sweep(
                 it = iter(todo)
                 futs = {}
                 for k in it:
-                    futs[pool.submit(evaluate_chunk, plan, *task_args(k), engine)] = k
+                    futs[pool.submit(evaluate_chunk_file, plan, *task_args(k), engine)] = k
                     if len(futs) >= window:
                         break
                 while futs:
                     fin, _ = cfu.wait(futs, return_when=cfu.FIRST_COMPLETED)
                     for f in sorted(fin, key=lambda f: futs[f]):
                         k = futs.pop(f)
-                        table = f.result()
-                        _write_table(_chunk_path(out, k), table)
+                        result = f.result()
+                        _write_chunk_bytes(_chunk_path(out, k), result)
                         computed += 1
-                        prog.advance(table.num_rows)
+                        prog.advance(result[1])
                         nxt = next(it, None)
                         if nxt is not None:
-                            futs[pool.submit(evaluate_chunk, plan, *task_args(nxt), engine)] = nxt
+                            futs[pool.submit(evaluate_chunk_file, plan, *task_args(nxt), engine)] = nxt
     finally:
         prog.close()
         if pool is not None and futs:  # interrupted: drop the tasks not started (the pool stays warm)
