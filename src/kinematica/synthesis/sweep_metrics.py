@@ -391,9 +391,12 @@ def four_bar_cycle(params, n_angles=72, *, branch="open", dynamics=True, engine=
     branch : {"open", "crossed"}
     dynamics : bool
         Compute the force metrics (NaN otherwise).
-    engine : {"auto", "compiled", "numpy"}
+    engine : {"auto", "compiled", "numpy", "dyads"}
         "numpy": arrays of shape (n, n_angles) through :func:`~kinematica.kinematics.closed_form.four_bar`
-        (the reference); "compiled": the fused numba loop; "auto": compiled when numba is there.
+        (the reference); "compiled": the fused numba loop; "dyads": the one kinematic engine -- the
+        catalogue four-bar batched over the designs (:mod:`kinematica.kinematics.designs`), solved by
+        the compiled dyad kernel, then a compiled pass for the forces and reductions (same numbers,
+        about 5x slower than "compiled" for now); "auto": compiled when numba is there.
 
     Returns
     -------
@@ -407,10 +410,8 @@ def four_bar_cycle(params, n_angles=72, *, branch="open", dynamics=True, engine=
     _, cph, sph = _crank_phases(int(n_angles))
     if engine == "dyads":
         R = np.empty((P.shape[0], 19))
-        for s in range(0, P.shape[0], _DYAD_CHUNK):  # (designs, angles) arrays of a bounded size
-            R[s : s + _DYAD_CHUNK] = _fb_cycle_numpy(
-                P[s : s + _DYAD_CHUNK], int(n_angles), branch, dynamics, solve=_four_bar_dyads
-            )
+        for s in range(0, P.shape[0], _DYAD_CHUNK):  # (designs, angles) poses of a bounded size
+            R[s : s + _DYAD_CHUNK] = _fb_cycle_engine(P[s : s + _DYAD_CHUNK], int(n_angles), branch, dynamics)
     elif engine != "numpy" and COMPILED:
         R = np.empty((P.shape[0], 19))
         _fb_cycle_kernel(P, cph, sph, sigma, bool(dynamics), R)
@@ -453,11 +454,11 @@ _NOMINAL: dict = {}
 
 
 def _four_bar_dyads(col, th2, branch):
-    """Positions, rates and the coupler point of four-bars (n, m) through the one kinematic engine:
-    the catalogue four-bar batched over the designs (:func:`kinematica.kinematics.designs.with_designs`)
-    and :func:`kinematica.kinematics.sweep.solve_positions`.  A FourBarSolution-like namespace."""
-    from types import SimpleNamespace
+    """Four-bars (n designs) at crank angles th2 (n, m) through the one kinematic engine: the catalogue
+    four-bar batched over the designs (:func:`kinematica.kinematics.designs.with_designs`), each sketched
+    at its sampled angle farthest from a limit, solved by :func:`kinematica.kinematics.sweep.solve_positions`.
 
+    Returns (batch, result, assembles somewhere (n,), O4 (n, 2))."""
     from ..kinematics.designs import with_designs
     from ..kinematics.sweep import solve_positions
     from ..model import catalogue
@@ -498,47 +499,47 @@ def _four_bar_dyads(col, th2, branch):
         v[~can] = ref[k]
     batch = with_designs(mech, **geo)
     res = solve_positions(batch, th2, rates=w2[:, None], rates2=0.0)
-    pA, _, _ = batch.point_state(res, "A")
-    pB, _, _ = batch.point_state(res, "B")
-    pC, _, _ = batch.point_state(res, "C")
-    bad = ~can[:, None] | (res.status >= 2)
-    nan = np.where(bad, np.nan, 0.0)
-    o4 = O4[:, None, :]
-    return SimpleNamespace(
-        theta3=np.arctan2(pB[..., 1] - pA[..., 1], pB[..., 0] - pA[..., 0]) + nan,
-        theta4=np.arctan2(pB[..., 1] - o4[..., 1], pB[..., 0] - o4[..., 0]) + nan,
-        omega3=res.qd[..., 5] + nan,
-        omega4=res.qd[..., 8] + nan,
-        alpha3=res.qdd[..., 5] + nan,
-        alpha4=res.qdd[..., 8] + nan,
-        A=pA + nan[..., None],
-        B=pB + nan[..., None],
-        C=pC + nan[..., None],
-    )
+    return batch, res, can, O4
 
 
-def _fb_cycle_numpy(P, m, branch, dynamics, solve=None):
-    """The reference: closed_form.four_bar on (n, m) arrays (or *solve*, the same numbers from another
-    engine), then reductions over axis 1 -> R (n, 19)."""
+def _fb_cycle_engine(P, m, branch, dynamics):
+    """R (n, 19) from the one kinematic engine (the four-bar batched over the designs, solved by the
+    compiled dyad kernel) and a compiled pass over its poses: the coupler's pins and point, the
+    Newton-Euler forces and the reductions over the crank angles (no (n, m) temporaries)."""
     col = {k: P[:, i][:, None] for i, k in enumerate(FOUR_BAR_INPUTS)}
     phi, _, _ = _crank_phases(m)
     th2 = col["ground_angle"] + phi[None, :]
-    if solve is not None:
-        sol = solve(col, th2, branch)
-    else:
-        sol = cf.four_bar(
-            col["ground"],
-            col["crank"],
-            col["coupler"],
-            col["rocker"],
-            th2,
-            col["speed"],
-            0.0,
-            branch=branch,
-            ground_angle=col["ground_angle"],
-            coupler_point=(col["coupler_distance"], col["coupler_angle"]),
-            engine="numpy",
-        )
+    batch, res, can, O4 = _four_bar_dyads(col, th2, branch)
+    o = batch.origins[batch.mechanism.body_index("coupler")]
+    loc = np.empty((P.shape[0], 3, 2))  # A, B, C in the coupler's body coordinates, per design
+    for j, k in enumerate(("A", "B", "C")):
+        loc[:, j, 0] = batch.locations[k][:, 0] - o.real
+        loc[:, j, 1] = batch.locations[k][:, 1] - o.imag
+    n = P.shape[0]
+    R = np.empty((n, 19))
+    q, qd, qdd = (np.ascontiguousarray(a.reshape(n * m, -1)) for a in (res.q, res.qd, res.qdd))
+    _fb_engine_reduce(q, qd, qdd, loc, np.ascontiguousarray(O4), P, can, m, bool(dynamics), R)
+    return R
+
+
+def _fb_cycle_numpy(P, m, branch, dynamics):
+    """The reference: closed_form.four_bar on (n, m) arrays, then reductions over axis 1 -> R (n, 19)."""
+    col = {k: P[:, i][:, None] for i, k in enumerate(FOUR_BAR_INPUTS)}
+    phi, _, _ = _crank_phases(m)
+    th2 = col["ground_angle"] + phi[None, :]
+    sol = cf.four_bar(
+        col["ground"],
+        col["crank"],
+        col["coupler"],
+        col["rocker"],
+        th2,
+        col["speed"],
+        0.0,
+        branch=branch,
+        ground_angle=col["ground_angle"],
+        coupler_point=(col["coupler_distance"], col["coupler_angle"]),
+        engine="numpy",
+    )
     ok = np.isfinite(sol.theta4)
     n = P.shape[0]
     R = np.full((n, 19), np.nan)
@@ -688,6 +689,115 @@ if COMPILED:
                     pS = max(pS, Sx * Sx + Sy * Sy)
                     pM = max(pM, abs(Ms))
             if prev_ok and first_ok and m > 1:  # close the curve: last sample back to the first
+                path += math.sqrt((fx - px) * (fx - px) + (fy - py) * (fy - py))
+            R[i, 0] = cnt
+            if cnt == 0:
+                for j in range(1, 19):
+                    R[i, j] = nan
+                continue
+            R[i, 1], R[i, 2], R[i, 3], R[i, 4] = dmax, xmax_, dmin, xmin_
+            R[i, 5], R[i, 6], R[i, 7], R[i, 8] = cxl, cxh, cyl, cyh
+            R[i, 9], R[i, 10], R[i, 11] = path, pw4, pa4
+            if dyn:
+                R[i, 12], R[i, 13], R[i, 14], R[i, 15] = pT, math.sqrt(p2), math.sqrt(pA), math.sqrt(pB)
+                R[i, 16], R[i, 17], R[i, 18] = math.sqrt(p4), math.sqrt(pS), pM
+            else:
+                for j in range(12, 19):
+                    R[i, j] = nan
+
+
+if COMPILED:
+
+    @_nb.njit(cache=True, error_model="numpy", nogil=True, fastmath=False)
+    def _fb_engine_reduce(q, qd, qdd, loc, O4, P, can, m, dyn, R):  # pragma: no cover - compiled
+        """The cycle metrics of n designs from the engine's poses q, qd, qdd (n * m, 9) of the
+        catalogue four-bar (bodies crank, coupler, rocker); loc (n, 3, 2): A, B, C on the coupler
+        (body coordinates per design); O4 (n, 2); R (n, 19) out, as _fb_cycle_kernel's."""
+        n = P.shape[0]
+        nan = np.nan
+        for i in range(n):
+            b, c = P[i, 2], P[i, 3]
+            m2, m3, m4, I3, I4, grav = P[i, 8], P[i, 9], P[i, 10], P[i, 12], P[i, 13], P[i, 14]
+            gx, gy = 0.0, -grav
+            ib, ic = 1.0 / b, 1.0 / c
+            O4x, O4y = O4[i, 0], O4[i, 1]
+            IO4 = I4 + 0.25 * m4 * c * c
+            sAx, sAy, sBx, sBy, sCx, sCy = (
+                loc[i, 0, 0],
+                loc[i, 0, 1],
+                loc[i, 1, 0],
+                loc[i, 1, 1],
+                loc[i, 2, 0],
+                loc[i, 2, 1],
+            )
+            cnt = 0
+            dmax, xmax_, dmin, xmin_ = -2.0, nan, 2.0, nan
+            cxl, cxh, cyl, cyh = np.inf, -np.inf, np.inf, -np.inf
+            path = 0.0
+            pw4 = pa4 = pT = p2 = pA = pB = p4 = pS = pM = 0.0
+            fx = fy = px = py = 0.0
+            first_ok = prev_ok = False
+            for k in range(m):
+                r = i * m + k
+                x1, y1, f1 = q[r, 3], q[r, 4], q[r, 5]
+                w3, w4, al3, al4 = qd[r, 5], qd[r, 8], qdd[r, 5], qdd[r, 8]
+                ok = can[i] and math.isfinite(x1 + y1 + f1 + q[r, 8] + w3 + w4 + al3 + al4)
+                if not ok:
+                    prev_ok = False
+                    continue
+                cf1, sf1 = math.cos(f1), math.sin(f1)
+                # the coupler's pins and point from its pose (rigid-body kinematics)
+                uAx, uAy = cf1 * sAx - sf1 * sAy, sf1 * sAx + cf1 * sAy
+                uBx, uBy = cf1 * sBx - sf1 * sBy, sf1 * sBx + cf1 * sBy
+                Ax, Ay = x1 + uAx, y1 + uAy
+                Bx, By = x1 + uBx, y1 + uBy
+                Cx = x1 + cf1 * sCx - sf1 * sCy
+                Cy = y1 + sf1 * sCx + cf1 * sCy
+                c3, s3 = (Bx - Ax) * ib, (By - Ay) * ib
+                c4, s4 = (Bx - O4x) * ic, (By - O4y) * ic
+                X = c3 * s4 - s3 * c4
+                cnt += 1
+                dot = c3 * c4 + s3 * s4
+                if dot > dmax:
+                    dmax, xmax_ = dot, abs(X)
+                if dot < dmin:
+                    dmin, xmin_ = dot, abs(X)
+                cxl, cxh = min(cxl, Cx), max(cxh, Cx)
+                cyl, cyh = min(cyl, Cy), max(cyh, Cy)
+                if prev_ok:
+                    path += math.sqrt((Cx - px) * (Cx - px) + (Cy - py) * (Cy - py))
+                if k == 0:
+                    first_ok = True
+                    fx, fy = Cx, Cy
+                px, py, prev_ok = Cx, Cy, True
+                pw4 = max(pw4, abs(w4))
+                pa4 = max(pa4, abs(al4))
+                if dyn:
+                    ax1, ay1 = qdd[r, 3], qdd[r, 4]
+                    aAx = ax1 - al3 * uAy - w3 * w3 * uAx
+                    aAy = ay1 + al3 * uAx - w3 * w3 * uAy
+                    aBx = ax1 - al3 * uBy - w3 * w3 * uBx
+                    aBy = ay1 + al3 * uBx - w3 * w3 * uBy
+                    g3x, g3y = 0.5 * (aAx + aBx) - gx, 0.5 * (aAy + aBy) - gy
+                    M3 = I3 * al3 + 0.5 * b * m3 * (c3 * g3y - s3 * g3x)
+                    M4 = 0.5 * c * m4 * (c4 * gy - s4 * gx) - IO4 * al4
+                    ux, uy, wx, wy = b * c3, b * s3, c * c4, c * s4
+                    iD = 1.0 / (X * b * c)  # 1 / (u x w), u x w = b c X
+                    FBx, FBy = (M3 * wx - ux * M4) * iD, (wy * M3 - uy * M4) * iD
+                    FAx, FAy = m3 * g3x - FBx, m3 * g3y - FBy
+                    F4x, F4y = m4 * (0.5 * aBx - gx) + FBx, m4 * (0.5 * aBy - gy) + FBy
+                    F2x, F2y = m2 * (0.5 * aAx - gx) + FAx, m2 * (0.5 * aAy - gy) + FAy
+                    T = (Ax * FAy - Ay * FAx) - 0.5 * m2 * (Ax * gy - Ay * gx)
+                    Sx, Sy = -(F2x + F4x), -(F2y + F4y)
+                    Ms = -T - (O4x * F4y - O4y * F4x)
+                    pT = max(pT, abs(T))
+                    p2 = max(p2, F2x * F2x + F2y * F2y)
+                    pA = max(pA, FAx * FAx + FAy * FAy)
+                    pB = max(pB, FBx * FBx + FBy * FBy)
+                    p4 = max(p4, F4x * F4x + F4y * F4y)
+                    pS = max(pS, Sx * Sx + Sy * Sy)
+                    pM = max(pM, abs(Ms))
+            if prev_ok and first_ok and m > 1:
                 path += math.sqrt((fx - px) * (fx - px) + (fy - py) * (fy - py))
             R[i, 0] = cnt
             if cnt == 0:
