@@ -11,6 +11,9 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
+from ..kinematics.geometry import circle_circle
 from ..model.mechanism import Mechanism, compile_mechanism
 from ..model.spec import MechanismSpec
 from ..units import from_si, parse_quantity
@@ -161,16 +164,12 @@ def geared_five_bar_data(
     t2, t5 = _ang(theta2), _ang(theta5)
     A = (O2[0] + crank2 * math.cos(t2), O2[1] + crank2 * math.sin(t2))
     B = (O5[0] + crank5 * math.cos(t5), O5[1] + crank5 * math.sin(t5))
-    dx, dy = B[0] - A[0], B[1] - A[1]
-    d2 = dx * dx + dy * dy
-    aa = 0.5 + (link3**2 - link4**2) / (2 * d2)
-    h2 = link3**2 / d2 - aa * aa
-    if h2 < 0:
+    P, _ = circle_circle(A, link3, B, link4, 1.0)  # C left of A -> B, as sketched
+    if not np.all(np.isfinite(P)):
         raise GearGeometryError(
             name, "the five-bar cannot be assembled in the sketch position: links 3 and 4 do not reach"
         )
-    h = math.sqrt(h2)
-    C = (A[0] + aa * dx - h * dy, A[1] + aa * dy + h * dx)
+    C = (float(P[0]), float(P[1]))
     return {
         "name": name,
         "description": "five-bar linkage whose two cranks are geared together (one degree of freedom)",
