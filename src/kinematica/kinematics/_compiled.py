@@ -258,9 +258,12 @@ if AVAILABLE:
         ng = gi.shape[0]
         smin_all = 1.0
         nfail = 0
+        dz, nxt = 0, per  # the design of sample i (i // per, without a division per sample)
         for i in range(n):
             smin = 1.0
-            dz = i // per
+            if i >= nxt:
+                dz += 1
+                nxt += per
             for g in range(ng):
                 kind = gi[g, 0]
                 gs[i, g] = 1.0
