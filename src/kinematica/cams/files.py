@@ -11,7 +11,7 @@ import pint
 
 from ..errors import Problem
 from ..model.files import read_file_data, validate_and_compile
-from ..units import MAX_MAGNITUDE, UnitError, check_quantity_text, parse_quantity, ureg
+from ..units import MAX_MAGNITUDE, UnitError, check_quantity_text, check_unit, parse_quantity, ureg
 from .errors import CamError, CamFileError
 from .profile import Follower
 from .program import MotionProgram, SegmentDef, motion_program
@@ -78,6 +78,13 @@ def design_from_spec(spec: CamFileSpec, source: str | None = None) -> CamDesign:
     """Compile a validated cam spec; every problem at once in a :class:`CamError` (locations are field paths)."""
     problems: list[Problem] = []
     u = spec.units
+    for kind in ("length", "angle", "time", "mass", "force"):  # the units section first, each at its field
+        try:
+            check_unit(getattr(u, kind), kind)
+        except UnitError as exc:
+            problems.append(Problem(("units", kind), str(exc)))
+    if problems:
+        raise CamError(problems, source)
 
     def q(value, kind, loc, unit, default=0.0):
         if value is None:

@@ -173,6 +173,13 @@ class GearTrain:
             A shaft not connected to the input (the train does not close), or
             a loop of meshes whose ratios disagree (the train would lock).
         """
+        if not math.isfinite(input_speed):
+            raise TrainError(f"gear train {self.name!r}", f"the input speed must be finite, got {input_speed!r}")
+        if input_speed == 0:  # speeds are linear in the input: solve at unit speed for the ratios, then scale
+            unit = self.solve(1.0)
+            return TrainResult(
+                {k: 0.0 * v for k, v in unit.shaft_speeds.items()}, unit.ratio, unit.path, self.input, self.output
+            )
         byname = {g.name: g for g in self.gears}
         speed = {self.input: float(input_speed)}
         via = {self.input: ()}

@@ -29,9 +29,27 @@ from .validation import (  # noqa: F401 - re-exported for the other file kinds
     validate_and_compile,
 )
 
+#: most values (mappings, sequences and scalars) one description file may expand to: YAML aliases
+#: can make a small file expand exponentially ("billion laughs"), so the expansion is counted
+MAX_FILE_VALUES = 200_000
+#: largest description file read, bytes
+MAX_FILE_BYTES = 16 * 2**20
 
-def _plain(node, path=(), lines=None):
-    """Convert ruamel's round-trip nodes to plain data, recording path -> line."""
+
+class _TooLarge(Exception):
+    pass
+
+
+def _plain(node, path=(), lines=None, budget=None):
+    """Convert ruamel's round-trip nodes to plain data, recording path -> line.
+
+    *budget* is a one-element list counting down the values still allowed (:data:`MAX_FILE_VALUES`).
+    """
+    if budget is None:
+        budget = [MAX_FILE_VALUES]
+    budget[0] -= 1
+    if budget[0] < 0:
+        raise _TooLarge
     if isinstance(node, CommentedMap):
         out = {}
         for k, v in node.items():
@@ -39,7 +57,7 @@ def _plain(node, path=(), lines=None):
                 lines[(*path, k)] = node.lc.key(k)[0] + 1
             except (KeyError, TypeError, AttributeError):
                 pass
-            out[k] = _plain(v, (*path, k), lines)
+            out[k] = _plain(v, (*path, k), lines, budget)
         return out
     if isinstance(node, CommentedSeq):
         out = []
@@ -48,7 +66,7 @@ def _plain(node, path=(), lines=None):
                 lines[(*path, n)] = node.lc.item(n)[0] + 1
             except (KeyError, TypeError, AttributeError, IndexError):
                 pass
-            out.append(_plain(v, (*path, n), lines))
+            out.append(_plain(v, (*path, n), lines, budget))
         return out
     if isinstance(node, str):
         return str(node)
@@ -75,6 +93,11 @@ def read_mechanism_data(path: str | os.PathLike):
     """Parse a YAML or JSON file into plain data and a map of path -> line."""
     path = Path(path)
     try:
+        if path.stat().st_size > MAX_FILE_BYTES:
+            raise MechanismFileError(
+                [Problem((), f"the file is larger than {MAX_FILE_BYTES // 2**20} MiB; a description is far smaller")],
+                str(path),
+            )
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise MechanismFileError([Problem((), "no such file")], str(path)) from None
@@ -96,7 +119,20 @@ def read_mechanism_data(path: str | os.PathLike):
     if node is None:
         raise MechanismFileError([Problem((), "the file is empty", 1)], str(path))
     lines: dict = {}
-    return _plain(node, (), lines), lines
+    try:
+        return _plain(node, (), lines), lines
+    except (_TooLarge, RecursionError):
+        raise MechanismFileError(
+            [
+                Problem(
+                    (),
+                    f"the file expands to more than {MAX_FILE_VALUES} values or nests too deeply "
+                    "(YAML aliases or anchors repeated?); a description is far smaller",
+                    1,
+                )
+            ],
+            str(path),
+        ) from None
 
 
 def load_mechanism(path: str | os.PathLike) -> Mechanism:

@@ -681,7 +681,9 @@ class _Compiler:
                 self.problem(loc, "has the name of a joint; joint locations are reported as points already")
                 continue
             if ps.body not in index:
-                self.problem((*loc, "body"), f"names the body {ps.body!r}, which does not exist")
+                self.problem(
+                    (*loc, "body"), f"names the body {ps.body!r}, which does not exist" + _hint(ps.body, index)
+                )
                 continue
             at = self.point(ps.at, (*loc, "at"))
             points.append(NamedPoint(pname, index[ps.body], local(index[ps.body], at), at))
@@ -696,7 +698,10 @@ class _Compiler:
             loc = ("drivers", dname)
             djs = spec.joints.get(ds.joint)
             if djs is None:
-                self.problem((*loc, "joint"), f"names the joint {ds.joint!r}, which does not exist")
+                self.problem(
+                    (*loc, "joint"),
+                    f"names the joint {ds.joint!r}, which does not exist" + _hint(ds.joint, spec.joints),
+                )
                 continue
             if any(l not in index for l in djs.links):
                 continue
@@ -906,7 +911,10 @@ class _Compiler:
                 out.append(SpringDamper(lname, ba, la, bb, lb, k, c, L0))
             else:
                 if ls.joint not in joint_names:
-                    self.problem((*loc, "joint"), f"names the joint {ls.joint!r}, which does not exist")
+                    self.problem(
+                        (*loc, "joint"),
+                        f"names the joint {ls.joint!r}, which does not exist" + _hint(ls.joint, self.spec.joints),
+                    )
                     continue
                 if isinstance(ls, S.FrictionSpec):
                     mu = self.q(ls.coefficient, "dimensionless", (*loc, "coefficient"), 0.0)
@@ -924,6 +932,12 @@ class _Compiler:
     @staticmethod
     def spec_name(body, index):
         return next(n for n, k in index.items() if k == body)
+
+
+def _hint(name, choices) -> str:
+    """`` (did you mean 'x'?)`` for the closest of *choices*, or nothing."""
+    close = difflib.get_close_matches(str(name), [str(c) for c in choices], n=1)
+    return f" (did you mean {close[0]!r}?)" if close else ""
 
 
 def compile_mechanism(spec: S.MechanismSpec | dict, source: str | None = None) -> Mechanism:

@@ -28,6 +28,48 @@ def _origin(x):
 MAX_URDF_BYTES = 50_000_000
 
 
+#: numeric attributes of URDF elements: (element tag, attribute) -> how many numbers
+_NUMBERS = {
+    ("origin", "xyz"): 3,
+    ("origin", "rpy"): 3,
+    ("axis", "xyz"): 3,
+    ("mass", "value"): 1,
+    **{("inertia", k): 1 for k in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")},
+    **{("limit", k): 1 for k in ("lower", "upper", "effort", "velocity")},
+    ("box", "size"): 3,
+    ("cylinder", "radius"): 1,
+    ("cylinder", "length"): 1,
+    ("sphere", "radius"): 1,
+    ("dynamics", "damping"): 1,
+    ("dynamics", "friction"): 1,
+    ("mimic", "multiplier"): 1,
+    ("mimic", "offset"): 1,
+}
+
+
+def _number_problems(root) -> list[Problem]:
+    """Every numeric attribute that does not hold the right count of numbers, named by element and line."""
+    problems = []
+    for el in root.iter():
+        if not isinstance(el.tag, str):
+            continue  # comments and processing instructions
+        for (tag, attr), count in _NUMBERS.items():
+            if el.tag != tag or el.get(attr) is None:
+                continue
+            text = el.get(attr)
+            parts = text.split()
+            owner = next((a for a in el.iterancestors() if a.tag in ("link", "joint")), None)
+            where = (owner.tag, owner.get("name") or "?", tag, attr) if owner is not None else (tag, attr)
+            try:
+                values = [float(v) for v in parts]
+            except ValueError:
+                values = None
+            if values is None or len(values) != count:  # finiteness and ranges are checked with the model
+                need = "a number" if count == 1 else f"{count} numbers"
+                problems.append(Problem(where, f"<{tag} {attr}=...> must be {need}, got {text!r}", el.sourceline))
+    return problems
+
+
 def check_urdf_structure(path: str | os.PathLike) -> None:
     """Parse a URDF strictly and check its tree structure, before any URDF library sees it.
 
@@ -73,7 +115,7 @@ def check_urdf_structure(path: str | os.PathLike) -> None:
         raise MechanismFileError(
             [Problem((), f"the root element is <{root.tag}>, expected <robot>", root.sourceline)], source
         )
-    problems: list[Problem] = []
+    problems: list[Problem] = _number_problems(root)
     links: dict[str, int] = {}
     for el in root.findall("link"):
         name = el.get("name")
