@@ -1,6 +1,7 @@
 """Layer 2: constraint equations and their solution (positions, velocities, accelerations)."""
 
 from .constraints import evaluate as evaluate_constraints
+from .designs import DesignBatch, with_designs
 from .dyads import DyadPlan, build_plan
 from .mobility import Mobility, mobility
 from .newton import accelerations, assemble, newton_positions, velocities
@@ -17,6 +18,7 @@ from .results import (
 from .sweep import METHODS, check_drivers, dyad_plan, solve_pose, solve_positions, solve_sweep, sweep_times
 
 __all__ = [
+    "DesignBatch",
     "DyadPlan",
     "KinematicResult",
     "METHODS",
@@ -41,4 +43,5 @@ __all__ = [
     "solve_sweep",
     "sweep_times",
     "velocities",
+    "with_designs",
 ]
