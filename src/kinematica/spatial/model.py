@@ -150,12 +150,20 @@ def inertia_tensor(value) -> np.ndarray:
 
 
 def combine(parts: Sequence[Shape]) -> tuple[float, np.ndarray, np.ndarray]:
-    """Total mass (kg), centre of mass (m) and inertia about it (kg m²) of rigidly joined parts."""
+    """Total mass (kg), centre of mass (m) and inertia about it (kg m²) of rigidly joined parts.
+
+    Every part's own inertia (about its centre of mass) counts, whatever its mass: a part of zero
+    mass with an inertia is a pure rotational inertia (e.g. the PUMA 560's link 1, m = 0 with
+    Iyy = 0.35 kg m²), the same about every point, and it survives here and in every transport.
+    With no mass at all the centre of mass is the origin (it weighs nothing wherever it is).
+    """
     m = float(sum(p.mass for p in parts))
-    if m == 0:
-        return 0.0, np.zeros(3), np.zeros((3, 3))
-    c = sum(p.mass * np.asarray(p.com) for p in parts) / m
     inertia = np.zeros((3, 3))
+    if m == 0:
+        for p in parts:
+            inertia += np.asarray(p.inertia, dtype=float)
+        return 0.0, np.zeros(3), inertia
+    c = sum(p.mass * np.asarray(p.com) for p in parts) / m
     for p in parts:
         d = np.asarray(p.com) - c
         inertia += p.inertia + p.mass * (d @ d * np.eye(3) - np.outer(d, d))
