@@ -16,7 +16,7 @@ from ruamel.yaml import YAML
 from ruamel.yaml.comments import CommentedMap, CommentedSeq
 from ruamel.yaml.error import MarkedYAMLError, YAMLError
 
-from ..errors import MechanismFileError, Problem
+from ..errors import KinematicaError, MechanismFileError, Problem
 from .mechanism import Mechanism, compile_mechanism
 from .spec import MechanismSpec
 from .validation import (  # noqa: F401 - re-exported for the other file kinds
@@ -36,8 +36,8 @@ MAX_FILE_VALUES = 200_000
 MAX_FILE_BYTES = 16 * 2**20
 
 
-class _TooLarge(Exception):
-    pass
+class _TooLarge(KinematicaError):
+    """The file expands past MAX_FILE_VALUES (internal: turned into a located MechanismFileError)."""
 
 
 def _plain(node, path=(), lines=None, budget=None):
