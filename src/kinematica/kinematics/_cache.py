@@ -6,8 +6,10 @@ the dyad plan and its compiled form, the sketch mobility): no hashing of the mod
 
 from __future__ import annotations
 
+from collections.abc import Hashable
 
-def cached(mech, key: str, make):
+
+def cached(mech, key: Hashable, make):
     """``make()`` once per mechanism and *key*, then the stored value."""
     cache = mech.__dict__.setdefault("_kinematics_cache", {})
     try:
