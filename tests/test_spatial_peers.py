@@ -10,17 +10,21 @@ import pinocchio as pin
 import pytest
 import roboticstoolbox as rtb
 
+from kinematica.errors import MechanismFileError
 from kinematica.spatial import (
     forward_dynamics,
+    frame_placement,
     gravity_torques,
     inverse_dynamics,
+    jacobian,
     link,
     mass_matrix,
+    point_kinematics,
     point_mass,
     puma560,
     rigid_body,
 )
-from kinematica.spatial.model import combine, rot_x, trans
+from kinematica.spatial.model import combine, rot_x, rot_z, trans
 from kinematica.spatial.urdf import load_urdf
 
 rng = np.random.default_rng(16)
@@ -175,3 +179,102 @@ def test_transport_keeps_a_rotational_inertia():
     ch = build_chain([j], [link("l", [rigid_body(0.0, (1.0, 2.0, 3.0), I)])])
     R = B[:3, :3]
     assert mass_matrix(ch, [0.4])[0, 0] == pytest.approx((R @ I @ R.T)[2, 2], rel=1e-14)
+
+
+HALF_PI = 1.570796325
+UR5_LINKS = [  # ur_description's UR5 (Universal Robots' published masses, cylinder inertias)
+    ("world", None),
+    ("base_link", _inertial(4.0, I=(0.00443333156, 0.00443333156, 0.0072, 0, 0, 0))),
+    ("base", None),
+    ("shoulder_link", _inertial(3.7, I=(0.010267495893, 0.010267495893, 0.00666, 0, 0, 0))),
+    ("upper_arm_link", _inertial(8.393, (0, 0, 0.28), I=(0.22689067591, 0.22689067591, 0.0151074, 0, 0, 0))),
+    ("forearm_link", _inertial(2.275, (0, 0, 0.25), I=(0.049443313556, 0.049443313556, 0.004095, 0, 0, 0))),
+    ("camera", _inertial(0.35, (0.02, -0.01, 0.03), (0.4, 0.2, -0.1), (4e-4, 3e-4, 2e-4, 1e-5, 0, -2e-5))),
+    ("wrist_1_link", _inertial(1.219, I=(0.111172755531, 0.111172755531, 0.21942, 0, 0, 0))),
+    ("wrist_2_link", _inertial(1.219, I=(0.111172755531, 0.111172755531, 0.21942, 0, 0, 0))),
+    ("wrist_3_link", _inertial(0.1879, I=(0.0171364731454, 0.0171364731454, 0.033822, 0, 0, 0))),
+    ("ee_link", None),
+    ("tool0", None),
+    ("gripper", _inertial(0.8, (0.0, 0.0, 0.06), (0, 0, 0.3), (2e-3, 2.5e-3, 1e-3, 0, 0, 0))),
+]
+UR5_JOINTS = [
+    ("world_joint", "fixed", "world", "base_link", (0, 0, 0), (0, 0, 0), None),
+    ("base_link-base_fixed_joint", "fixed", "base_link", "base", (0, 0, 0), (0, 0, -3.14159265), None),
+    ("shoulder_pan_joint", "revolute", "base_link", "shoulder_link", (0, 0, 0.089159), (0, 0, 0), (0, 0, 1)),
+    ("shoulder_lift_joint", "revolute", "shoulder_link", "upper_arm_link", (0, 0.13585, 0), (0, HALF_PI, 0), (0, 1, 0)),
+    ("elbow_joint", "revolute", "upper_arm_link", "forearm_link", (0, -0.1197, 0.425), (0, 0, 0), (0, 1, 0)),
+    ("camera_mount", "fixed", "forearm_link", "camera", (0.05, 0.04, 0.2), (0.1, -0.3, 0.7), None),
+    ("wrist_1_joint", "revolute", "forearm_link", "wrist_1_link", (0, 0, 0.39225), (0, HALF_PI, 0), (0, 1, 0)),
+    ("wrist_2_joint", "revolute", "wrist_1_link", "wrist_2_link", (0, 0.093, 0), (0, 0, 0), (0, 0, 1)),
+    ("wrist_3_joint", "revolute", "wrist_2_link", "wrist_3_link", (0, 0, 0.09465), (0, 0, 0), (0, 1, 0)),
+    ("ee_fixed_joint", "fixed", "wrist_3_link", "ee_link", (0, 0.0823, 0), (0, 0, HALF_PI), None),
+    ("wrist_3_link-tool0_fixed_joint", "fixed", "wrist_3_link", "tool0", (0, 0.0823, 0), (-HALF_PI, 0, 0), None),
+    ("gripper_mount", "fixed", "tool0", "gripper", (0, 0, 0.01), (0, 0, 0.5), None),
+]
+
+
+@pytest.fixture(scope="module")
+def ur5_path(tmp_path_factory):
+    path = tmp_path_factory.mktemp("ur5") / "ur5.urdf"
+    path.write_text(_urdf("ur5", UR5_LINKS, UR5_JOINTS))
+    return path
+
+
+def test_ur5_with_massless_fixed_frames_loads_as_written_and_matches_pinocchio(ur5_path):
+    """Massless ``world``, ``base``, ``ee_link``, ``tool0``; fixed frames branching at base_link and wrist_3_link."""
+    ch, model = _against_pinocchio(ur5_path)
+    assert ch.joint_names == (
+        "shoulder_pan_joint",
+        "shoulder_lift_joint",
+        "elbow_joint",
+        "wrist_1_joint",
+        "wrist_2_joint",
+        "wrist_3_joint",
+    )
+    assert set(ch.frame_names) == {"world", "base_link", "base", "camera", "ee_link", "tool0", "gripper"}
+    # the camera's and the gripper's masses are folded into their moving links
+    assert ch.links[2].mass == pytest.approx(2.275 + 0.35) and ch.links[5].mass == pytest.approx(0.1879 + 0.8)
+    data = model.createData()
+    q = rng.uniform(-np.pi, np.pi, (10, 6))
+    qp = _pin_q(model, ch, q)
+    for name in ("tool0", "ee_link", "gripper", "camera", "base", "wrist_2_link"):
+        T = frame_placement(ch, q, name)
+        J = jacobian(ch, q, name)
+        fid = model.getFrameId(name)
+        for k in range(len(q)):
+            pin.framesForwardKinematics(model, data, qp[k])
+            assert np.abs(T[k] - data.oMf[fid].homogeneous).max() < 1e-12, name
+            Jp = pin.computeFrameJacobian(model, data, qp[k], fid, pin.LOCAL_WORLD_ALIGNED)
+            assert np.abs(J[k] - Jp).max() < 1e-12, name
+    # a frame on the base does not move; a point on tool0 moves as the Jacobian says
+    assert np.abs(jacobian(ch, q, "base")).max() == 0.0
+    assert np.allclose(frame_placement(ch, q, "base")[3], rot_z(-3.14159265), atol=1e-15)
+    qd = rng.normal(size=(10, 6))
+    pk = point_kinematics(ch, q, qd, link="tool0", point=(0.0, 0.0, 0.1))
+    Jp = jacobian(ch, q, "tool0", point=(0.0, 0.0, 0.1))
+    assert np.abs(pk.velocity - np.einsum("nij,nj->ni", Jp[:, :3], qd)).max() < 1e-12
+    tip = frame_placement(ch, q, "tool0") @ np.array([0.0, 0.0, 0.1, 1.0])
+    assert np.abs(pk.position - tip[:, :3]).max() < 1e-12
+
+
+def test_unknown_frame_names_the_choices(ur5_path):
+    from kinematica.spatial import StateError
+
+    ch = load_urdf(ur5_path)
+    with pytest.raises(StateError, match=r"no link or frame 'tool1'.*tool0"):
+        frame_placement(ch, np.zeros(6), "tool1")
+    # the frames survive a change of gravity or payload
+    assert ch.with_gravity((0, 0, -1.62)).frame_names == ch.frame_names == ch.with_payload(1.0).frame_names
+
+
+def test_moving_joints_that_branch_are_still_refused_naming_the_link(tmp_path):
+    links = [("a", _inertial(1.0, I=(1, 1, 1, 0, 0, 0))), ("b", _inertial(1.0, I=(1, 1, 1, 0, 0, 0)))]
+    links.append(("c", _inertial(1.0, I=(1, 1, 1, 0, 0, 0))))
+    joints = [
+        ("j1", "revolute", "a", "b", (0, 0, 0), (0, 0, 0), (0, 0, 1)),
+        ("j2", "prismatic", "a", "c", (0, 0, 0), (0, 0, 0), (0, 0, 1)),
+    ]
+    path = tmp_path / "fork.urdf"
+    path.write_text(_urdf("fork", links, joints))
+    with pytest.raises(MechanismFileError, match=r"link\.a: the chain branches here \(moving joints j1, j2\)"):
+        load_urdf(path)

@@ -16,6 +16,7 @@ from .model import as_states as _as_states
 
 __all__ = [
     "forward_kinematics",
+    "frame_placement",
     "joint_frames",
     "jacobian",
     "analytic_jacobian",
@@ -91,16 +92,31 @@ def joint_frames(chain: SerialChain, q) -> np.ndarray:
     return J.reshape(*shape, chain.n, 4, 4)
 
 
-def _link_index(chain, link):
+def _locate(chain, link):
+    """``(k, T)``: a link index or name, or a frame name -> the link it is fixed on and its placement there.
+
+    ``k = -1`` for a frame fixed on the base (then ``T`` is in the base frame).
+    """
     n = chain.n
     if isinstance(link, str):
-        if link not in chain.link_names:
-            raise StateError(f"no link {link!r} in {chain.name!r}; links are {', '.join(chain.link_names)}")
-        return chain.link_names.index(link)
+        if link in chain.link_names:
+            return chain.link_names.index(link), np.eye(4)
+        for f in chain.frames:
+            if f.name == link:
+                return f.link, np.asarray(f.placement)
+        names = chain.link_names + tuple(f for f in chain.frame_names if f not in chain.link_names)
+        raise StateError(f"no link or frame {link!r} in {chain.name!r}; there are {', '.join(names)}")
     k = int(link)
     if not -n <= k < n:
         raise StateError(f"link index {link} out of range for a chain of {n} links")
-    return k % n
+    return k % n, np.eye(4)
+
+
+def _where(chain, link, point):
+    """The link index (``-1``: the base) and the point in that link's frame, m."""
+    k, T = _locate(chain, link)
+    p = _point(point)
+    return k, T[:3, :3] @ p + T[:3, 3]
 
 
 def _point(point):
@@ -110,6 +126,30 @@ def _point(point):
     return p
 
 
+def frame_placement(chain: SerialChain, q, frame) -> np.ndarray:
+    """Placement of one frame in the world: a link (index or name) or a named frame (a tool, a URDF link).
+
+    Parameters
+    ----------
+    q : array_like, shape (..., n)
+        rad or m.
+    frame : int or str
+        A link index or name, or a name in ``chain.frame_names`` (e.g. a URDF's ``tool0``).
+
+    Returns
+    -------
+    T : ndarray, shape (..., 4, 4)
+        Homogeneous transform, m.
+    """
+    shape, s = _as_states(chain, q=q)
+    k, T = _locate(chain, frame)
+    if k < 0:
+        out = np.broadcast_to(np.asarray(chain.base) @ T, (*shape, 4, 4)).copy()
+        return out
+    _, L = _frames(chain, s["q"])
+    return (L[:, k] @ T).reshape(*shape, 4, 4)
+
+
 def jacobian(chain: SerialChain, q, link=-1, point=(0.0, 0.0, 0.0)) -> np.ndarray:
     """Geometric Jacobian of a point fixed on a link, world frame.
 
@@ -117,9 +157,9 @@ def jacobian(chain: SerialChain, q, link=-1, point=(0.0, 0.0, 0.0)) -> np.ndarra
     ----------
     q : array_like, shape (..., n)
     link : int or str
-        The link (index or name; default the last).
+        The link (index or name; default the last) or a named frame (``chain.frame_names``).
     point : array_like, shape (3,)
-        The point in that link's frame, m.
+        The point in that link's (or frame's) coordinates, m.
 
     Returns
     -------
@@ -127,15 +167,17 @@ def jacobian(chain: SerialChain, q, link=-1, point=(0.0, 0.0, 0.0)) -> np.ndarra
         ``[v; ω] = J qd``: rows 0–2 in m/s per joint rate, rows 3–5 in rad/s per joint rate.
     """
     shape, s = _as_states(chain, q=q)
-    k, p = _link_index(chain, link), _point(point)
+    k, p = _where(chain, link, point)
     Jf, L = _frames(chain, s["q"])
     return _jac(chain, Jf, L, k, p).reshape(*shape, 6, chain.n)
 
 
 def _jac(chain, Jf, L, k, p):
     N = Jf.shape[0]
-    P = np.einsum("nab,b->na", L[:, k, :3, :3], p) + L[:, k, :3, 3]
     Jm = np.zeros((N, 6, chain.n))
+    if k < 0:
+        return Jm  # fixed on the base
+    P = np.einsum("nab,b->na", L[:, k, :3, :3], p) + L[:, k, :3, 3]
     for j in range(k + 1):
         z = Jf[:, j, :3, :3] @ chain.arrays.axis[j]
         if chain.arrays.kind[j] == 0:
@@ -172,10 +214,10 @@ def analytic_jacobian(chain: SerialChain, q, link=-1, point=(0.0, 0.0, 0.0), rep
     if representation != "rpy":
         raise StateError(f"representation must be 'rpy', got {representation!r}")
     shape, s = _as_states(chain, q=q)
-    k, p = _link_index(chain, link), _point(point)
+    k, p = _where(chain, link, point)
     Jf, L = _frames(chain, s["q"])
     Jg = _jac(chain, Jf, L, k, p)
-    ang = _rpy(L[:, k, :3, :3])
+    ang = _rpy(L[:, k, :3, :3] if k >= 0 else np.broadcast_to(np.asarray(chain.base)[:3, :3], (len(Jg), 3, 3)))
     r, pt, y = ang[:, 0], ang[:, 1], ang[:, 2]
     # ω = E(angles) d(angles)/dt, E columns: Rz Ry ex, Rz ey, ez
     E = np.zeros((len(r), 3, 3))
@@ -225,7 +267,7 @@ def point_kinematics(chain: SerialChain, q, qd, qdd=None, link=-1, point=(0.0, 0
     shape, s = _as_states(chain, q=q, qd=qd, qdd=qdd)
     N = int(np.prod(shape, dtype=int))
     q_, qd_, qdd_ = (np.broadcast_to(s[k], (N, chain.n)) for k in ("q", "qd", "qdd"))
-    k, p = _link_index(chain, link), _point(point)
+    k, p = _where(chain, link, point)
     Jf, L = _frames(chain, np.ascontiguousarray(q_))
     a = chain.arrays
     w = np.zeros((N, 3))
@@ -246,7 +288,10 @@ def point_kinematics(chain: SerialChain, q, qd, qdd=None, link=-1, point=(0.0, 0
             ao = ao + z * qdd_[:, i, None] + 2 * np.cross(w, z * qd_[:, i, None])
             vo = vo + z * qd_[:, i, None]
         o_prev = o
-    P = np.einsum("nab,b->na", L[:, k, :3, :3], p) + L[:, k, :3, 3]
+    if k >= 0:
+        P = np.einsum("nab,b->na", L[:, k, :3, :3], p) + L[:, k, :3, 3]
+    else:  # fixed on the base
+        P = np.broadcast_to(np.asarray(chain.base)[:3, :3] @ p + np.asarray(chain.base)[:3, 3], (N, 3))
     r = P - o_prev
     v = vo + np.cross(w, r)
     acc = ao + np.cross(al, r) + np.cross(w, np.cross(w, r))

@@ -308,6 +308,24 @@ def dh_joint(name, type: JointType, a, alpha, d, theta, convention="standard", l
 
 
 @dataclass(frozen=True)
+class Frame:
+    """A named frame fixed on a link (or on the base): a tool, a sensor, a merged URDF link.
+
+    Attributes
+    ----------
+    name : str
+    link : int
+        Index of the link it is fixed on; ``-1`` for the base (it does not move).
+    placement : ndarray, shape (4, 4)
+        The frame in that link's frame (in the base frame for ``link = -1``), m.
+    """
+
+    name: str
+    link: int
+    placement: np.ndarray
+
+
+@dataclass(frozen=True)
 class ChainArrays:
     """Packed, read-only arrays the kernels use (joint frames; see ``_kernels``).
 
@@ -349,6 +367,9 @@ class SerialChain:
     arrays : ChainArrays
         Derived packed arrays for the compiled algorithms.
     description : str
+    frames : tuple of Frame
+        Named frames fixed on links or on the base (e.g. a URDF's ``tool0`` and every URDF link
+        merged into its moving parent); link frames are addressed by their link names as well.
     """
 
     name: str
@@ -358,6 +379,7 @@ class SerialChain:
     base: np.ndarray
     arrays: ChainArrays = field(repr=False, compare=False)
     description: str = ""
+    frames: tuple = ()
 
     @property
     def n(self) -> int:
@@ -373,6 +395,11 @@ class SerialChain:
     @property
     def link_names(self) -> tuple:
         return tuple(lk.name for lk in self.links)
+
+    @property
+    def frame_names(self) -> tuple:
+        """Names of the extra frames (:attr:`frames`); link names address the link frames."""
+        return tuple(f.name for f in self.frames)
 
     @property
     def joint_types(self) -> tuple:
@@ -424,7 +451,13 @@ class SerialChain:
     def with_gravity(self, gravity) -> SerialChain:
         """The same chain under another gravity vector (m/s², world)."""
         return build_chain(
-            self.joints, self.links, gravity=gravity, base=self.base, name=self.name, description=self.description
+            self.joints,
+            self.links,
+            gravity=gravity,
+            base=self.base,
+            name=self.name,
+            description=self.description,
+            frames=self.frames,
         )
 
     def with_payload(self, mass, at=(0.0, 0.0, 0.0)) -> SerialChain:
@@ -432,7 +465,13 @@ class SerialChain:
         last = self.links[-1]
         links = self.links[:-1] + (link(last.name, last.parts + (point_mass(mass, at),)),)
         return build_chain(
-            self.joints, links, gravity=self.gravity, base=self.base, name=self.name, description=self.description
+            self.joints,
+            links,
+            gravity=self.gravity,
+            base=self.base,
+            name=self.name,
+            description=self.description,
+            frames=self.frames,
         )
 
 
@@ -471,6 +510,7 @@ def build_chain(
     name: str = "arm",
     description: str = "",
     source: str | None = None,
+    frames: Sequence[Frame] = (),
 ) -> SerialChain:
     """Validate joints and links and compile them into a frozen :class:`SerialChain`.
 
@@ -482,6 +522,8 @@ def build_chain(
         m/s², world frame.
     base : array_like, shape (4, 4), optional
         Base placement in the world (identity by default).
+    frames : sequence of Frame, optional
+        Named frames fixed on links (index 0..n−1) or on the base (−1).
 
     Raises
     ------
@@ -536,8 +578,22 @@ def build_chain(
                     )
                 )
             _check_vec(p.com, (3,), (*loc, "parts", k, "com"), "centre of mass", problems)
+    frames = tuple(frames)
+    link_names = {lk.name for lk in links}
+    frame_names: set = set()
+    for f in frames:
+        loc = ("frames", f.name)
+        if f.name in frame_names:
+            problems.append(Problem(loc, f"frame name {f.name!r} is used twice"))
+        frame_names.add(f.name)
+        if not isinstance(f.link, (int, np.integer)) or not -1 <= f.link < len(links):
+            problems.append(Problem((*loc, "link"), f"expected a link index in -1..{len(links) - 1}, got {f.link!r}"))
+        elif f.link >= 0 and f.name in link_names and links[f.link].name != f.name:
+            problems.append(Problem(loc, f"frame {f.name!r} has the name of another link"))
+        _check_transform(f.placement, (*loc, "placement"), "frame placement", problems)
     if problems:
         raise ArmModelError(problems, source)
+    frames = tuple(Frame(f.name, int(f.link), _ro(f.placement)) for f in frames)
 
     n = len(joints)
     Rp = np.empty((n, 3, 3))
@@ -566,7 +622,7 @@ def build_chain(
         Io[i] = Ic + lk.mass * (c @ c * np.eye(3) - np.outer(c, c))
         prev_B = B
     arrays = ChainArrays(*(_ro(x) for x in (Rp, pp, axis)), _ro_int(kind), *(_ro(x) for x in (mass, h, Io, Bs, g)))
-    return SerialChain(name, joints, links, _ro(g), _ro(Tb), arrays, description)
+    return SerialChain(name, joints, links, _ro(g), _ro(Tb), arrays, description, frames)
 
 
 def _z_to(a):

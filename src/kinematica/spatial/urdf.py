@@ -1,8 +1,11 @@
 """Serial chains from URDF files (parsed with yourdfpy).
 
-Revolute, continuous and prismatic joints become chain joints; fixed joints are merged into
-the link before them (their frames and inertias are folded in).  The file must describe one
-unbranched chain.  Link frames are the URDF link frames.
+Revolute, continuous and prismatic joints become chain joints; fixed joints are merged into the
+moving link above them: their inertias are transported into its frame and added, and their
+frames stay addressable by name (``chain.frames``: a ``tool0``, a ``base``, any merged link),
+for :func:`~kinematica.spatial.kinematics.frame_placement` and the Jacobians.  Links without
+``<inertial>`` are massless.  Fixed frames may branch anywhere; the moving joints must form one
+chain.  Link frames are the URDF link frames.
 """
 
 from __future__ import annotations
@@ -15,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import MechanismFileError, Problem
-from .model import Joint, SerialChain, _ro, build_chain, link, rigid_body
+from .model import Frame, Joint, SerialChain, _ro, build_chain, link, rigid_body
 
 __all__ = ["load_urdf", "check_urdf_structure"]
 
@@ -250,7 +253,7 @@ def load_urdf(path: str | os.PathLike, *, gravity=(0.0, 0.0, -9.81)) -> SerialCh
     ------
     MechanismFileError
         The file cannot be read or parsed (strictly: :func:`check_urdf_structure`), names a
-        missing link, has a closed loop, is not one unbranched chain, or has a joint type
+        missing link, has a closed loop, has moving joints that do not form one chain, or has a joint type
         other than revolute, continuous, prismatic and fixed (naming the joint).
     """
     import yourdfpy
@@ -286,14 +289,47 @@ def load_urdf(path: str | os.PathLike, *, gravity=(0.0, 0.0, -9.81)) -> SerialCh
     roots = [n for n in links if n not in child_names]
     if len(roots) != 1:
         problems.append(Problem(("link",), f"expected one root link, found {roots}"))
-    for parent, js in children.items():
-        if len(js) > 1:
+        raise MechanismFileError(problems, source)
+
+    # Walk the tree from the root.  Every URDF link belongs to a *body*: the nearest moving joint
+    # above it (its index), or the base (-1).  Fixed joints fold their child into that body: its
+    # frame is kept (placement in the body's link frame) and its inertia transported and added.
+    root = roots[0]
+    body_of = {root: -1}
+    place = {root: np.eye(4)}
+    moving: list = []  # URDF joints, in discovery order
+    parent_body: list[int] = []
+    parent_place: list = []
+    queue = [root]
+    while queue:
+        lname = queue.pop(0)
+        for j in children.get(lname, []):
+            O = _origin(j.origin)
+            if j.type == "fixed":
+                body_of[j.child] = body_of[lname]
+                place[j.child] = place[lname] @ O
+            else:
+                parent_body.append(body_of[lname])
+                parent_place.append(place[lname] @ O)
+                moving.append(j)
+                body_of[j.child] = len(moving) - 1
+                place[j.child] = np.eye(4)
+            queue.append(j.child)
+    if not moving and not problems:
+        raise MechanismFileError(
+            [Problem(("joint",), "the URDF has no revolute, continuous or prismatic joint")], source
+        )
+    by_parent: dict[int, list] = {}
+    for k, b in enumerate(parent_body):
+        by_parent.setdefault(b, []).append(moving[k].name)
+    for b, names in by_parent.items():
+        if len(names) > 1:
+            where = root if b < 0 else moving[b].child
             problems.append(
                 Problem(
-                    ("link", parent),
-                    "the chain branches here (children: "
-                    + ", ".join(j.name for j in js)
-                    + "); only serial chains are supported",
+                    ("link", where),
+                    "the chain branches here (moving joints " + ", ".join(names) + "); only serial chains are "
+                    "supported (fixed frames may branch)",
                 )
             )
     if problems:
@@ -307,55 +343,45 @@ def load_urdf(path: str | os.PathLike, *, gravity=(0.0, 0.0, -9.81)) -> SerialCh
         Iloc = np.zeros((3, 3)) if inr.inertia is None else np.asarray(inr.inertia, float)
         return [rigid_body(float(inr.mass), O[:3, 3], O[:3, :3] @ Iloc @ O[:3, :3].T)]
 
+    parts: list[list] = [[] for _ in moving]
+    for lname, b in body_of.items():
+        if b >= 0:  # the base and what is fixed to it do not move
+            parts[b].extend(parts_of(links[lname], place[lname]))
     joints, chain_links = [], []
-    base = np.eye(4)
-    name = roots[0]
-    pending = np.eye(4)  # fixed transforms since the last moving joint's link frame
-    cur_parts = parts_of(links[name], np.eye(4))
-    cur_name = name
-    base_parts = cur_parts
-    while children.get(name):
-        j = children[name][0]
-        O = _origin(j.origin)
-        if j.type == "fixed":
-            pending = pending @ O
-            cur_parts = cur_parts + parts_of(links[j.child], pending)
-            if not joints:
-                base_parts = cur_parts
-        else:
-            if joints:
-                chain_links.append(link(cur_name, cur_parts))
-            else:
-                pass  # mass of the base and fixed links on it does not move
-            axis = np.asarray(j.axis if j.axis is not None else (1.0, 0.0, 0.0), float)
-            nrm = np.linalg.norm(axis)
-            if nrm == 0:
-                raise MechanismFileError([Problem(("joint", j.name, "axis"), "the axis is zero")], source)
-            lim = None
-            if j.limit is not None and j.type != "continuous" and j.limit.lower is not None:
-                lim = (float(j.limit.lower), float(j.limit.upper))
-            joints.append(
-                Joint(
-                    j.name,
-                    "prismatic" if j.type == "prismatic" else "revolute",
-                    _ro(pending @ O),
-                    _ro(axis / nrm),
-                    _ro(np.eye(4)),
-                    0.0,
-                    None,
-                    lim,
-                )
+    for k, j in enumerate(moving):
+        axis = np.asarray(j.axis if j.axis is not None else (1.0, 0.0, 0.0), float)
+        nrm = np.linalg.norm(axis)
+        if nrm == 0:
+            raise MechanismFileError([Problem(("joint", j.name, "axis"), "the axis is zero")], source)
+        lim = None
+        if j.limit is not None and j.type != "continuous" and j.limit.lower is not None:
+            lim = (float(j.limit.lower), float(j.limit.upper))
+        joints.append(
+            Joint(
+                j.name,
+                "prismatic" if j.type == "prismatic" else "revolute",
+                _ro(parent_place[k]),
+                _ro(axis / nrm),
+                _ro(np.eye(4)),
+                0.0,
+                None,
+                lim,
             )
-            pending = np.eye(4)
-            cur_name = j.child
-            cur_parts = parts_of(links[j.child], np.eye(4))
-        name = j.child
-    del base_parts
-    if not joints:
-        raise MechanismFileError([Problem(("joint",), "the URDF has no revolute or prismatic joint")], source)
-    chain_links.append(link(cur_name, cur_parts))
+        )
+        chain_links.append(link(j.child, parts[k]))
+    moving_links = {j.child for j in moving}
+    frames = [Frame(lname, body_of[lname], place[lname]) for lname in body_of if lname not in moving_links]
+    base = np.eye(4)
     try:
-        return build_chain(joints, chain_links, gravity=gravity, base=base, name=robot.name or path.stem, source=source)
+        return build_chain(
+            joints,
+            chain_links,
+            gravity=gravity,
+            base=base,
+            name=robot.name or path.stem,
+            source=source,
+            frames=frames,
+        )
     except MechanismFileError:
         raise
     except Exception as exc:  # ArmModelError: re-raise with the file named
