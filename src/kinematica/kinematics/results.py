@@ -73,6 +73,9 @@ class KinematicResult:
         smooth in velocity, so the modes can change along it.
     passages : tuple of Passage
         Change points passed and the modes resumed on after each gap, in sweep order.
+    timed : bool
+        True when ``t`` holds times (from :func:`~.sweep.solve_sweep`); False when the sweep was
+        given driver values (:func:`~.sweep.solve_positions`) and ``t`` is the sample index.
     """
 
     mechanism: Mechanism
@@ -91,6 +94,7 @@ class KinematicResult:
     mode_keys: tuple = ()
     modes: np.ndarray | None = None
     passages: tuple = ()
+    timed: bool = True
 
     @property
     def success(self) -> bool:

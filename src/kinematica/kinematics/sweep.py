@@ -285,8 +285,9 @@ def solve_positions(
         progress,
     )
     if len(shape) == 1:
-        return res
-    return _reshape(res, shape)
+        res = dataclasses.replace(res, timed=False)
+        return dataclasses.replace(res, message=_message(res))
+    return dataclasses.replace(_reshape(res, shape), timed=False)
 
 
 def _solve_designs(batch, inputs, method="auto", assembly=None, rates=None, rates2=None) -> KinematicResult:
@@ -694,6 +695,8 @@ def describe_inputs(res: KinematicResult, k: int) -> str:
     for n, d in enumerate(res.mechanism.drivers):
         v = res.inputs[k, n]
         out.append(f"{d.name} = {np.degrees(v):.4g} deg" if d.kind == "angle" else f"{d.name} = {v:.4g} m")
+    if not res.timed:  # solved at driver values: no times to name
+        return f"sample {k} (" + ", ".join(out) + ")"
     return f"t = {res.t[k]:.4g} s (" + ", ".join(out) + ")"
 
 
