@@ -10,21 +10,10 @@ becomes part of the collected suite.
 from __future__ import annotations
 
 PENDING: dict[str, str] = {
-    "check-point-on-unknown-body": "exit 2, no 'did you mean coupler': m.yaml:26: points.C.body: names the body "
-                                   "'cupler', which does not exist",
-    "cam-units-section-empty": "exit 0: `units: {length: ''}` is accepted",
-    "arm-urdf-mass-text": "exit 2: m.urdf: (top level): the URDF does not parse: could not convert string to float: "
-                          "'ten' (the element is not named)",
-    "arm-urdf-xyz-short": "exit 2: m.urdf: (top level): the URDF does not parse: could not broadcast input array "
-                          "from shape (2,) into shape (3,) (the element is not named)",
-    "gears-train-speed-zero": "exit 4: internal error: ZeroDivisionError: float division by zero (a train's input "
-                              "speed of 0)",
-    "mechanism-alias-bomb": "no exit within 20 s: a YAML alias bomb (9^9 strings) is expanded",
 }
 
 #: file kinds of tests/test_fuzz_cli.py whose fuzzing still finds failures: kind -> the first finding
 PENDING_FUZZ: dict[str, str] = {
-    "gear-trains": "exit 4: ZeroDivisionError: float division by zero; mutation: trains.compound_with_belt.speed = 0",
 }
 
 
