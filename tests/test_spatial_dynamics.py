@@ -233,3 +233,21 @@ def test_bad_states_name_the_argument():
         inverse_dynamics(ch, np.zeros((4, 3)), np.zeros((5, 3)), np.zeros(3))
     with pytest.raises(StateError, match="method must be one of"):
         forward_dynamics(ch, np.zeros(3), np.zeros(3), np.zeros(3), method="euler")
+
+
+def test_kernels_get_writeable_copies_while_the_public_arrays_stay_read_only():
+    """Read-only arrays compile to a slower numba type: the chain hands its kernels private writeable copies."""
+    ch = puma560()
+    a = ch.arrays
+    public = (a.Rp, a.pp, a.axis, a.kind, a.mass, a.h, a.Io)
+    assert not any(x.flags.writeable for x in public)
+    fast = a.kernel_args()
+    assert all(x.flags.writeable and x.flags.c_contiguous for x in fast)
+    assert all(np.array_equal(x, y) and x.dtype == y.dtype for x, y in zip(fast, public))
+    assert not any(np.shares_memory(x, y) for x, y in zip(fast, public))
+    assert a.kernel_args() is fast  # made once, at build time
+    q, qd, qdd = _states(6, 50)
+    before = [x.copy() for x in fast]
+    inverse_dynamics(ch, q, qd, qdd), mass_matrix(ch, q), forward_dynamics(ch, q, qd, qdd)
+    assert all(np.array_equal(x, y) for x, y in zip(fast, before))  # the kernels never write them
+    assert ch.with_gravity((0, 0, -1.0)).arrays.kernel_args()[0].flags.writeable

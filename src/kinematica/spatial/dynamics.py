@@ -49,10 +49,10 @@ def _gravity(chain, gravity):
 
 
 def _rnea(chain, q, qd, qdd, grav):
-    a = chain.arrays
     tau = np.empty_like(q)
     kernel = K.rnea_z_batch if len(q) >= K.PARALLEL_MIN else K.rnea_z_serial
-    kernel(a.Rp, a.pp, a.kind, a.mass, a.h, a.Io, np.array(grav, dtype=float), q, qd, qdd, tau)  # a writeable copy
+    # the chain's private writeable copies and a writeable gravity: read-only arrays compile slower
+    kernel(*chain.arrays.rnea_args(), np.array(grav, dtype=float), q, qd, qdd, tau)
     return tau
 
 

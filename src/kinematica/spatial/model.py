@@ -334,6 +334,11 @@ class ChainArrays:
     ``(0, 0, 1)``; ``kind`` (n,) 0 revolute / 1 prismatic; ``mass`` (n,) kg; ``h`` (n, 3) first
     moments m c, kg m; ``Io`` (n, 3, 3) inertia about the joint-frame origin, kg m²;
     ``B`` (n, 4, 4) link frame in joint frame; ``gravity`` (3,) m/s², world.
+
+    The public fields are read-only.  The compiled kernels get private *writeable*, C-contiguous
+    copies of the same arrays, made once when the chain is built (:meth:`kernel_args`): numba
+    compiles read-only arrays as another type whose code runs about three times slower
+    (inverse dynamics of Horn's chain: ~230 ns/state against ~70).  The kernels never write them.
     """
 
     Rp: np.ndarray
@@ -345,9 +350,24 @@ class ChainArrays:
     Io: np.ndarray
     B: np.ndarray
     gravity: np.ndarray
+    _kernel: tuple = field(default=(), repr=False, compare=False)
+
+    def __post_init__(self):
+        if not self._kernel:
+            fast = tuple(
+                np.array(x, dtype=x.dtype, order="C", copy=True)
+                for x in (self.Rp, self.pp, self.axis, self.kind, self.mass, self.h, self.Io)
+            )
+            object.__setattr__(self, "_kernel", fast)
 
     def kernel_args(self):
-        return (self.Rp, self.pp, self.axis, self.kind, self.mass, self.h, self.Io)
+        """``(Rp, pp, axis, kind, mass, h, Io)`` for the kernels: private writeable contiguous copies."""
+        return self._kernel
+
+    def rnea_args(self):
+        """``(Rp, pp, kind, mass, h, Io)`` for the z-axis RNEA kernel (the same private copies)."""
+        Rp, pp, _, kind, mass, h, Io = self._kernel
+        return Rp, pp, kind, mass, h, Io
 
 
 @dataclass(frozen=True)
