@@ -1,12 +1,19 @@
-"""Inverse dynamics of Horn's chain with a payload: kinematica beside Pinocchio and the Robotics Toolbox.
+"""Serial-arm dynamics through kinematica's public API, beside Pinocchio and the Robotics Toolbox.
 
-One run, same machine, same model (built from kinematica's chain in each library; the torques are
-compared before timing), 100 000 random states (``--quick``: 2 000):
+One run, same machine, same models, 100 000 random states (``--quick``: 2 000), for Horn's chain
+with a payload (3 joints) and the PUMA 560 (6 joints):
 
-* kinematica ``inverse_dynamics(chain, q, qd, qdd)`` — the compiled, batched RNEA (reference row);
-* Pinocchio ``rnea(model, data, q, v, a)`` called per state from Python;
-* Pinocchio ``rneaInParallel(threads, ModelPool(model), q, v, a, tau)`` over the whole batch, when available;
-* Robotics Toolbox ``DHRobot.rne(q, qd, qdd)`` on the (N, n) batch.
+* inverse dynamics (RNEA): kinematica ``inverse_dynamics(chain, q, qd, qdd)`` — the public
+  function a user calls, batched (reference row of each block); Pinocchio ``rnea`` per state from
+  Python and ``rneaInParallel(threads, ModelPool(model), q, v, a, tau)`` over the batch; the
+  Robotics Toolbox ``DHRobot.rne(q, qd, qdd)`` on the (N, n) batch;
+* forward dynamics (ABA): kinematica ``forward_dynamics(chain, q, qd, tau)``; Pinocchio ``aba``
+  per state and ``abaInParallel``.
+
+The peers' models are built from kinematica's chain (``kinematica.spatial.peers``); every peer's
+answer is compared with kinematica's before it is timed (``rel dev``: the largest deviation over
+the largest value).  Ratios are peer time over
+kinematica's time for the same model and algorithm (> 1: kinematica is faster).
 
 Usage::
 
@@ -24,8 +31,9 @@ from pathlib import Path
 
 import numpy as np
 
-from kinematica.spatial import horn_chain, inverse_dynamics  # noqa: E402
+from kinematica.spatial import forward_dynamics, horn_chain, inverse_dynamics, puma560  # noqa: E402
 
+#: inverse dynamics of Horn's chain through the public API, ns/state
 GOAL_NS = 150.0
 
 
@@ -39,6 +47,83 @@ def _best(fn, repeat):
     return best
 
 
+def _dev(out, ref):
+    """Largest deviation relative to the largest reference value (at least 1)."""
+    return float(np.abs(np.asarray(out) - ref).max() / max(1.0, np.abs(ref).max()))
+
+
+def _bench_model(chain, N, repeat, rng, row):
+    n = chain.n
+    q = rng.uniform(-np.pi, np.pi, (N, n))
+    qd, qdd = rng.normal(0, 2, (2, N, n))
+    tau = inverse_dynamics(chain, q, qd, rng.normal(0, 2, (N, n)))
+    ref_id = inverse_dynamics(chain, q, qd, qdd)
+    ref_fd = forward_dynamics(chain, q, qd, tau)
+    name = chain.name
+    row(name, "rnea", "kinematica inverse_dynamics", _best(lambda: inverse_dynamics(chain, q, qd, qdd), repeat), 0.0)
+    row(name, "aba", "kinematica forward_dynamics", _best(lambda: forward_dynamics(chain, q, qd, tau), repeat), 0.0)
+    try:
+        import pinocchio as pin
+
+        from kinematica.spatial.peers import to_pinocchio
+    except ImportError:
+        row(name, "rnea", "pinocchio", status="not installed", note="pip install pin")
+    else:
+        model = to_pinocchio(chain)
+        data = model.createData()
+        M = min(N, 20_000)  # the Python loop is timed on a part of the batch and scaled
+        for alg, fn, x, ref in (("rnea", pin.rnea, qdd, ref_id), ("aba", pin.aba, tau, ref_fd)):
+
+            def per_state(fn=fn, x=x):
+                for k in range(M):
+                    fn(model, data, q[k], qd[k], x[k])
+
+            out = np.array([fn(model, data, q[k], qd[k], x[k]).copy() for k in range(min(N, 2000))])
+            t = _best(per_state, max(1, repeat // 2)) * N / M
+            row(name, alg, f"pinocchio {alg} (per state, Python loop)", t, _dev(out, ref[: len(out)]))
+        threads = os.cpu_count() or 1
+        Q, V, A, T = (np.asfortranarray(x.T) for x in (q, qd, qdd, tau))
+        pool = pin.ModelPool(model, threads)
+        for alg, fname, x, ref in (("rnea", "rneaInParallel", A, ref_id), ("aba", "abaInParallel", T, ref_fd)):
+            par_fn = getattr(pin, fname, None)
+            if par_fn is None:
+                row(name, alg, f"pinocchio {fname}", status="not available", note="pinocchio without it")
+                continue
+            res = np.zeros((n, N), order="F")
+
+            def par(par_fn=par_fn, x=x, res=res):
+                par_fn(threads, pool, Q, V, x, res)
+
+            try:
+                par()
+            except Exception as exc:  # noqa: BLE001 - signature differs between versions
+                row(name, alg, f"pinocchio {fname}", status="failed", note=str(exc)[:80])
+                continue
+            row(
+                name,
+                alg,
+                f"pinocchio {fname} ({threads} threads)",
+                _best(par, repeat),
+                _dev(res.T, ref),
+            )
+    try:
+        from kinematica.spatial.peers import to_rtb
+
+        robot = to_rtb(chain)
+    except ImportError:
+        row(name, "rnea", "roboticstoolbox", status="not installed", note="pip install roboticstoolbox-python")
+    else:
+        g = np.array(chain.gravity)
+        out = np.asarray(robot.rne(q, qd, qdd, gravity=g))
+        row(
+            name,
+            "rnea",
+            "roboticstoolbox DHRobot.rne (batch)",
+            _best(lambda: robot.rne(q, qd, qdd, gravity=g), max(1, repeat // 2)),
+            _dev(out, ref_id),
+        )
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true")
@@ -47,16 +132,14 @@ def main(argv=None):
     ap.add_argument("--json", type=Path, default=None)
     args = ap.parse_args(argv)
     N = args.states or (2_000 if args.quick else 100_000)
-    chain = horn_chain(payload=2.0)
     rng = np.random.default_rng(0)
-    q = rng.uniform(-np.pi, np.pi, (N, 3))
-    qd, qdd = rng.normal(0, 2, (2, N, 3))
-    ref = inverse_dynamics(chain, q, qd, qdd)
     rows = []
 
-    def row(solver, seconds=None, dev=None, status="ok", note=""):
+    def row(model, algorithm, solver, seconds=None, dev=None, status="ok", note=""):
         rows.append(
             {
+                "model": model,
+                "algorithm": algorithm,
                 "solver": solver,
                 "status": status,
                 "note": note,
@@ -65,72 +148,30 @@ def main(argv=None):
             }
         )
 
-    row("kinematica inverse_dynamics", _best(lambda: inverse_dynamics(chain, q, qd, qdd), args.repeat), 0.0)
-    try:
-        import pinocchio as pin
-
-        from kinematica.spatial.peers import to_pinocchio
-
-        model = to_pinocchio(chain)
-        data = model.createData()
-        M = min(N, 20_000)
-
-        def per_state():
-            for k in range(M):
-                pin.rnea(model, data, q[k], qd[k], qdd[k])
-
-        out = np.array([pin.rnea(model, data, q[k], qd[k], qdd[k]).copy() for k in range(min(N, 2000))])
-        t = _best(per_state, max(1, args.repeat // 2)) * N / M
-        row("pinocchio rnea (per state, Python loop)", t, float(np.abs(out - ref[: len(out)]).max()))
-        if hasattr(pin, "rneaInParallel"):
-            threads = os.cpu_count() or 1
-            Q, V, A = (np.asfortranarray(x.T) for x in (q, qd, qdd))
-            res = np.zeros((3, N), order="F")
-
-            pool = pin.ModelPool(model, threads)
-
-            def par():
-                pin.rneaInParallel(threads, pool, Q, V, A, res)
-
-            try:
-                par()
-                row(
-                    f"pinocchio rneaInParallel ({threads} threads)",
-                    _best(par, args.repeat),
-                    float(np.abs(res.T - ref).max()),
-                )
-            except Exception as exc:  # noqa: BLE001 - signature differs between versions
-                row("pinocchio rneaInParallel", status="failed", note=str(exc)[:80])
-        else:
-            row("pinocchio rneaInParallel", status="not available", note="pinocchio without it")
-    except ImportError:
-        row("pinocchio", status="not installed", note="pip install pin")
-    try:
-        from kinematica.spatial.peers import to_rtb
-
-        robot = to_rtb(chain)
-        g = np.array(chain.gravity)
-        out = np.asarray(robot.rne(q, qd, qdd, gravity=g))
-        row(
-            "roboticstoolbox DHRobot.rne (batch)",
-            _best(lambda: robot.rne(q, qd, qdd, gravity=g), max(1, args.repeat // 2)),
-            float(np.abs(out - ref).max()),
-        )
-    except ImportError:
-        row("roboticstoolbox", status="not installed", note="pip install roboticstoolbox-python")
-    base = rows[0]["ns_per_state"]
+    chains = [horn_chain(payload=2.0), puma560()]
+    for chain in chains:
+        _bench_model(chain, N, args.repeat, rng, row)
+    base = {(r["model"], r["algorithm"]): r["ns_per_state"] for r in rows if r["solver"].startswith("kinematica")}
     for r in rows:
-        r["ratio"] = None if r["ns_per_state"] is None else r["ns_per_state"] / base
+        b = base.get((r["model"], r["algorithm"]))
+        r["ratio"] = None if r["ns_per_state"] is None or not b else r["ns_per_state"] / b
     print(
-        f"inverse dynamics of {chain.name}, {N} states; {platform.processor() or platform.machine()}, "
-        f"{os.cpu_count()} CPUs; goal <= {GOAL_NS:g} ns/state"
+        f"serial-arm dynamics through the public API, {N} states; {platform.processor() or platform.machine()}, "
+        f"{os.cpu_count()} CPUs; goal: inverse dynamics of Horn's chain <= {GOAL_NS:g} ns/state"
     )
-    print(f"{'solver':45s} {'ns/state':>10s} {'ratio':>8s} {'max |dtau| N m':>15s}  status")
-    for r in rows:
-        ns = "" if r["ns_per_state"] is None else f"{r['ns_per_state']:10.1f}"
-        ratio = "" if r["ratio"] is None else f"{r['ratio']:8.2f}"
-        dev = "" if r["max_dev"] is None else f"{r['max_dev']:15.2e}"
-        print(f"{r['solver']:45s} {ns:>10s} {ratio:>8s} {dev:>15s}  {r['status']} {r['note']}")
+    for chain in chains:
+        for alg, what in (("rnea", "inverse dynamics (RNEA)"), ("aba", "forward dynamics (ABA)")):
+            print(f"\n{chain.name} ({chain.n} joints): {what}")
+            print(f"{'solver':45s} {'ns/state':>10s} {'ratio':>8s} {'rel dev':>10s}  status")
+            for r in rows:
+                if r["model"] != chain.name or r["algorithm"] != alg:
+                    continue
+                ns = "" if r["ns_per_state"] is None else f"{r['ns_per_state']:10.1f}"
+                ratio = "" if r["ratio"] is None else f"{r['ratio']:8.2f}"
+                dev = "" if r["max_dev"] is None else f"{r['max_dev']:10.2e}"
+                print(f"{r['solver']:45s} {ns:>10s} {ratio:>8s} {dev:>10s}  {r['status']} {r['note']}")
+    horn = rows[0]["ns_per_state"]
+    print(f"\nHorn's chain inverse dynamics: {horn:.1f} ns/state ({'meets' if horn <= GOAL_NS else 'misses'} the goal)")
     if args.json:
         args.json.write_text(json.dumps({"rows": rows, "states": N, "quick": args.quick}, indent=2))
     return rows
