@@ -51,7 +51,7 @@ def test_closed_form_kernel_matches_simulate_one_dof(four_bar, one_dof):
 
 
 def test_closed_form_kernel_matches_the_general_path(four_bar):
-    gen = simulate(four_bar, 2.0, efforts={"crank": 1.0}, rtol=1e-10, atol=1e-12, t_eval=T)
+    gen = simulate(four_bar, 2.0, efforts={"crank": 1.0}, rtol=1e-10, atol=1e-12, t_eval=T, method="dae")
     r = simulate_four_bar_fast(four_bar, 2.0, effort=1.0, rtol=1e-12, atol=1e-14, t_eval=T)
     np.testing.assert_allclose(r.theta, gen.body_state("crank")["angle"], atol=1e-8)
     np.testing.assert_allclose(r.q, gen.q, atol=1e-8)

@@ -145,7 +145,8 @@ def test_energy_is_conserved_without_friction_or_input(make):
 def test_general_and_minimal_coordinate_paths_agree_on_the_regular_four_bar():
     mech = seeds_four_bar(ground=0.17)
     t = np.linspace(0, 2, 11)
-    gen = simulate(mech, 2.0, efforts={"crank": 1.0}, rtol=1e-11, atol=1e-13, t_eval=t)
+    gen = simulate(mech, 2.0, efforts={"crank": 1.0}, rtol=1e-11, atol=1e-13, t_eval=t, method="dae")
+    assert gen.formulation == "dae"
     mini = simulate_one_dof(mech, 2.0, effort=1.0, rtol=1e-11, atol=1e-13, t_eval=t)
     np.testing.assert_allclose(gen.body_state("crank")["angle"], mini.theta, atol=1e-8)
     np.testing.assert_allclose(gen.body_state("crank")["omega"], mini.theta_d, atol=1e-7)
@@ -159,13 +160,17 @@ def test_general_and_minimal_coordinate_paths_agree_on_the_regular_four_bar():
     np.testing.assert_allclose(gen.input_power, dT + dV, atol=1e-8 * np.max(np.abs(gen.input_power)))
 
 
-def test_matlab_ode45_four_bar_of_seeds_000():
+@pytest.mark.parametrize("method", ["auto", "dae"])
+def test_matlab_ode45_four_bar_of_seeds_000(method):
     """Func4Bar of the multibody chapter: lengths 0.08/0.26/0.18 (ground 0.18), masses = lengths, L^3/12."""
     L1, L2, L3, torque, grav = 0.08, 0.26, 0.18, 0.1, -9.8
     mech0 = load_mechanism(EXAMPLES / "matlab_four_bar.yaml")
     mech = with_link_masses(mech0, (L1, L2, L3), (L1**3 / 12, L2**3 / 12, L3**3 / 12), (0.0, grav))
     # in mm units the cg points are mm; inertia/mass SI
-    res = simulate(mech, 2.0, efforts={"crank": torque}, rtol=1e-11, atol=1e-13, t_eval=np.linspace(0, 2, 401))
+    res = simulate(
+        mech, 2.0, efforts={"crank": torque}, rtol=1e-11, atol=1e-13, t_eval=np.linspace(0, 2, 401), method=method
+    )
+    assert res.formulation == ("dae" if method == "dae" else res.formulation)
 
     def func4bar(t, z):
         phi1, phi2, phi3 = z[2], z[5], z[8]

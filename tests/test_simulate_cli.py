@@ -67,8 +67,18 @@ def test_simulate_reports_progress():
         load_mechanism(EX / "dynamics" / "four_bar_term1.yaml"),
         0.05,
         efforts={"crank": 0.01},
+        method="dae",  # the DAE reports every step
         progress=lambda t, T: seen.append((t, T)),
     )
     assert res.success and len(seen) == res.n_steps
     ts = [t for t, _ in seen]
     assert ts == sorted(ts) and ts[-1] == pytest.approx(0.05) and all(T == 0.05 for _, T in seen)
+    # the compiled minimal path reports once, at the end
+    seen.clear()
+    res = simulate(
+        load_mechanism(EX / "dynamics" / "four_bar_term1.yaml"),
+        0.05,
+        efforts={"crank": 0.01},
+        progress=lambda t, T: seen.append((t, T)),
+    )
+    assert res.formulation == "minimal" and seen == [(pytest.approx(0.05), 0.05)]

@@ -19,6 +19,7 @@ from .errors import EXIT_NOTHING, EXIT_PARTIAL, CommandExit, bad_input
 from .output import OutputFolder
 
 INTEGRATORS = ("DOP853", "RK45", "RK23", "Radau", "BDF", "LSODA")
+FORMULATIONS = ("auto", "minimal", "dae")
 SIMULATE_FILES = ("simulation.csv", "summary.json", "angles.png", "energy.png", "report.html")
 
 
@@ -51,7 +52,12 @@ def simulate(
     t_end: float = typer.Option(..., "--t-end", help="final time, s (finite, > 0)"),
     out: Path = typer.Option(Path("out"), "-o", "--out", help="results folder (created or replaced)"),
     effort: list[str] = typer.Option([], "--effort", help="DRIVER=VALUE: a constant torque (N·m) or force (N)"),
-    method: str = typer.Option("DOP853", "--method", help="DOP853, RK45, RK23, Radau, BDF or LSODA"),
+    method: str = typer.Option(
+        "auto", "--method", help="auto (minimal coordinates where they apply, else the DAE), minimal or dae"
+    ),
+    integrator: str = typer.Option(
+        "DOP853", "--integrator", help="the DAE's integrator: DOP853, RK45, RK23, Radau, BDF or LSODA"
+    ),
     rtol: float = typer.Option(1e-10, "--rtol", help="relative tolerance (> 0)"),
     atol: float = typer.Option(1e-12, "--atol", help="absolute tolerance (> 0)"),
     samples: int = typer.Option(401, "--samples", help=f"output samples (2 … {MAX_SAMPLES:,})"),
@@ -63,8 +69,12 @@ def simulate(
     positive("--rtol", rtol)
     positive("--atol", atol)
     count("--samples", samples, 2)
-    if method not in INTEGRATORS:
-        raise bad_input(f"--method: choose one of {', '.join(INTEGRATORS)}, got {method!r}")
+    if method in INTEGRATORS:  # the old meaning of --method: the DAE with that integrator
+        method, integrator = "dae", method
+    if method not in FORMULATIONS:
+        raise bad_input(f"--method: choose one of {', '.join(FORMULATIONS)}, got {method!r}")
+    if integrator not in INTEGRATORS:
+        raise bad_input(f"--integrator: choose one of {', '.join(INTEGRATORS)}, got {integrator!r}")
     efforts = parse_efforts(effort)
     writer = OutputFolder(out, owns=SIMULATE_FILES)
     mech = load_mechanism(file)
@@ -83,6 +93,7 @@ def simulate(
             t_end,
             efforts=efforts,
             method=method,
+            integrator=integrator,
             rtol=rtol,
             atol=atol,
             t_eval=np.linspace(0.0, t_end, samples),
@@ -94,6 +105,8 @@ def simulate(
         "t_end": t_end,
         "success": bool(res.success),
         "message": res.message,
+        "formulation": res.formulation,
+        "integrator": res.method,
         "steps": int(res.n_steps),
         "max_constraint_violation": float(np.nanmax(cv)) if np.isfinite(cv).any() else float("nan"),
         "energy": {"initial": float(res.energy[0]), "final": float(res.energy[-1])},
@@ -114,7 +127,7 @@ def simulate(
             "mechanism": mech.name,
             **summary,
             "efforts": ", ".join(f"{k} = {v:.6g}" for k, v in efforts.items()) or "none",
-            "method": method,
+            "method": f"{res.formulation} ({res.method})",
         }
         write_simple_report(
             w.file("report.html"),

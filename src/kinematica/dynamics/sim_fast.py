@@ -17,13 +17,13 @@ and inertia on every body, gravity, and no other loads (springs, point forces, f
 the general path).  ``effort`` is a constant torque (N·m) of the driver.
 
 :func:`simulate_tabulated` is the same for any one-driver mechanism whose motion repeats every
-turn of the driver and whose loads depend on the pose only (gravity, undamped springs, constant
-torques): :func:`tabulate` samples ``I``, ``q_theta^T (M q_theta_theta - Q_v)`` and ``Q_theta``
-over one turn with the kinematic sweep and keeps their Fourier series (samples doubled until the
+turn of the driver and whose loads do not depend on time (gravity, springs and dampers, joint
+dampers, constant forces and torques; not Coulomb friction): :func:`tabulate` samples ``I``,
+``q_theta^T (M q_theta_theta - Q_v)``, ``Q_theta`` and the viscous ``D_theta`` over one turn with the kinematic sweep and keeps their Fourier series (samples doubled until the
 midpoints agree to 1e-12), which the compiled right-hand side evaluates.
 
-The compiled integrator takes the right-hand side as an argument and is not cached on disk:
-the first call in a process compiles it (a few seconds).
+The compiled integrator picks its right-hand side by an integer (four-bar or tables), so one loop
+is compiled and cached on disk (the first call after a change of the source compiles it).
 """
 
 from __future__ import annotations
@@ -46,6 +46,8 @@ _B = np.ascontiguousarray(_DC.B)
 _C = np.ascontiguousarray(_DC.C[:_NS])
 _E3 = np.ascontiguousarray(_DC.E3)
 _E5 = np.ascontiguousarray(_DC.E5)
+_NO_TABLE = np.zeros((9, 1))  # the argument the four-bar right-hand side does not read
+_NO_PARAMETERS = np.zeros(33)
 
 
 @dataclass(frozen=True)
@@ -181,9 +183,19 @@ def _err_norm(K, h, scale, E3, E5):
     return abs(h) * e5 / math.sqrt((e5 + 0.01 * e3) * n)
 
 
-@nb.njit
-def _integrate(rhs, P, y0, t_out, rtol, atol, max_steps, A, B, C, E3, E5):
-    """DOP853 as scipy does it (same tableau, error norm and controller); lands on every t_out."""
+@nb.njit(cache=True)
+def _eval_rhs(kind, t, y, P, T, out):
+    """The right-hand side ``kind``: 0 the four-bar closed form (parameters P), 1 the Fourier tables T."""
+    if kind == 0:
+        _rhs(t, y, P, out)
+    else:
+        _rhs_tab(t, y, T, out)
+
+
+@nb.njit(cache=True)
+def _integrate(kind, P, T, y0, t_out, rtol, atol, max_steps, A, B, C, E3, E5):
+    """DOP853 as scipy does it (same tableau, error norm and controller); lands on every t_out.
+    ``kind``, ``P``, ``T``: the right-hand side (:func:`_eval_rhs`); one compiled, cached loop for both."""
     n = y0.shape[0]
     ns = B.shape[0]
     nout = t_out.shape[0]
@@ -193,7 +205,7 @@ def _integrate(rhs, P, y0, t_out, rtol, atol, max_steps, A, B, C, E3, E5):
     f = np.empty(n)
     tmp = np.empty(n)
     t = 0.0
-    rhs(t, y, P, f)
+    _eval_rhs(kind, t, y, P, T, f)
     nfev = 1
     # initial step (scipy's select_initial_step, order 8)
     d0 = 0.0
@@ -207,7 +219,7 @@ def _integrate(rhs, P, y0, t_out, rtol, atol, max_steps, A, B, C, E3, E5):
     h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
     y1 = y + h0 * f
     f1 = np.empty(n)
-    rhs(t + h0, y1, P, f1)
+    _eval_rhs(kind, t + h0, y1, P, T, f1)
     nfev += 1
     d2 = 0.0
     for i in range(n):
@@ -244,13 +256,13 @@ def _integrate(rhs, P, y0, t_out, rtol, atol, max_steps, A, B, C, E3, E5):
                     for r in range(s):
                         acc += K[r, i] * A[s, r]
                     tmp[i] = y[i] + acc * h
-                rhs(t + C[s] * h, tmp, P, K[s])
+                _eval_rhs(kind, t + C[s] * h, tmp, P, T, K[s])
             for i in range(n):
                 acc = 0.0
                 for r in range(ns):
                     acc += K[r, i] * B[r]
                 y1[i] = y[i] + h * acc
-            rhs(t + h, y1, P, f1)
+            _eval_rhs(kind, t + h, y1, P, T, f1)
             K[ns] = f1
             nfev += ns
             scale = np.empty(n)
@@ -386,7 +398,19 @@ def simulate_four_bar_fast(
     if np.any(np.diff(t_out) < 0) or t_out[0] < 0:
         raise ValueError("t_eval must be increasing and non-negative")
     Y, k, steps, rej, nfev, status = _integrate(
-        _rhs, P, np.array([th0, float(theta_d0)]), t_out, float(rtol), float(atol), int(max_steps), _A, _B, _C, _E3, _E5
+        0,
+        P,
+        _NO_TABLE,
+        np.array([th0, float(theta_d0)]),
+        t_out,
+        float(rtol),
+        float(atol),
+        int(max_steps),
+        _A,
+        _B,
+        _C,
+        _E3,
+        _E5,
     )
     Y = Y[:k]
     qk, qdk = _states(Y[:, 0].copy(), Y[:, 1].copy(), P)
@@ -401,27 +425,29 @@ def simulate_four_bar_fast(
 
 
 @nb.njit(cache=True)
-def _fourier3(x, T):
-    """Evaluate three real Fourier series at ``x``: T rows 0..5 = (cos, sin) coefficients of I, C, Q."""
+def _fourier4(x, T):
+    """Evaluate four real Fourier series at ``x``: T rows 0..7 = (cos, sin) coefficients of I, C, Q, D."""
     m = T.shape[1]
     c1, s1 = math.cos(x), math.sin(x)
     ck, sk = 1.0, 0.0
     fi = 0.0
     fc = 0.0
     fq = 0.0
+    fd = 0.0
     for k in range(m):
         fi += T[0, k] * ck + T[1, k] * sk
         fc += T[2, k] * ck + T[3, k] * sk
         fq += T[4, k] * ck + T[5, k] * sk
+        fd += T[6, k] * ck + T[7, k] * sk
         ck, sk = ck * c1 - sk * s1, sk * c1 + ck * s1
-    return fi, fc, fq
+    return fi, fc, fq, fd
 
 
 @nb.njit(cache=True)
 def _rhs_tab(t, y, T, out):
-    fi, fc, fq = _fourier3(y[0] - T[6, 1], T)
+    fi, fc, fq, fd = _fourier4(y[0] - T[8, 1], T)
     out[0] = y[1]
-    out[1] = (T[6, 0] + fq - fc * y[1] * y[1]) / fi
+    out[1] = (T[8, 0] + fq + fd * y[1] - fc * y[1] * y[1]) / fi
 
 
 def _fourier(samples):
@@ -438,14 +464,33 @@ def _fourier(samples):
 
 @dataclass(frozen=True)
 class Tabulation:
-    """Fourier series of ``I(theta)``, ``C(theta) = q_theta^T (M q_theta_theta - Q_v(q, q_theta))`` and
-    ``Q(theta)`` (the position-dependent generalised force in ``theta``) over one period of the driver."""
+    """Fourier series of ``I(theta)``, ``C(theta) = q_theta^T (M q_theta_theta - Q_v(q, q_theta))``,
+    ``Q(theta)`` (the position-dependent generalised force in ``theta``) and ``D(theta)`` (the
+    viscous part per unit rate: the generalised force is ``Q + D theta'``, ``D <= 0``) over one
+    period of the driver."""
 
     theta0: float
     period: float
-    table: np.ndarray  # (6, N/2 + 1)
+    table: np.ndarray  # (9, N/2 + 1): cos/sin rows of I, C, Q, D; row 8 holds the effort and theta0
     n_samples: int
     max_error: float  # relative, at the midpoints between samples
+
+
+def tabulation_support(mech: Mechanism) -> str | None:
+    """Why :func:`tabulate` cannot take ``mech`` (a sentence), or None when it can (up to assembly
+    over the whole turn and periodicity, which :func:`tabulate` checks by sampling)."""
+    from ..model.mechanism import BodyTorque, JointFriction, PointForce
+
+    if len(mech.drivers) != 1:
+        return f"it has {len(mech.drivers)} drivers (the minimal path takes one driven coordinate)"
+    if not isinstance(mech.drivers[0], AngleDriver):
+        return f"its driver {mech.drivers[0].name!r} is a travel (the tabulated path needs one that turns)"
+    for ld in mech.loads:
+        if isinstance(ld, JointFriction):
+            return f"the Coulomb friction {ld.name!r} needs the joint reactions"
+        if isinstance(ld, (BodyTorque, PointForce)) and ld.function is not None:
+            return f"the load {ld.name!r} depends on time"
+    return None
 
 
 def tabulate(
@@ -459,52 +504,58 @@ def tabulate(
 ) -> Tabulation:
     """Tabulate the Eksergian coefficients of a one-driver mechanism whose motion repeats every
     ``period`` (rad) of the driver; the number of samples is doubled until the series reproduces
-    the midpoints to ``tol`` (relative).  Forces must depend on the pose only (gravity, springs,
-    constant torques: no dampers, friction or functions of time)."""
+    the midpoints to ``tol`` (relative).  Forces must not depend on time (gravity, springs and
+    dampers, joint dampers, constant forces and torques; no Coulomb friction).  Raises
+    :class:`UnsupportedError` when the mechanism cannot be assembled over the whole turn or its
+    motion does not repeat after one turn (a change point, whose smooth branch repeats after two)."""
     from dataclasses import replace
 
     from ..kinematics.sweep import solve_positions
-    from ..model.mechanism import BodyTorque, JointFriction, SpringDamper
     from .system import applied_forces, mass_matrix, quadratic_velocity_forces
 
-    if len(mech.drivers) != 1:
-        raise UnsupportedError("the tabulated path needs exactly one driver (the coordinate)")
+    reason = tabulation_support(mech)
+    if reason is not None:
+        raise UnsupportedError(f"the tabulated path does not apply: {reason}")
     if period != 2 * math.pi:  # the compiled series is evaluated in theta - theta0
         raise UnsupportedError("a period other than 2 pi is not supported yet")
-    for ld in mech.loads:
-        if (
-            isinstance(ld, JointFriction)
-            or (isinstance(ld, SpringDamper) and ld.damping != 0)
-            or (isinstance(ld, BodyTorque) and ld.function is not None)
-        ):
-            raise UnsupportedError(f"the tabulated path takes pose-dependent loads only; {ld.name!r} is not")
     free = replace(mech, drivers=())
     th0 = float(mech.sketch_driver_values()[0])
 
     def sample(th):
         r = solve_positions(mech, th, method=kinematics)
-        if not np.all(np.isfinite(r.q)):
-            raise UnsupportedError("the mechanism cannot be assembled over the whole period")
+        if not np.all(np.isfinite(r.q)) or not np.all(np.isfinite(r.qdd)):
+            raise UnsupportedError("the mechanism cannot be assembled over the whole turn of its driver")
         q, qt, qtt = r.q, r.qd, r.qdd
         M = mass_matrix(free, q)
         Q, _, _ = applied_forces(free, q, np.zeros_like(q), 0.0)
+        Qd, _, _ = applied_forces(free, q, qt, 0.0)
         inertia = np.einsum("ni,nij,nj->n", qt, M, qt)
         cor = np.einsum("ni,nij,nj->n", qt, M, qtt) - np.einsum("ni,ni->n", qt, quadratic_velocity_forces(free, q, qt))
-        return np.stack([inertia, cor, np.einsum("ni,ni->n", qt, Q)])
+        return np.stack([inertia, cor, np.einsum("ni,ni->n", qt, Q), np.einsum("ni,ni->n", qt, Qd - Q)])
 
     n = n_min
     while True:
         th = th0 + period * np.arange(n + 1) / n  # the sweep continues the branch from the sketch
-        f = sample(th)[:, :-1]
+        full = sample(th)
+        if n == n_min:
+            ref = np.maximum(np.max(np.abs(full), axis=1), 1e-300)
+            if np.any(full[0] <= 0):
+                raise UnsupportedError("the equivalent inertia vanishes at some driver angle")
+            if np.max(np.abs(full[:, -1] - full[:, 0]) / ref) > 1e-8:
+                raise UnsupportedError(
+                    "the motion does not repeat after one turn of the driver (a change point or another branch)"
+                )
+        f = full[:, :-1]
         c, s = _fourier(f)
-        T = np.empty((7, c.shape[1]))
-        T[0:6:2], T[1:6:2] = c, s
+        T = np.zeros((9, c.shape[1]))
+        T[0:8:2], T[1:8:2] = c, s
         k = np.arange(c.shape[1])
         mid = th0 + period * (np.arange(n) + 0.5) / n
         fm = sample(mid)
         x = 2 * math.pi * (mid - th0) / period
         est = (c[:, None, :] * np.cos(np.outer(x, k))[None] + s[:, None, :] * np.sin(np.outer(x, k))[None]).sum(-1)
-        err = float(np.max(np.abs(est - fm) / np.maximum(np.max(np.abs(fm), axis=1, keepdims=True), 1e-300)))
+        scale = np.maximum(np.max(np.abs(fm), axis=1, keepdims=True), 1e-300)
+        err = float(np.max(np.abs(est - fm) / scale))
         if err <= tol or 2 * n > n_max:
             break
         n *= 2
@@ -526,19 +577,20 @@ def simulate_tabulated(
     **tab_options,
 ) -> FastResult:
     """Eksergian's equation with the coefficients from :func:`tabulate` (Fourier series, compiled)
-    and the compiled DOP853: any one-driver mechanism with pose-dependent loads whose motion
+    and the compiled DOP853: any one-driver mechanism with time-independent loads whose motion
     repeats every turn of the driver.  ``q``/``qd`` of the result are not rebuilt (None);
     reuse ``table`` between runs of the same mechanism."""
     if callable(effort):
         raise UnsupportedError("the tabulated path takes a constant effort")
     tab = table or tabulate(mech, **tab_options)
     T = tab.table.copy()
-    T[6, :] = 0.0
-    T[6, 0], T[6, 1] = float(effort), tab.theta0
+    T[8, :] = 0.0
+    T[8, 0], T[8, 1] = float(effort), tab.theta0
     th0 = float(mech.sketch_driver_values()[0] if theta0 is None else theta0)
     t_out = np.array([0.0, float(t_end)]) if t_eval is None else np.asarray(t_eval, dtype=float)
     Y, k, steps, rej, nfev, status = _integrate(
-        _rhs_tab,
+        1,
+        _NO_PARAMETERS,
         T,
         np.array([th0, float(theta_d0)]),
         t_out,

@@ -34,7 +34,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 import numpy as np
-from scipy.integrate import BDF, DOP853, LSODA, RK45, Radau
+from scipy.integrate import BDF, DOP853, LSODA, RK23, RK45, Radau
 from scipy.optimize import brentq
 
 from ..errors import KinematicaError, UnsupportedError
@@ -42,7 +42,9 @@ from ..kinematics import constraints as C
 from ..model.mechanism import GROUND, JointFriction, Mechanism, Prismatic, Revolute
 from .system import applied_forces, check_masses, energies, mass_matrix, quadratic_velocity_forces
 
-METHODS = {"DOP853": DOP853, "RK45": RK45, "Radau": Radau, "BDF": BDF, "LSODA": LSODA}
+METHODS = {"DOP853": DOP853, "RK45": RK45, "RK23": RK23, "Radau": Radau, "BDF": BDF, "LSODA": LSODA}
+#: formulations :func:`simulate` can use ("auto": it picks)
+FORMULATIONS = ("auto", "minimal", "dae")
 STABILISATIONS = ("projection", "none")
 
 #: status codes of a :class:`SimulationResult`
@@ -193,7 +195,11 @@ class SimulationResult:
         0 reached ``t_end``; 1 stopped by a terminal event; -1 the integrator failed.
     message : str
     method : str
-    n_steps, n_rejected, nfev : int
+        The integrator, e.g. "DOP853" (SciPy, DAE path) or "DOP853 (compiled)".
+    n_steps, nfev : int
+    formulation : {"minimal", "dae"}
+        "minimal": Eksergian's equation in the driver coordinate (one degree of freedom, compiled);
+        "dae": the augmented Cartesian equations with projection.  :func:`simulate` picks it.
     """
 
     mechanism: Mechanism
@@ -219,6 +225,7 @@ class SimulationResult:
     method: str
     n_steps: int = 0
     nfev: int = 0
+    formulation: str = "dae"
 
     @property
     def success(self) -> bool:
@@ -463,6 +470,356 @@ def simulate(
     t0: float = 0.0,
     efforts: dict | None = None,
     prescribed=(),
+    method: str = "auto",
+    integrator: str = "DOP853",
+    rtol: float = 1e-10,
+    atol: float = 1e-12,
+    events=(),
+    t_eval=None,
+    max_step: float = math.inf,
+    first_step=None,
+    stabilisation: str = "projection",
+    projection_tol: float = 1e-13,
+    rcond: float = 1e-13,
+    singular_tol: float = 1e-3,
+    max_steps: int = 1_000_000,
+    progress=None,
+) -> SimulationResult:
+    """Simulate the motion of a mechanism under given efforts (direct dynamics): the one entry.
+
+    It picks the formulation itself and says which in ``result.formulation`` and
+    ``result.message``:
+
+    * ``"minimal"`` — Eksergian's equation in the driver coordinate, integrated by a compiled
+      DOP853 with no Python per step: a mechanism with one angle driver (the coordinate, given a
+      constant effort) whose motion repeats every turn of the driver, with loads that do not
+      depend on time (gravity, springs and dampers, joint dampers, constant forces and torques).
+      The four-bar of four revolutes uses its closed form; any other such mechanism the Fourier
+      series of its coefficients over one turn (:func:`~kinematica.dynamics.sim_fast.tabulate`,
+      to 1e-12).  The bodies' coordinates, velocities and accelerations are then rebuilt at the
+      simulated driver values by the kinematic core (:func:`~kinematica.solve_positions`), and the
+      multipliers (joint forces) by inverse dynamics at those states.
+    * ``"dae"`` — the augmented Cartesian equations with projection (see the module docstring):
+      anything else (several drivers or none, Coulomb friction, efforts that are functions, time-
+      dependent loads, events, a given initial state, prescribed drivers, change points, …).
+
+    Parameters
+    ----------
+    mech : Mechanism
+        With the mass and moment of inertia of every body; gravity and loads from the model.
+        A body may be a point mass (inertia 0) where the joints fix its rotation or the minimal
+        path applies.
+    t_end : float
+        Final time, s.
+    q0, qd0 : array_like, shape (nq,), optional
+        Initial coordinates (default: the sketch) and velocities (default: rest); both are
+        projected onto the constraints first (DAE path).
+    t0 : float
+        Initial time, s.
+    efforts : dict, optional
+        Driver name -> torque (N·m, angle drivers: on the driver's second link, reacting on the
+        first) or force (N, travel drivers) as a number, ``f(t)`` or ``f(t, q, qd)``.  Drivers
+        that are neither given an effort nor prescribed are free (zero effort).
+    prescribed : sequence of str
+        Drivers kept as prescribed motions (rheonomic constraints; DAE path).
+    method : {"auto", "minimal", "dae"}
+        The formulation: "auto" picks minimal coordinates where they apply, else the DAE;
+        "minimal" raises :class:`~kinematica.errors.UnsupportedError` (saying why) where they do
+        not.  An integrator name here (legacy) means ``method="dae", integrator=<name>``.
+    integrator : {"DOP853", "RK45", "RK23", "Radau", "BDF", "LSODA"}
+        The DAE path's integrator: explicit Dormand–Prince 8(5,3) / 5(4) / Bogacki–Shampine, or
+        implicit Radau IIA (order 5) and BDF for stiff problems.  The minimal path integrates with
+        a compiled DOP853 (another integrator sends "auto" to the DAE).
+    rtol, atol : float
+        Integrator tolerances (atol in the units of q and qd, or of the driver coordinate).
+    events : sequence of Event
+        Crossings are recorded; terminal ones stop the run at the crossing (DAE path).
+    t_eval : array_like, shape (k,), optional
+        Output times, s (default: every accepted step on the DAE path, 401 equally spaced times
+        on the minimal path).
+    stabilisation : {"projection", "none"}
+        "projection": project onto the position and velocity manifolds after every step, and
+        solve for the multipliers in the range space of the Jacobian (passes change points);
+        "none": the naive index-1 integration of the plain augmented system (for comparison).
+    projection_tol : float
+        Newton tolerance of the position projection, relative to the characteristic length.
+    rcond : float
+        Relative eigenvalue below which a direction of ``Phi_q M^-1 Phi_q^T`` counts as lost.
+    singular_tol : float
+        ``sigma_min / sigma_max`` below which a pose is reported as a singular passage.
+    progress : callable, optional
+        ``progress(t, t_end)`` is called after every integrator step (for progress bars); on the
+        minimal path once, at the end.
+    max_steps : int
+        Step budget; the run stops with status -1 when it is spent (a stalled integration).
+
+    Returns
+    -------
+    SimulationResult
+
+    Raises
+    ------
+    ModelError
+        When a body has no mass or inertia.
+    SimulationError
+        For an unknown method, driver or bad initial state.
+    UnsupportedError
+        ``method="minimal"`` where minimal coordinates do not apply.
+    """
+    if method in METHODS:  # legacy: an integrator name selects the DAE with that integrator
+        method, integrator = "dae", method
+    if method not in FORMULATIONS:
+        raise SimulationError(
+            f"unknown method {method!r}; choose one of {', '.join(FORMULATIONS)} (or an integrator: {', '.join(METHODS)})"
+        )
+    if integrator not in METHODS:
+        raise SimulationError(f"unknown integrator {integrator!r}; choose one of {', '.join(METHODS)}")
+    if not t_end > t0:
+        raise SimulationError(f"t_end must be after t0 = {t0:g} s, got {t_end!r}")
+    efforts = dict(efforts or {})
+    names = {d.name for d in mech.drivers}
+    for n in list(prescribed) + list(efforts):
+        if n not in names:
+            raise SimulationError(f"no driver named {n!r}; drivers are: {', '.join(sorted(names)) or '(none)'}")
+    check_masses(mech)
+    reason = None
+    if method != "dae":
+        reason = _minimal_unsupported(
+            mech, efforts, q0, qd0, prescribed, events, stabilisation, integrator, max_step, first_step
+        )
+        if reason is None:
+            try:
+                res = _simulate_minimal(mech, t_end, t0, efforts, rtol, atol, t_eval, max_steps)
+            except UnsupportedError as e:
+                reason = str(e)
+            else:
+                if progress is not None:
+                    progress(float(res.t[-1]), float(t_end))
+                return res
+        if method == "minimal":
+            raise UnsupportedError(f"minimal coordinates do not apply to {mech.name!r}: {reason}")
+    res = _simulate_dae(
+        mech,
+        t_end,
+        q0=q0,
+        qd0=qd0,
+        t0=t0,
+        efforts=efforts,
+        prescribed=prescribed,
+        method=integrator,
+        rtol=rtol,
+        atol=atol,
+        events=events,
+        t_eval=t_eval,
+        max_step=max_step,
+        first_step=first_step,
+        stabilisation=stabilisation,
+        projection_tol=projection_tol,
+        rcond=rcond,
+        singular_tol=singular_tol,
+        max_steps=max_steps,
+        progress=progress,
+    )
+    if reason is not None:
+        res = replace(res, message=f"{res.message}; the augmented DAE was used: {reason}")
+    return res
+
+
+def _minimal_unsupported(mech, efforts, q0, qd0, prescribed, events, stabilisation, integrator, max_step, first_step):
+    """Why the minimal-coordinate path does not apply (a sentence), or None."""
+    from .sim_fast import tabulation_support
+
+    if prescribed:
+        return f"the drivers {list(prescribed)} are prescribed motions"
+    if events:
+        return "events are found on the DAE path only"
+    if q0 is not None or qd0 is not None:
+        return "an initial state (q0, qd0) was given"
+    if stabilisation != "projection":
+        return f"stabilisation={stabilisation!r} asks for the plain augmented system"
+    if integrator != "DOP853":
+        return f"the integrator {integrator!r} is a DAE option (the minimal path uses a compiled DOP853)"
+    if math.isfinite(max_step) or first_step:
+        return "max_step and first_step are DAE integrator options"
+    reason = tabulation_support(mech)
+    if reason is not None:
+        return reason
+    d = mech.drivers[0]
+    e = efforts.get(d.name, 0.0)
+    if callable(e):
+        return f"the effort of {d.name!r} is a function (the compiled path takes a constant)"
+    try:
+        v = float(e)
+    except (TypeError, ValueError):
+        return None  # the DAE path says what is wrong with it
+    if not math.isfinite(v):
+        return None
+    return None
+
+
+def _simulate_minimal(mech, t_end, t0, efforts, rtol, atol, t_eval, max_steps) -> SimulationResult:
+    """Eksergian's equation by the compiled kernels of :mod:`.sim_fast`, as a SimulationResult."""
+    from .sim_fast import _parameters, simulate_four_bar_fast, simulate_tabulated, tabulate
+
+    d = mech.drivers[0]
+    u = float(efforts.get(d.name, 0.0))
+    t_out = np.linspace(t0, t_end, 401) if t_eval is None else np.asarray(t_eval, dtype=float)
+    if t_out.ndim != 1 or len(t_out) == 0 or np.any(np.diff(t_out) < 0) or t_out[0] < t0 or t_out[-1] > t_end:
+        raise SimulationError(f"t_eval must be increasing times in [t0, t_end] = [{t0:g}, {t_end:g}] s")
+    # the loads do not depend on time: the equation is autonomous, so it starts at 0
+    rel = t_out - t0
+    _check_one_turn(mech)
+    try:
+        _parameters(mech, u)
+    except UnsupportedError:
+        tab = tabulate(mech)
+        r = simulate_tabulated(
+            mech, t_end - t0, effort=u, table=tab, rtol=rtol, atol=atol, t_eval=rel, max_steps=max_steps
+        )
+        kernel = f"Fourier tables of {tab.n_samples} samples over one turn, midpoints to {tab.max_error:.1g}"
+    else:
+        r = simulate_four_bar_fast(mech, t_end - t0, effort=u, rtol=rtol, atol=atol, t_eval=rel, max_steps=max_steps)
+        kernel = "the four-bar closed form"
+    t = t0 + r.t
+    if r.status == 0:
+        status, message = FINISHED, "reached t_end"
+    else:
+        status = FAILED
+        message = f"the compiled integrator failed at t = {t[-1] if len(t) else t0:.6g} s (step budget or step size)"
+    message += f"; minimal coordinates in {d.name!r} (Eksergian's equation, {kernel}, compiled DOP853)"
+    return minimal_result(mech, t, r.theta, r.theta_d, u, status, message, r.n_steps, r.nfev)
+
+
+def _check_one_turn(mech: Mechanism):
+    """UnsupportedError unless the mechanism assembles over a whole turn of its driver and comes back
+    to its sketch pose (no change point on the way: the smooth branch of one repeats after two turns)."""
+    from ..kinematics.sweep import solve_positions
+
+    th0 = float(mech.sketch_driver_values()[0])
+    kin = solve_positions(mech, th0 + 2 * math.pi * np.arange(257) / 256)
+    if not (np.all(np.isfinite(kin.q)) and np.all(np.isfinite(kin.qd)) and np.all(np.isfinite(kin.qdd))):
+        raise UnsupportedError("the mechanism cannot be assembled over the whole turn of its driver")
+    if kin.passages:
+        raise UnsupportedError("the driver's turn passes a change point (the smooth branch repeats after two turns)")
+    dq = kin.q[-1] - kin.q[0]
+    dq[2::3] = (dq[2::3] + math.pi) % (2 * math.pi) - math.pi
+    L = mech.characteristic_length
+    if np.max(np.abs(dq) / np.tile([L, L, 1.0], mech.n_bodies)) > 1e-8 or np.max(
+        np.abs(kin.qd[-1] - kin.qd[0])
+    ) > 1e-8 * max(1.0, np.max(np.abs(kin.qd))):
+        raise UnsupportedError("the motion does not repeat after one turn of the driver")
+
+
+def _turn_poses(mech: Mechanism, theta):
+    """``q``, ``q_theta``, ``q_theta_theta`` (n, nq) at driver values ``theta`` (n,) of a mechanism whose
+    motion repeats every turn: solved over one turn by the kinematic core (one sweep from the sketch, so
+    on its branch) and continued by the turns made, with rotations not wrapped."""
+    from ..kinematics.sweep import solve_positions
+
+    th0 = float(mech.sketch_driver_values()[0])
+    turns = np.floor((theta - th0) / (2 * math.pi))
+    frac = theta - th0 - 2 * math.pi * turns
+    grid = th0 + 2 * math.pi * np.arange(257) / 256
+    allv = np.concatenate([grid, th0 + frac])
+    order = np.argsort(allv, kind="stable")
+    kin = solve_positions(mech, allv[order])
+    q = np.empty_like(kin.q)
+    qt = np.empty_like(kin.qd)
+    qtt = np.empty_like(kin.qdd)
+    q[order], qt[order], qtt[order] = kin.q, kin.qd, kin.qdd
+    if not (np.all(np.isfinite(q)) and np.all(np.isfinite(qt)) and np.all(np.isfinite(qtt))):
+        raise UnsupportedError("the mechanism cannot be assembled over the whole turn of its driver")
+    wind = q[256] - q[0]  # one turn: the rotations gain multiples of 2 pi, the positions nothing
+    wind[0::3] = 0.0
+    wind[1::3] = 0.0
+    wind[2::3] = 2 * math.pi * np.round(wind[2::3] / (2 * math.pi))
+    return q[257:] + turns[:, None] * wind, qt[257:], qtt[257:]
+
+
+def minimal_result(mech, t, theta, theta_d, effort, status, message, n_steps=0, nfev=0) -> SimulationResult:
+    """A :class:`SimulationResult` from a one-driver motion ``theta(t)``, ``theta'(t)`` (n,) under a constant
+    driver ``effort`` (N·m): the states rebuilt by the kinematic core, the accelerations from Eksergian's
+    equation at each state, the multipliers of the joints by inverse dynamics (least squares)."""
+    t = np.asarray(t, dtype=float)
+    theta = np.asarray(theta, dtype=float)
+    thd = np.asarray(theta_d, dtype=float)
+    d = mech.drivers[0]
+    free = replace(mech, drivers=())
+    n, nq = len(t), mech.nq
+    if n == 0:
+        z = np.zeros((0, nq))
+        q = qt = qtt = z
+    else:
+        q, qt, qtt = _turn_poses(mech, theta)
+    M = mass_matrix(free, q)
+    Q0, _, _ = applied_forces(free, q, np.zeros_like(q), t)
+    Qt, _, _ = applied_forces(free, q, qt, t)
+    inertia = np.einsum("ni,nij,nj->n", qt, M, qt)
+    cor = np.einsum("ni,nij,nj->n", qt, M, qtt) - np.einsum("ni,ni->n", qt, quadratic_velocity_forces(free, q, qt))
+    gen = np.einsum("ni,ni->n", qt, Q0)
+    damp = np.einsum("ni,ni->n", qt, Qt - Q0)
+    thdd = (effort + gen + damp * thd - cor * thd**2) / inertia
+    qd = qt * thd[:, None]
+    qdd = qt * thdd[:, None] + qtt * (thd**2)[:, None]
+    Qa, p_ext, p_diss = applied_forces(free, q, qd, t)
+    Qe = np.zeros((n, nq))
+    if d.j != GROUND:
+        Qe[:, 3 * d.j + 2] += effort
+    if d.i != GROUND:
+        Qe[:, 3 * d.i + 2] -= effort
+    F = Qa + quadratic_velocity_forces(free, q, qd) + Qe
+    phi, J, nu, _ = C.evaluate(free, q, t, qd, drivers=False)
+    # Phi_q^T lambda = F - M q'' (consistent: the motion satisfies the constraints)
+    lam = np.einsum(
+        "nij,nj->ni", np.linalg.pinv(np.swapaxes(J, -1, -2), rcond=1e-13), F - np.einsum("nij,nj->ni", M, qdd)
+    )
+    pv = np.max(np.abs(phi), axis=-1, initial=0.0)
+    vv = np.max(np.abs(np.einsum("nij,nj->ni", J, qd) - nu), axis=-1, initial=0.0)
+    nrm = np.linalg.norm(J, axis=-1, keepdims=True)
+    nrm[nrm == 0] = 1.0
+    if J.shape[-2] == 0 or J.shape[-2] > J.shape[-1] or n == 0:
+        sing = np.ones(n)
+    else:
+        sv = np.linalg.svd(J / nrm, compute_uv=False)
+        sing = sv[:, -1] / sv[:, 0]
+    T, V = energies(mech, q, qd)
+    return SimulationResult(
+        mech,
+        t,
+        q,
+        qd,
+        qdd,
+        lam,
+        _row_names(free),
+        pv,
+        vv,
+        T,
+        V,
+        effort * thd,
+        np.asarray(p_ext, dtype=float) * np.ones(n),
+        np.asarray(p_diss, dtype=float) * np.ones(n),
+        {d.name: np.full(n, effort)},
+        [],
+        [],
+        sing,
+        status,
+        message,
+        "DOP853 (compiled)",
+        int(n_steps),
+        int(nfev),
+        "minimal",
+    )
+
+
+def _simulate_dae(
+    mech: Mechanism,
+    t_end: float,
+    *,
+    q0=None,
+    qd0=None,
+    t0: float = 0.0,
+    efforts: dict | None = None,
+    prescribed=(),
     method: str = "DOP853",
     rtol: float = 1e-10,
     atol: float = 1e-12,
@@ -477,60 +834,7 @@ def simulate(
     max_steps: int = 1_000_000,
     progress=None,
 ) -> SimulationResult:
-    """Simulate the motion of a mechanism under given efforts (direct dynamics).
-
-    Parameters
-    ----------
-    mech : Mechanism
-        With the mass and moment of inertia of every body; gravity and loads from the model.
-    t_end : float
-        Final time, s.
-    q0, qd0 : array_like, shape (nq,), optional
-        Initial coordinates (default: the sketch) and velocities (default: rest); both are
-        projected onto the constraints first.
-    t0 : float
-        Initial time, s.
-    efforts : dict, optional
-        Driver name -> torque (N·m, angle drivers: on the driver's second link, reacting on the
-        first) or force (N, travel drivers) as a number, ``f(t)`` or ``f(t, q, qd)``.  Drivers
-        that are neither given an effort nor prescribed are free (zero effort).
-    prescribed : sequence of str
-        Drivers kept as prescribed motions (rheonomic constraints).
-    method : {"DOP853", "RK45", "Radau", "BDF", "LSODA"}
-        The integrator: explicit Dormand–Prince 8(5,3) / 5(4), or implicit Radau IIA (order 5)
-        and BDF for stiff problems.
-    rtol, atol : float
-        Integrator tolerances (atol in the units of q and qd).
-    events : sequence of Event
-        Crossings are recorded; terminal ones stop the run at the crossing.
-    t_eval : array_like, shape (k,), optional
-        Output times, s (default: every accepted step).
-    stabilisation : {"projection", "none"}
-        "projection": project onto the position and velocity manifolds after every step, and
-        solve for the multipliers in the range space of the Jacobian (passes change points);
-        "none": the naive index-1 integration of the plain augmented system (for comparison).
-    projection_tol : float
-        Newton tolerance of the position projection, relative to the characteristic length.
-    rcond : float
-        Relative eigenvalue below which a direction of ``Phi_q M^-1 Phi_q^T`` counts as lost.
-    singular_tol : float
-        ``sigma_min / sigma_max`` below which a pose is reported as a singular passage.
-    progress : callable, optional
-        ``progress(t, t_end)`` is called after every integrator step (for progress bars).
-    max_steps : int
-        Step budget; the run stops with status -1 when it is spent (a stalled integration).
-
-    Returns
-    -------
-    SimulationResult
-
-    Raises
-    ------
-    ModelError
-        When a body has no mass or inertia.
-    SimulationError
-        For an unknown method, driver or bad initial state.
-    """
+    """The augmented DAE path of :func:`simulate` (``method`` here is the integrator)."""
     if method not in METHODS:
         raise SimulationError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
     if stabilisation not in STABILISATIONS:
