@@ -331,9 +331,14 @@ class _Equations:
 
     def __init__(self, mech: Mechanism, efforts, prescribed, rcond):
         check_masses(mech)
-        if any(b.inertia <= 0 or b.mass <= 0 for b in mech.bodies):
-            bad = [b.name for b in mech.bodies if b.inertia <= 0 or b.mass <= 0]
-            raise SimulationError(f"direct dynamics needs a positive mass and inertia for every body; {bad} have not")
+        bad = [b.name for b in mech.bodies if not (b.mass > 0 and b.inertia >= 0)]
+        if bad:
+            raise SimulationError(
+                f"direct dynamics needs a positive mass and a non-negative inertia for every body; {bad} have not"
+            )
+        #: point masses (inertia 0) make M singular: the range-space solve then uses
+        #: M + alpha Phi_q^T Phi_q, regular where the joints fix the point masses' rotations
+        self.point_masses = [b.name for b in mech.bodies if b.inertia == 0]
         names = {d.name for d in mech.drivers}
         for n in list(prescribed) + list(efforts):
             if n not in names:
@@ -349,12 +354,39 @@ class _Equations:
         self.starts = np.cumsum([0] + [e.n_equations for e in mech.joints])[:-1]
         self.rcond = rcond
         self.nfev = 0
+        if self.point_masses:
+            q = mech.sketch_q()
+            M, Mi = self.minv(q)
+            if not np.all(np.isfinite(Mi)) or np.linalg.cond(M + self._penalty(q)) > 1e12:
+                raise SimulationError(
+                    f"the bodies {self.point_masses} have no rotational inertia and their joints do not fix "
+                    "their rotation (a point mass pinned at its centre of mass?): the equations of motion are "
+                    "singular; give them an inertia"
+                )
 
     def constraints(self, q, t, qd=None):
         return C.evaluate(self.cmech, q, t, qd, need_gamma=qd is not None)
 
+    def _alpha(self, M, J):
+        """The weight of ``Phi_q^T Phi_q`` added to a singular ``M``: its scale, per unit of ``J^T J``."""
+        return float(np.max(np.diag(M)) / max(float(np.max(np.sum(J * J, axis=0), initial=0.0)), 1e-300))
+
+    def _penalty(self, q):
+        """``alpha Phi_q^T Phi_q`` (nq, nq)."""
+        J = self.constraints(q, 0.0)[1]
+        return self._alpha(mass_matrix(self.mech, q), J) * (J.T @ J)
+
     def minv(self, q):
+        """``M`` and the matrix the range-space solve inverts (``M^-1``; with point masses
+        ``(M + alpha Phi_q^T Phi_q)^-1``, see :meth:`accelerations`)."""
         M = mass_matrix(self.mech, q)
+        if self.point_masses:
+            with np.errstate(all="ignore"):
+                try:
+                    Mi = np.linalg.inv(M + self._penalty(q))
+                except np.linalg.LinAlgError:
+                    Mi = np.full_like(M, np.nan)
+            return M, Mi
         nb = self.mech.n_bodies
         blocks = np.linalg.inv(np.stack([M[3 * k : 3 * k + 3, 3 * k : 3 * k + 3] for k in range(nb)]))
         Mi = np.zeros_like(M)
@@ -385,6 +417,9 @@ class _Equations:
         Qa, p_ext, p_diss = applied_forces(self.mech, q, qd, t)
         Qe, eff, p_in = self.effort_forces(t, q, qd)
         F = Qa + quadratic_velocity_forces(self.mech, q, qd) + Qe
+        if self.point_masses and not naive:
+            # (M + alpha J^T J) q'' + J^T lambda = F + alpha J^T gamma: the same q'' and lambda
+            F = F + self._alpha(M, J) * (J.T @ gamma)
         if naive:  # the plain augmented system, for comparison
             m = len(gamma)
             K = np.block([[M, J.T], [J, np.zeros((m, m))]])
