@@ -9,12 +9,10 @@ becomes part of the collected suite.
 
 from __future__ import annotations
 
-PENDING: dict[str, str] = {
-}
+PENDING: dict[str, str] = {}
 
 #: file kinds of tests/test_fuzz_cli.py whose fuzzing still finds failures: kind -> the first finding
-PENDING_FUZZ: dict[str, str] = {
-}
+PENDING_FUZZ: dict[str, str] = {}
 
 
 def pytest_generate_tests(metafunc):
@@ -60,8 +58,9 @@ def _status():
                 print(f"{case.id}: PASSES now (remove it from PENDING)")
             except AssertionError as exc:
                 print(f"{case.id}: {str(exc).splitlines()[0][:200]}")
-                print("    " + next((ln for ln in str(exc).split("--- stderr")[-1].splitlines() if ln.strip()),
-                                    "")[:200])
+                print(
+                    "    " + next((ln for ln in str(exc).split("--- stderr")[-1].splitlines() if ln.strip()), "")[:200]
+                )
 
 
 def test_pending_ids_name_cases():

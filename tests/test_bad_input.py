@@ -75,7 +75,7 @@ def drop_line(text: str, start: str) -> str:
     lines = text.splitlines(keepends=True)
     for i, ln in enumerate(lines):
         if ln.lstrip().startswith(start):
-            return "".join(lines[:i] + lines[i + 1:])
+            return "".join(lines[:i] + lines[i + 1 :])
     raise AssertionError(f"no line starting with {start!r}")
 
 
@@ -197,15 +197,27 @@ def invoke(args: list, cwd: Path, timeout: float = 60.0):
 _CHILD = "import sys; from kinematica.cli import main; sys.exit(main(sys.argv[1:]))"
 
 
-def invoke_process(args: list, cwd: Path, timeout: float = 60.0, rss_kill: int = 2 * GIB, script: str = _CHILD,
-                   argv: list | None = None):
+def invoke_process(
+    args: list,
+    cwd: Path,
+    timeout: float = 60.0,
+    rss_kill: int = 2 * GIB,
+    script: str = _CHILD,
+    argv: list | None = None,
+):
     """Run ``kinematica ARGS`` in a subprocess in *cwd*, watched: killed past *timeout* seconds or
     *rss_kill* bytes resident.  Returns (exit code or 'timeout'/'killed: rss', stdout, stderr,
     peak resident bytes from ``os.wait4``)."""
     env = dict(os.environ, MPLBACKEND="Agg", COLUMNS="200", PYTHONUNBUFFERED="1")
     with tempfile.TemporaryFile() as fo, tempfile.TemporaryFile() as fe:
-        p = subprocess.Popen([sys.executable, "-c", script, *(argv or []), *map(str, args)], cwd=cwd, stdout=fo, stderr=fe,
-                             env=env, start_new_session=True)
+        p = subprocess.Popen(
+            [sys.executable, "-c", script, *(argv or []), *map(str, args)],
+            cwd=cwd,
+            stdout=fo,
+            stderr=fe,
+            env=env,
+            start_new_session=True,
+        )
         t0, why = time.monotonic(), None
         while True:
             pid, status, ru = os.wait4(p.pid, os.WNOHANG)
@@ -267,11 +279,14 @@ def verify(case: Case, ctx: dict, before: dict, after: dict, code, stdout: str, 
     assert code in codes, f"expected exit {sorted(codes)}, got {shown}"
     assert "Traceback (most recent call last)" not in text, shown
     for pat in case.msg:
-        assert re.search(_fill(pat, {k: re.escape(str(v)) for k, v in ctx.items()}), text, re.I | re.S), \
+        assert re.search(_fill(pat, {k: re.escape(str(v)) for k, v in ctx.items()}), text, re.I | re.S), (
             f"the message does not match {pat!r}: {shown}"
+        )
     assert not any(MARKER in p for p in after), f"an injection payload ran: {sorted(p for p in after if MARKER in p)}"
     changed = {p for p in set(before) | set(after) if before.get(p) != after.get(p)}
-    if isinstance(code, str) or code >= 2:  # a failed run: nothing anywhere changed (old -o content intact, nothing new)
+    if (
+        isinstance(code, str) or code >= 2
+    ):  # a failed run: nothing anywhere changed (old -o content intact, nothing new)
         assert not changed, f"a failed run changed {sorted(changed)}: {shown}"
     else:
         allowed = tuple(os.path.join("w", o) for o in case.outputs)
@@ -338,11 +353,19 @@ def run_batch(cases: list, root: Path, timeout: float = 300.0, rss_kill: int = 2
         tmp.mkdir()
         w, args, ctx = prepare(case, tmp)
         prepared[case.id] = (ctx, tmp, snapshot(tmp))
-        jobs.append({"id": case.id, "cwd": str(w), "args": args, "timeout": case.timeout,
-                     "result": str(Path(root) / f"r{k}.json")})
+        jobs.append(
+            {
+                "id": case.id,
+                "cwd": str(w),
+                "args": args,
+                "timeout": case.timeout,
+                "result": str(Path(root) / f"r{k}.json"),
+            }
+        )
     (Path(root) / "jobs.json").write_text(json.dumps(jobs))
-    code, so, se, _ = invoke_process([], root, timeout, rss_kill, script=_BATCH_CHILD,
-                                     argv=[str(Path(root) / "jobs.json")])
+    code, so, se, _ = invoke_process(
+        [], root, timeout, rss_kill, script=_BATCH_CHILD, argv=[str(Path(root) / "jobs.json")]
+    )
     results = {}
     for job in jobs:
         ctx, tmp, before = prepared[job["id"]]
@@ -422,11 +445,14 @@ def add(*cases: Case):
 
 # ------------------------------------------------------------------ mechanism files: check, analyze, simulate
 
+
 def mech(id_, text, msg, code=2, cmd="check", extra=(), **kw):
     """A mechanism-file case: *text* is written to m.yaml and run through *cmd*."""
-    args = {"check": ["check", "m.yaml"],
-            "analyze": ["analyze", "m.yaml", "-o", "{out}", "--steps", "8", "--no-plots", "--no-report", "-q"],
-            "simulate": ["simulate", "m.yaml", "--t-end", "0.01", "-o", "{out}", "--samples", "5", "-q"]}[cmd]
+    args = {
+        "check": ["check", "m.yaml"],
+        "analyze": ["analyze", "m.yaml", "-o", "{out}", "--steps", "8", "--no-plots", "--no-report", "-q"],
+        "simulate": ["simulate", "m.yaml", "--t-end", "0.01", "-o", "{out}", "--samples", "5", "-q"],
+    }[cmd]
     return Case(f"{cmd}-{id_}", [*args, *extra], code, msg, files={"m.yaml": text}, **kw)
 
 
@@ -456,8 +482,11 @@ add(
     mech("point-on-unknown-body", sub(FOUR_BAR, "body: coupler", "body: cupler"), (AT_LINE, r"cupler", r"coupler")),
     mech("duplicate-key", sub(FOUR_BAR, "  O4:\n", "  O2:\n"), (AT_LINE, r"O2")),
     mech("json-syntax", '{"name": "x", "bodies": {"crank": null,}', (r"m\.yaml",)),
-    mech("two-problems-at-once", sub(sub(FOUR_BAR, "joint: O2", "joint: O9"), "at: [11.0, 2.0]", "at: [11.0, 2 kg]"),
-         (r"2 problems", r"O9", r"kg")),
+    mech(
+        "two-problems-at-once",
+        sub(sub(FOUR_BAR, "joint: O2", "joint: O9"), "at: [11.0, 2.0]", "at: [11.0, 2 kg]"),
+        (r"2 problems", r"O9", r"kg"),
+    ),
     mech("negative-mass", sub(TERM1, "mass: 0.3268638624 kg", "mass: -0.3 kg"), (AT_LINE, r"coupler|mass")),
     mech("mass-text", sub(TERM1, "mass: 0.3268638624 kg", "mass: heavy"), (AT_LINE, r"mass")),
     mech("inertia-unit", sub(TERM1, "inertia: 0.001757329079 kg*m^2", "inertia: 0.0017 kg"), (AT_LINE, r"inertia")),
@@ -467,24 +496,39 @@ add(
     mech("load-unknown-body", sub(SLIDER2, "body: slider, at: B", "body: slidr, at: B"), (AT_LINE, r"slidr")),
     mech("load-unknown-joint", sub(SLIDER2, "joint: slide,", "joint: slid,"), (AT_LINE, r"slid\b")),
     mech("load-unit", sub(SLIDER2, "value: [-1 N, 0 N]", "value: [-1 m, 0 N]"), (AT_LINE, r"load")),
-    mech("gravity-unit", sub(TERM1, "gravity: [0 m/s^2, -9.81 m/s^2]", "gravity: [0 m/s^2, -9.81 kg]"),
-         (AT_LINE, r"gravity")),
+    mech(
+        "gravity-unit",
+        sub(TERM1, "gravity: [0 m/s^2, -9.81 m/s^2]", "gravity: [0 m/s^2, -9.81 kg]"),
+        (AT_LINE, r"gravity"),
+    ),
     mech("friction-text", sub(SLIDER2, "coefficient: 0.2", "coefficient: rough"), (AT_LINE, r"coefficient")),
 )
 # numeric ranges and magnitudes: checked in one pass with the rest
 add(
-    mech("zero-length-link", sub(FOUR_BAR, "at: [2.59807621135332, 1.5]", "at: [0.0, 0.0]"), (r"m\.yaml", r"crank|\bA\b")),
+    mech(
+        "zero-length-link", sub(FOUR_BAR, "at: [2.59807621135332, 1.5]", "at: [0.0, 0.0]"), (r"m\.yaml", r"crank|\bA\b")
+    ),
     mech("coordinate-huge", sub(FOUR_BAR, "at: [11.0, 2.0]", "at: [1e308, 2.0]"), (AT_LINE, r"O4")),
     mech("coordinate-nan", sub(FOUR_BAR, "at: [11.0, 2.0]", "at: [.nan, 2.0]"), (AT_LINE, r"O4")),
     mech("coordinate-inf", sub(FOUR_BAR, "at: [11.0, 2.0]", "at: [.inf, 2.0]"), (AT_LINE, r"O4")),
     mech("speed-nan", sub(FOUR_BAR, "speed: 3.141592653589793 rad/s", "speed: nan rad/s"), (AT_LINE, r"speed")),
-    mech("inertia-negative", sub(TERM1, "inertia: 0.001757329079 kg*m^2", "inertia: -0.0017 kg*m^2"),
-         (AT_LINE, r"inertia")),
-    mech("unknown-link-hides-no-unit-error",
-         sub(sub(FOUR_BAR, "links: [crank, coupler]", "links: [crank, coupler2]"), "at: [11.0, 2.0]", "at: [11.0, 2 kg]"),
-         (r"2 problems", r"coupler2", r"kg")),
-    mech("analysis-steps-huge-schema-max", sub(TERM1, "analysis: {steps: 361}", "analysis: {steps: 1e12}"),
-         (AT_LINE, r"steps")),
+    mech(
+        "inertia-negative",
+        sub(TERM1, "inertia: 0.001757329079 kg*m^2", "inertia: -0.0017 kg*m^2"),
+        (AT_LINE, r"inertia"),
+    ),
+    mech(
+        "unknown-link-hides-no-unit-error",
+        sub(
+            sub(FOUR_BAR, "links: [crank, coupler]", "links: [crank, coupler2]"), "at: [11.0, 2.0]", "at: [11.0, 2 kg]"
+        ),
+        (r"2 problems", r"coupler2", r"kg"),
+    ),
+    mech(
+        "analysis-steps-huge-schema-max",
+        sub(TERM1, "analysis: {steps: 361}", "analysis: {steps: 1e12}"),
+        (AT_LINE, r"steps"),
+    ),
 )
 
 # hostile names stay text in the HTML report
@@ -496,16 +540,25 @@ def _escaped(w, so, se):
     assert "<script>alert(1)</script>" not in html and "&lt;script&gt;alert(1)" in html
 
 
-add(mech("hostile-name-escaped", _HOSTILE, (), code=0, cmd="analyze", extra=("--report", "--frames", "2"),
-         check=_escaped))
+add(
+    mech(
+        "hostile-name-escaped", _HOSTILE, (), code=0, cmd="analyze", extra=("--report", "--frames", "2"), check=_escaped
+    )
+)
 
 # a mechanism file's unit errors and unknown names reach analyze too: nothing is written into an old -o
 add(
     mech("unknown-joint", sub(FOUR_BAR, "joint: O2", "joint: O9"), (AT_LINE, r"O9"), cmd="analyze", old_out=True),
-    mech("unit-mismatch", sub(FOUR_BAR, "at: [11.0, 2.0]", "at: [11.0, 2 kg]"), (AT_LINE, r"kg"), cmd="analyze",
-         old_out=True),
-    mech("unit-mismatch-new-out", sub(FOUR_BAR, "at: [11.0, 2.0]", "at: [11.0, 2 kg]"), (AT_LINE, r"kg"),
-         cmd="analyze"),
+    mech(
+        "unit-mismatch",
+        sub(FOUR_BAR, "at: [11.0, 2.0]", "at: [11.0, 2 kg]"),
+        (AT_LINE, r"kg"),
+        cmd="analyze",
+        old_out=True,
+    ),
+    mech(
+        "unit-mismatch-new-out", sub(FOUR_BAR, "at: [11.0, 2.0]", "at: [11.0, 2 kg]"), (AT_LINE, r"kg"), cmd="analyze"
+    ),
     mech("missing-masses", FOUR_BAR, (r"mass",), cmd="simulate", old_out=True),
     mech("unknown-joint", sub(TERM1, "joint: O2", "joint: O9"), (AT_LINE, r"O9"), cmd="simulate", old_out=True),
 )
@@ -523,11 +576,21 @@ add(
     Case("analyze-frames-zero", [*AN, "--frames", "0"], 2, (r"--frames",)),
     Case("analyze-frames-huge", [*AN[:-3], "--frames", "100000", "-q"], 2, (r"--frames",), old_out=True),
     Case("analyze-unknown-option", [*AN, "--colour", "red"], 2, (r"--colour",)),
-    Case("analyze-ok", [*AN, "--steps", "9"], 0, (), old_out=True,
-         check=lambda w, so, se: (w / "out" / "summary.json").exists()),
-    Case("analyze-json-ok", ["analyze", "{bad}/four_bar.json", "-o", "{out}", "--steps", "9", "--no-plots",
-                             "--no-report", "--json"], 0, (),
-         check=lambda w, so, se: json.loads(so)["samples"] == 9),
+    Case(
+        "analyze-ok",
+        [*AN, "--steps", "9"],
+        0,
+        (),
+        old_out=True,
+        check=lambda w, so, se: (w / "out" / "summary.json").exists(),
+    ),
+    Case(
+        "analyze-json-ok",
+        ["analyze", "{bad}/four_bar.json", "-o", "{out}", "--steps", "9", "--no-plots", "--no-report", "--json"],
+        0,
+        (),
+        check=lambda w, so, se: json.loads(so)["samples"] == 9,
+    ),
 )
 
 # simulate: the command-line options (a file with masses)
@@ -539,18 +602,33 @@ add(
     Case("simulate-t-end-text", [*SIM, "--t-end", "soon"], 2, (r"--t-end",)),
     Case("simulate-t-end-missing", SIM, 2, (r"--t-end",)),
     Case("simulate-effort-syntax", [*SIM, "--t-end", "0.01", "--effort", "crank"], 2, (r"--effort",), old_out=True),
-    Case("simulate-effort-unit", [*SIM, "--t-end", "0.01", "--effort", "crank=5 kg"], 2, (r"--effort", r"crank"),
-         old_out=True),
+    Case(
+        "simulate-effort-unit",
+        [*SIM, "--t-end", "0.01", "--effort", "crank=5 kg"],
+        2,
+        (r"--effort", r"crank"),
+        old_out=True,
+    ),
     Case("simulate-effort-text", [*SIM, "--t-end", "0.01", "--effort", "crank=strong"], 2, (r"--effort",)),
-    Case("simulate-effort-unknown-driver", [*SIM, "--t-end", "0.01", "--effort", "motor=1"], 2,
-         (r"motor", r"crank"), old_out=True),
+    Case(
+        "simulate-effort-unknown-driver",
+        [*SIM, "--t-end", "0.01", "--effort", "motor=1"],
+        2,
+        (r"motor", r"crank"),
+        old_out=True,
+    ),
     Case("simulate-rtol-negative", [*SIM, "--t-end", "0.01", "--rtol", "-1"], 2, (r"--rtol",), old_out=True),
     Case("simulate-rtol-nan", [*SIM, "--t-end", "0.01", "--rtol", "nan"], 2, (r"--rtol",)),
     Case("simulate-atol-negative", [*SIM, "--t-end", "0.01", "--atol", "-1"], 2, (r"--atol",)),
     Case("simulate-method", [*SIM, "--t-end", "0.01", "--method", "Euler"], 2, (r"Euler|--method",), old_out=True),
     Case("simulate-samples-one", [*SIM, "--t-end", "0.01", "--samples", "1"], 2, (r"--samples",)),
-    Case("simulate-missing-file", ["simulate", "nope.yaml", "--t-end", "1", "-o", "{out}"], 2, (r"nope\.yaml",),
-         old_out=True),
+    Case(
+        "simulate-missing-file",
+        ["simulate", "nope.yaml", "--t-end", "1", "-o", "{out}"],
+        2,
+        (r"nope\.yaml",),
+        old_out=True,
+    ),
 )
 
 # schema, catalogue, examples, the top level
@@ -561,24 +639,42 @@ add(
     Case("top-unknown-command", ["analyse", "x.yaml"], 2, (r"analyse",)),
     Case("top-unknown-option", ["--verbose", "check", "x.yaml"], 2, (r"--verbose",)),
     Case("catalogue-unknown", ["catalogue", "five_bar_magic"], 2, (r"five_bar_magic", r"four_bar")),
-    Case("catalogue-out-parent-file", ["catalogue", "four_bar", "-o", "{w}/outfile/m.yaml"], 2, (r"outfile",),
-         files=OUTDIR_IS_FILE),
+    Case(
+        "catalogue-out-parent-file",
+        ["catalogue", "four_bar", "-o", "{w}/outfile/m.yaml"],
+        2,
+        (r"outfile",),
+        files=OUTDIR_IS_FILE,
+    ),
     Case("catalogue-out-is-folder", ["catalogue", "four_bar", "-o", "{out}"], 2, (r"out",), old_out=True),
     Case("catalogue-ok", ["catalogue", "four_bar", "-o", "{w}/m.yaml"], 0, (), outputs=("m.yaml",)),
     Case("examples-unknown", ["examples", "no_such_example", "-o", "{out}"], 2, (r"no_such_example",), old_out=True),
     Case("examples-without-out", ["examples", "four_bar"], 2, (r"-o",)),
     Case("examples-traversal", ["examples", "../cli.py", "-o", "{out}"], 2, (r"\.\./cli\.py",)),
     Case("examples-absolute", ["examples", "/etc/passwd", "-o", "{out}"], 2, (r"/etc/passwd",)),
-    Case("examples-ok", ["examples", "four_bar", "-o", "{out}"], 0, (), old_out=True,
-         check=lambda w, so, se: (w / "out" / "four_bar.yaml").exists()),
+    Case(
+        "examples-ok",
+        ["examples", "four_bar", "-o", "{out}"],
+        0,
+        (),
+        old_out=True,
+        check=lambda w, so, se: (w / "out" / "four_bar.yaml").exists(),
+    ),
 )
 
 # ---------------------------------------------------------------------------------------------- cam files
 
 
 def cam(id_, text, msg, code=2, extra=(), **kw):
-    return Case(f"cam-{id_}", ["cam", "m.yaml", "-o", "{out}", "--no-plots", "-q", *extra], code, msg,
-                files={"m.yaml": text}, old_out=kw.pop("old_out", True), **kw)
+    return Case(
+        f"cam-{id_}",
+        ["cam", "m.yaml", "-o", "{out}", "--no-plots", "-q", *extra],
+        code,
+        msg,
+        files={"m.yaml": text},
+        old_out=kw.pop("old_out", True),
+        **kw,
+    )
 
 
 add(
@@ -595,13 +691,22 @@ add(
     cam("roller-negative", sub(ROLLER, "roller_radius: 0.5", "roller_radius: -0.5"), (AT_LINE, r"roller_radius")),
     cam("speed-unit", sub(ROLLER, "speed: 60 rpm", "speed: 60 kg"), (AT_LINE, r"speed")),
     cam("speed-text", sub(ROLLER, "speed: 60 rpm", "speed: fast"), (AT_LINE, r"speed")),
-    cam("duration-sum", sub(ROLLER, "law: dwell, duration: 90}\n  - {name: return", "law: dwell, duration: 80}\n"
-                                    "  - {name: return"), (r"m\.yaml", r"360")),
+    cam(
+        "duration-sum",
+        sub(ROLLER, "law: dwell, duration: 90}\n  - {name: return", "law: dwell, duration: 80}\n  - {name: return"),
+        (r"m\.yaml", r"360"),
+    ),
     cam("duration-unit", sub(ROLLER, "rise: 1, duration: 90", "rise: 1, duration: 90 kg"), (AT_LINE, r"duration")),
     cam("rise-text", sub(ROLLER, "rise: 1, duration: 90", "rise: up, duration: 90"), (AT_LINE, r"rise")),
     cam("rise-nan", sub(ROLLER, "rise: 1, duration: 90", "rise: .nan, duration: 90"), (AT_LINE, r"rise")),
-    cam("no-segments", drop_line(drop_line(drop_line(drop_line(ROLLER, "- {name: rise"), "- {name: top"),
-                                           "- {name: return"), "- {name: bottom"), (AT_LINE, r"segments")),
+    cam(
+        "no-segments",
+        drop_line(
+            drop_line(drop_line(drop_line(ROLLER, "- {name: rise"), "- {name: top"), "- {name: return"),
+            "- {name: bottom",
+        ),
+        (AT_LINE, r"segments"),
+    ),
     cam("export-tolerance-unit", sub(ROLLER, "tolerance: 0.0005 in", "tolerance: 0.0005 kg"), (AT_LINE, r"tolerance")),
     cam("units-section-unknown", sub(ROLLER, "length: in", "length: furlongz"), (AT_LINE, r"furlongz")),
     cam("units-section-empty", sub(ROLLER, "length: in", "length: ''"), (AT_LINE, r"length")),
@@ -639,8 +744,13 @@ add(
     Case("geneva-speed-nan", [*GEN, "--speed", "nan rpm"], 2, (r"--speed",)),
     Case("geneva-steps-small", [*GEN, "--steps", "7"], 2, (r"--steps",)),
     Case("geneva-ok", [*GEN, "--crank-radius", "50 mm", "--speed", "60 rpm"], 0, (), old_out=True),
-    Case("geneva-json-ok", ["geneva", "--steps", "16", "--json"], 0, (),
-         check=lambda w, so, se: json.loads(so)["slots"] == 4),
+    Case(
+        "geneva-json-ok",
+        ["geneva", "--steps", "16", "--json"],
+        0,
+        (),
+        check=lambda w, so, se: json.loads(so)["slots"] == 4,
+    ),
 )
 
 # ---------------------------------------------------------------------------------------------- gear files
@@ -670,23 +780,37 @@ add(
     gear("module-unit", sub(PAIR, "module: 3, shift: 0.6", "module: 3 kg, shift: 0.6"), (AT_LINE, r"module")),
     gear("module-nan", sub(PAIR, "module: 3, shift: 0.6", "module: .nan, shift: 0.6"), (AT_LINE, r"module")),
     gear("module-huge", sub(PAIR, "module: 3, shift: 0.6", "module: 1e308, shift: 0.6"), (AT_LINE, r"module")),
-    gear("pressure-angle-90", sub(PAIR, "shift: 0.6, pressure_angle: 20", "shift: 0.6, pressure_angle: 90"),
-         (AT_LINE, r"pressure_angle")),
+    gear(
+        "pressure-angle-90",
+        sub(PAIR, "shift: 0.6, pressure_angle: 20", "shift: 0.6, pressure_angle: 90"),
+        (AT_LINE, r"pressure_angle"),
+    ),
     gear("pair-unknown-gear", sub(PAIR, "gears: [pinion, wheel]", "gears: [pinion, wheell]"), (AT_LINE, r"wheell")),
     gear("pair-one-gear", sub(PAIR, "gears: [pinion, wheel]", "gears: [pinion]"), (AT_LINE, r"shifted|gears")),
     gear("unknown-key", sub(PAIR, "pairs:", "pears:"), (AT_LINE, r"pears")),
     gear("units-section-unknown", sub(PAIR, "length: mm", "length: smoots_per_fortnight"), (AT_LINE, r"length")),
-    gear("train-unknown-gear", sub(TRAINS, "meshes: [{gears: [A, B]}", "meshes: [{gears: [A, Q]}"), (AT_LINE, r"\bQ\b"),
-         out=False),
-    gear("train-unknown-shaft", sub(TRAINS, "output: out\n    speed: 1000", "output: outt\n    speed: 1000"),
-         (AT_LINE, r"outt"), out=False),
+    gear(
+        "train-unknown-gear",
+        sub(TRAINS, "meshes: [{gears: [A, B]}", "meshes: [{gears: [A, Q]}"),
+        (AT_LINE, r"\bQ\b"),
+        out=False,
+    ),
+    gear(
+        "train-unknown-shaft",
+        sub(TRAINS, "output: out\n    speed: 1000", "output: outt\n    speed: 1000"),
+        (AT_LINE, r"outt"),
+        out=False,
+    ),
     gear("train-speed-text", sub(TRAINS, "speed: 1000", "speed: quick"), (AT_LINE, r"speed"), out=False),
     gear("mesh-kind", sub(TRAINS, "kind: belt", "kind: rope"), (AT_LINE, r"rope|kind"), out=False),
     gear("planetary-negative", sub(TRAINS, "sun: 32", "sun: -32"), (AT_LINE, r"sun"), out=False),
-    gear("bicycle-text", sub(TRAINS, "chainrings: [48, 38, 28]", "chainrings: [48, big, 28]"),
-         (AT_LINE, r"chainrings"), out=False),
-    gear("train-speed-zero", sub(TRAINS, "speed: 1500", "speed: 0"), (), code=frozenset({0, 2}), out=False,
-         outputs=()),
+    gear(
+        "bicycle-text",
+        sub(TRAINS, "chainrings: [48, 38, 28]", "chainrings: [48, big, 28]"),
+        (AT_LINE, r"chainrings"),
+        out=False,
+    ),
+    gear("train-speed-zero", sub(TRAINS, "speed: 1500", "speed: 0"), (), code=frozenset({0, 2}), out=False, outputs=()),
     gear("train-speed-nan", sub(TRAINS, "speed: 1500", "speed: .nan"), (AT_LINE, r"speed"), out=False),
     gear("train-speed-inf", sub(TRAINS, "speed: 1500", "speed: .inf"), (AT_LINE, r"speed"), out=False),
     gear("design-kind", sub(TRAINS, "kind: reverted", "kind: inverted"), (AT_LINE, r"inverted|kind"), out=False),
@@ -695,10 +819,14 @@ add(
 )
 
 # gear names become file names: sanitised, collisions resolved, never outside -o
-_NAMES = sub(PAIR, "  standard_20: {teeth: 20, module: 3}\n", "  standard_20: {teeth: 20, module: 3}\n"
-             "  '../escape': {teeth: 21, module: 3}\n  '{tmp}/absolute': {teeth: 22, module: 3}\n"
-             "  'a/b': {teeth: 23, module: 3}\n  'a_b': {teeth: 25, module: 3}\n"
-             "  '" + "n" * 300 + "': {teeth: 26, module: 3}\n  '': {teeth: 27, module: 3}\n")
+_NAMES = sub(
+    PAIR,
+    "  standard_20: {teeth: 20, module: 3}\n",
+    "  standard_20: {teeth: 20, module: 3}\n"
+    "  '../escape': {teeth: 21, module: 3}\n  '{tmp}/absolute': {teeth: 22, module: 3}\n"
+    "  'a/b': {teeth: 23, module: 3}\n  'a_b': {teeth: 25, module: 3}\n"
+    "  '" + "n" * 300 + "': {teeth: 26, module: 3}\n  '': {teeth: 27, module: 3}\n",
+)
 
 
 def _names_distinct(w, so, se):
@@ -707,16 +835,24 @@ def _names_distinct(w, so, se):
     assert all(len(p.name) <= 255 for p in files)
 
 
-add(gear("names-hostile", _NAMES, (), code=frozenset({0, 2}), check=None),
-    gear("names-sanitised", _NAMES.replace("  '': {teeth: 27, module: 3}\n", ""), (), code=0,
-         check=_names_distinct))
+add(
+    gear("names-hostile", _NAMES, (), code=frozenset({0, 2}), check=None),
+    gear("names-sanitised", _NAMES.replace("  '': {teeth: 27, module: 3}\n", ""), (), code=0, check=_names_distinct),
+)
 
 # ----------------------------------------------------------------------------------------- arm, URDF, trajectories
 
 
 def arm(id_, text, msg, code=2, name="m.yaml", extra=(), **kw):
-    return Case(f"arm-{id_}", ["arm", name, "-o", "{out}", "--steps", "5", "--no-plots", *extra], code, msg,
-                files={name: text}, old_out=kw.pop("old_out", True), **kw)
+    return Case(
+        f"arm-{id_}",
+        ["arm", name, "-o", "{out}", "--steps", "5", "--no-plots", *extra],
+        code,
+        msg,
+        files={name: text},
+        old_out=kw.pop("old_out", True),
+        **kw,
+    )
 
 
 AT_URDF = r"m\.urdf"
@@ -743,16 +879,46 @@ add(
     arm("duration-nan", ARM, (r"--duration",), extra=("--duration", "nan")),
     arm("trajectory-missing", ARM, (r"nope\.csv",), extra=("-t", "nope.csv")),
     arm("ok", ARM, (), code=0),
-    Case("arm-trajectory-ok", ["arm", "horn", "-t", "t.csv", "-o", "{out}", "--no-plots"], 0, (),
-         files={"t.csv": TRAJ}, old_out=True),
-    Case("arm-trajectory-columns", ["arm", "horn", "-t", "t.csv", "-o", "{out}"], 2, (r"t\.csv", r"columns"),
-         files={"t.csv": "\n".join(",".join(r.split(",")[:-1]) for r in TRAJ.splitlines())}, old_out=True),
-    Case("arm-trajectory-text", ["arm", "horn", "-t", "t.csv", "-o", "{out}"], 2, (r"t\.csv",),
-         files={"t.csv": TRAJ.replace("0.5,", "half,", 1)}, old_out=True),
-    Case("arm-trajectory-empty", ["arm", "horn", "-t", "t.csv", "-o", "{out}"], 2, (r"t\.csv",),
-         files={"t.csv": ""}, old_out=True),
-    Case("arm-trajectory-nan", ["arm", "horn", "-t", "t.csv", "-o", "{out}"], 2, (r"t\.csv",),
-         files={"t.csv": TRAJ.replace("0.5,", "nan,", 1)}, old_out=True),
+    Case(
+        "arm-trajectory-ok",
+        ["arm", "horn", "-t", "t.csv", "-o", "{out}", "--no-plots"],
+        0,
+        (),
+        files={"t.csv": TRAJ},
+        old_out=True,
+    ),
+    Case(
+        "arm-trajectory-columns",
+        ["arm", "horn", "-t", "t.csv", "-o", "{out}"],
+        2,
+        (r"t\.csv", r"columns"),
+        files={"t.csv": "\n".join(",".join(r.split(",")[:-1]) for r in TRAJ.splitlines())},
+        old_out=True,
+    ),
+    Case(
+        "arm-trajectory-text",
+        ["arm", "horn", "-t", "t.csv", "-o", "{out}"],
+        2,
+        (r"t\.csv",),
+        files={"t.csv": TRAJ.replace("0.5,", "half,", 1)},
+        old_out=True,
+    ),
+    Case(
+        "arm-trajectory-empty",
+        ["arm", "horn", "-t", "t.csv", "-o", "{out}"],
+        2,
+        (r"t\.csv",),
+        files={"t.csv": ""},
+        old_out=True,
+    ),
+    Case(
+        "arm-trajectory-nan",
+        ["arm", "horn", "-t", "t.csv", "-o", "{out}"],
+        2,
+        (r"t\.csv",),
+        files={"t.csv": TRAJ.replace("0.5,", "nan,", 1)},
+        old_out=True,
+    ),
 )
 # URDF
 add(
@@ -763,16 +929,29 @@ add(
     arm("urdf-not-xml", "this is not XML at all", (AT_URDF,), name="m.urdf"),
     arm("urdf-empty", "", (AT_URDF,), name="m.urdf"),
     arm("urdf-no-robot", '<?xml version="1.0"?>\n<robut name="x"/>\n', (AT_URDF, r"robot"), name="m.urdf"),
-    arm("urdf-missing-parent", sub(URDF, '<parent link="column"/>', '<parent link="colum"/>'), (AT_URDF, r"colum"),
-        name="m.urdf"),
-    arm("urdf-missing-child", sub(URDF, '<child link="column"/>', '<child link="colum"/>'), (AT_URDF, r"colum"),
-        name="m.urdf"),
+    arm(
+        "urdf-missing-parent",
+        sub(URDF, '<parent link="column"/>', '<parent link="colum"/>'),
+        (AT_URDF, r"colum"),
+        name="m.urdf",
+    ),
+    arm(
+        "urdf-missing-child",
+        sub(URDF, '<child link="column"/>', '<child link="colum"/>'),
+        (AT_URDF, r"colum"),
+        name="m.urdf",
+    ),
     arm("urdf-joint-type", sub(URDF, 'type="continuous"', 'type="wobbly"'), (AT_URDF, r"wobbly"), name="m.urdf"),
-    arm("urdf-mass-negative", sub(URDF, '<mass value="10"/>', '<mass value="-10"/>'), (AT_URDF, r"mass"),
-        name="m.urdf"),
+    arm(
+        "urdf-mass-negative", sub(URDF, '<mass value="10"/>', '<mass value="-10"/>'), (AT_URDF, r"mass"), name="m.urdf"
+    ),
     arm("urdf-mass-text", sub(URDF, '<mass value="10"/>', '<mass value="ten"/>'), (AT_URDF, r"mass"), name="m.urdf"),
-    arm("urdf-xyz-short", sub(URDF, '<origin xyz="0 0 0.5" rpy="0 0 0"/>', '<origin xyz="0 0.5" rpy="0 0 0"/>'),
-        (AT_URDF, r"xyz"), name="m.urdf"),
+    arm(
+        "urdf-xyz-short",
+        sub(URDF, '<origin xyz="0 0 0.5" rpy="0 0 0"/>', '<origin xyz="0 0.5" rpy="0 0 0"/>'),
+        (AT_URDF, r"xyz"),
+        name="m.urdf",
+    ),
 )
 
 # --------------------------------------------------------------------------------------------- synthesis
@@ -790,7 +969,7 @@ def fn(id_, f="log10(x)", msg=(), code=2, extra=(), **kw):
 def _opt(args, name, *values):
     args = list(args)
     i = args.index(name)
-    args[i + 1: i + 1 + len(values)] = list(values)
+    args[i + 1 : i + 1 + len(values)] = list(values)
     return args
 
 
@@ -802,19 +981,48 @@ add(
     fn("syntax", f="log10(x", msg=(r"log10\(x",)),
     fn("unknown-function", f="frobnicate(x)", msg=(r"frobnicate",)),
     fn("missing", f=None, msg=(r"--f",)),
-    Case("synth-function-range-empty", _opt(["synth", "function", "--f", "log10(x)", *FN[2:]], "--x", "1", "1"), 2,
-         (r"range",), old_out=True),
-    Case("synth-function-range-nan", _opt(["synth", "function", "--f", "log10(x)", *FN[2:]], "--x", "nan", "2"), 2,
-         (r"--x|range",), old_out=True),
-    Case("synth-function-range-inf", _opt(["synth", "function", "--f", "log10(x)", *FN[2:]], "--x", "1", "inf"), 2,
-         (r"--x|range",), old_out=True),
-    Case("synth-function-x-text", _opt(["synth", "function", "--f", "log10(x)", *FN[2:]], "--x", "one", "2"), 2,
-         (r"--x",)),
-    Case("synth-function-theta2-nan", _opt(["synth", "function", "--f", "log10(x)", *FN[2:]], "--theta2", "45",
-                                           "nan"), 2, (r"theta2|angle",), old_out=True),
+    Case(
+        "synth-function-range-empty",
+        _opt(["synth", "function", "--f", "log10(x)", *FN[2:]], "--x", "1", "1"),
+        2,
+        (r"range",),
+        old_out=True,
+    ),
+    Case(
+        "synth-function-range-nan",
+        _opt(["synth", "function", "--f", "log10(x)", *FN[2:]], "--x", "nan", "2"),
+        2,
+        (r"--x|range",),
+        old_out=True,
+    ),
+    Case(
+        "synth-function-range-inf",
+        _opt(["synth", "function", "--f", "log10(x)", *FN[2:]], "--x", "1", "inf"),
+        2,
+        (r"--x|range",),
+        old_out=True,
+    ),
+    Case(
+        "synth-function-x-text",
+        _opt(["synth", "function", "--f", "log10(x)", *FN[2:]], "--x", "one", "2"),
+        2,
+        (r"--x",),
+    ),
+    Case(
+        "synth-function-theta2-nan",
+        _opt(["synth", "function", "--f", "log10(x)", *FN[2:]], "--theta2", "45", "nan"),
+        2,
+        (r"theta2|angle",),
+        old_out=True,
+    ),
     fn("both-kinds", extra=("--slider", "2", "1.2"), msg=(r"--theta4", r"--slider")),
-    Case("synth-function-neither-kind", ["synth", "function", "--f", "log10(x)", "--x", "1", "2", "--theta2", "45",
-                                         "105", "-o", "{out}"], 2, (r"--theta4", r"--slider"), old_out=True),
+    Case(
+        "synth-function-neither-kind",
+        ["synth", "function", "--f", "log10(x)", "--x", "1", "2", "--theta2", "45", "105", "-o", "{out}"],
+        2,
+        (r"--theta4", r"--slider"),
+        old_out=True,
+    ),
     fn("points-zero", extra=("--points", "0"), msg=(r"points",)),
     fn("points-negative", extra=("--points", "-4"), msg=(r"points",)),
     fn("ground-negative", extra=("--ground", "-1"), msg=(r"ground",)),
@@ -831,18 +1039,25 @@ def motion(id_, text, msg, code=2, **kw):
 
 
 add(
-    Case("synth-motion-missing-file", ["synth", "motion", "nope.yaml", "-o", "{out}"], 2, (r"nope\.yaml",),
-         old_out=True),
+    Case(
+        "synth-motion-missing-file", ["synth", "motion", "nope.yaml", "-o", "{out}"], 2, (r"nope\.yaml",), old_out=True
+    ),
     motion("empty", "", (r"m\.yaml",)),
     motion("not-mapping", "[1, 2]\n", (r"m\.yaml",)),
     motion("poses-not-list", "poses: 3\n", (r"m\.yaml", r"poses")),
-    motion("pose-short", sub(MOTION, "[1.2842204448624495, 1.7590212635994227, 48.68677391193957]", "[1.28, 1.75]"),
-           (r"m\.yaml", r"pose")),
+    motion(
+        "pose-short",
+        sub(MOTION, "[1.2842204448624495, 1.7590212635994227, 48.68677391193957]", "[1.28, 1.75]"),
+        (r"m\.yaml", r"pose"),
+    ),
     motion("pose-text", sub(MOTION, "48.68677391193957", "steep"), (r"m\.yaml", r"poses")),
     motion("pose-unit", sub(MOTION, "48.68677391193957", "48 kg"), (r"m\.yaml", r"poses")),
     motion("one-pose", "poses: [[0, 0, 0]]\n", (r"m\.yaml", r"2 to 5|poses")),
-    motion("six-poses", "poses: [" + ", ".join(f"[{i}, {i * i}, {10 * i}]" for i in range(6)) + "]\n",
-           (r"m\.yaml", r"2 to 5|poses")),
+    motion(
+        "six-poses",
+        "poses: [" + ", ".join(f"[{i}, {i * i}, {10 * i}]" for i in range(6)) + "]\n",
+        (r"m\.yaml", r"2 to 5|poses"),
+    ),
     motion("two-poses-no-choices", "poses: [[0, 0, 0], [1, 0.2, 20]]\n", (r"m\.yaml", r"circle_points")),
     motion("both-choices", MOTION + "circle_points: [[0.5, 0.5], [2, 1]]\n", (r"circle_points", r"exactly one")),
     motion("misspelt-key", sub(MOTION, "centre_points:", "center_points:"), (r"m\.yaml", r"center_points")),
@@ -859,7 +1074,7 @@ def path(id_, text, msg, code=2, **kw):
 add(
     Case("synth-path-missing-file", ["synth", "path", "nope.yaml", "-o", "{out}"], 2, (r"nope\.yaml",), old_out=True),
     path("empty", "", (r"m\.yaml",)),
-    path("no-targets", drop_line(PATH, "targets:").replace("  - [", "# [") , (r"m\.yaml", r"targets")),
+    path("no-targets", drop_line(PATH, "targets:").replace("  - [", "# ["), (r"m\.yaml", r"targets")),
     path("unknown-field", PATH + "colour: red\n", (r"m\.yaml", r"colour")),
     path("popsize-text", sub(PATH, "popsize: 5", "popsize: many"), (r"m\.yaml", r"popsize")),
     path("popsize-zero", sub(PATH, "popsize: 5", "popsize: 0"), (r"m\.yaml", r"popsize")),
@@ -870,12 +1085,14 @@ add(
     path("tol-negative", PATH + "tol: -1\n", (r"m\.yaml", r"tol")),
     path("grashof-unknown", PATH + "grashof: wobbly\n", (r"wobbly", r"grashof")),
     path("min-transmission-unit", PATH + "min_transmission: 30 kg\n", (r"m\.yaml", r"min_transmission")),
-    path("pivot-region-shape", sub(PATH, "O2: [[-0.3, 0.3], [-0.3, 0.3]]", "O2: [-0.3, 0.3]"),
-         (r"m\.yaml", r"pivot_regions")),
+    path(
+        "pivot-region-shape",
+        sub(PATH, "O2: [[-0.3, 0.3], [-0.3, 0.3]]", "O2: [-0.3, 0.3]"),
+        (r"m\.yaml", r"pivot_regions"),
+    ),
     path("target-text", sub(PATH, "[0.20678156972552, 0.49123347224834135]", "[here, 0.49]"), (r"m\.yaml", r"targets")),
     path("target-nan", sub(PATH, "[0.20678156972552, 0.49123347224834135]", "[.nan, 0.49]"), (r"m\.yaml", r"targets")),
-    path("timing-length", sub(PATH, "timing: [0.0, 60, 120, 180, 240, 300]", "timing: [0.0, 60]"),
-         (r"timing",)),
+    path("timing-length", sub(PATH, "timing: [0.0, 60, 120, 180, 240, 300]", "timing: [0.0, 60]"), (r"timing",)),
     path("ok", PATH, (), code=frozenset({0, 1})),
 )
 
@@ -901,17 +1118,27 @@ add(
     sweep("template-type", sub(SWEEP, "type: four_bar", "type: five_bar"), (AT_LINE, r"five_bar|type")),
     sweep("template-unit", sub(SWEEP, "ground: 100", "ground: 100 kg"), (AT_LINE, r"ground")),
     sweep("metric-unknown", sub(SWEEP, "metrics: [grashof,", "metrics: [grashoff,"), (AT_LINE, r"grashoff")),
-    sweep("filter-unknown-metric", sub(SWEEP, "{metric: transmission_min, min: 30 deg}",
-                                       "{metric: transmision_min, min: 30 deg}"), (AT_LINE, r"transmision_min")),
+    sweep(
+        "filter-unknown-metric",
+        sub(SWEEP, "{metric: transmission_min, min: 30 deg}", "{metric: transmision_min, min: 30 deg}"),
+        (AT_LINE, r"transmision_min"),
+    ),
     sweep("sampling-method", sub(SWEEP, "method: lhs", "method: lottery"), (AT_LINE, r"lottery|method")),
     sweep("samples-zero", sub(SWEEP, "samples: 40", "samples: 0"), (AT_LINE, r"samples")),
     sweep("samples-text", sub(SWEEP, "samples: 40", "samples: lots"), (AT_LINE, r"samples")),
     sweep("angles-zero", sub(SWEEP, "angles: 12", "angles: 0"), (AT_LINE, r"angles")),
     sweep("units-section-unknown", sub(SWEEP, "length: mm", "length: cubits_of_doom"), (AT_LINE, r"length")),
-    sweep("two-problems", sub(sub(SWEEP, "  crank: {min: 15", "  crnak: {min: 15"), "ground: 100", "ground: 100 kg"),
-          (r"crnak", r"ground")),
-    sweep("invalid-into-old-folder", sub(SWEEP, "  crank: {min: 15", "  crnak: {min: 15"), (AT_LINE, r"crnak"),
-          old_out=True),
+    sweep(
+        "two-problems",
+        sub(sub(SWEEP, "  crank: {min: 15", "  crnak: {min: 15"), "ground: 100", "ground: 100 kg"),
+        (r"crnak", r"ground"),
+    ),
+    sweep(
+        "invalid-into-old-folder",
+        sub(SWEEP, "  crank: {min: 15", "  crnak: {min: 15"),
+        (AT_LINE, r"crnak"),
+        old_out=True,
+    ),
     sweep("workers-zero", SWEEP, (r"-j|--workers",), extra=("-j", "0")),
     sweep("workers-negative", SWEEP, (r"-j|--workers",), extra=("-j", "-3")),
     sweep("chunk-size-zero", SWEEP, (r"--chunk-size|chunk.size",), extra=("--chunk-size", "0")),
@@ -933,8 +1160,25 @@ OUT_COMMANDS = {
     "geneva": (["geneva", "--steps", "16"], {}),
     "gears": (["gears", "{ex}/gears/shifted_pair.yaml", "-q"], {}),
     "arm": (["arm", "horn", "--steps", "5", "--no-plots"], {}),
-    "synth-function": (["synth", "function", "--f", "log10(x)", "--x", "1", "2", "--theta2", "45", "105",
-                        "--theta4", "135", "225", "-q"], {}),
+    "synth-function": (
+        [
+            "synth",
+            "function",
+            "--f",
+            "log10(x)",
+            "--x",
+            "1",
+            "2",
+            "--theta2",
+            "45",
+            "105",
+            "--theta4",
+            "135",
+            "225",
+            "-q",
+        ],
+        {},
+    ),
     "synth-motion": (["synth", "motion", "m.yaml", "-q"], {"m.yaml": MOTION}),
     "synth-path": (["synth", "path", "m.yaml", "-q"], {"m.yaml": PATH}),
     "sweep": (["sweep", "m.yaml", "-j", "1", "-q"], {"m.yaml": SWEEP}),
@@ -950,41 +1194,72 @@ for _cmd, (_args, _files) in OUT_COMMANDS.items():
 #: payload and returns (args, files); in files the payload is a JSON string (a YAML double-quoted scalar).
 _EXPR = "motion: {type: constant_speed, speed: 3.141592653589793 rad/s}"
 INJECT = {
-    "driver-expression": lambda p, q: (["check", "m.yaml"], {"m.yaml": sub(
-        FOUR_BAR, _EXPR, "motion: {type: expression, value: " + q + "}")}),
-    "driver-expression-analyze": lambda p, q: (["analyze", "m.yaml", "-o", "{out}", "--steps", "8", "--no-plots",
-                                                "--no-report"],
-                                               {"m.yaml": sub(FOUR_BAR, _EXPR, "motion: {type: expression, value: "
-                                                              + q + "}")}),
-    "driver-expression-simulate": lambda p, q: (["simulate", "m.yaml", "--t-end", "0.01", "-o", "{out}"],
-                                                {"m.yaml": sub(TERM1, "motion: {type: constant_speed, speed: 20 rad/s}",
-                                                               "motion: {type: expression, value: " + q + "}")}),
-    "torque-expression": lambda p, q: (["check", "m.yaml"], {"m.yaml": TERM1 + (
-        "loads:\n  motor: {type: torque, body: crank, expression: " + q + "}\n")}),
-    "force-expression": lambda p, q: (["check", "m.yaml"], {"m.yaml": TERM1 + (
-        "loads:\n  push: {type: force, body: coupler, at: C, expression: [" + q + ", '0']}\n")}),
+    "driver-expression": lambda p, q: (
+        ["check", "m.yaml"],
+        {"m.yaml": sub(FOUR_BAR, _EXPR, "motion: {type: expression, value: " + q + "}")},
+    ),
+    "driver-expression-analyze": lambda p, q: (
+        ["analyze", "m.yaml", "-o", "{out}", "--steps", "8", "--no-plots", "--no-report"],
+        {"m.yaml": sub(FOUR_BAR, _EXPR, "motion: {type: expression, value: " + q + "}")},
+    ),
+    "driver-expression-simulate": lambda p, q: (
+        ["simulate", "m.yaml", "--t-end", "0.01", "-o", "{out}"],
+        {
+            "m.yaml": sub(
+                TERM1, "motion: {type: constant_speed, speed: 20 rad/s}", "motion: {type: expression, value: " + q + "}"
+            )
+        },
+    ),
+    "torque-expression": lambda p, q: (
+        ["check", "m.yaml"],
+        {"m.yaml": TERM1 + ("loads:\n  motor: {type: torque, body: crank, expression: " + q + "}\n")},
+    ),
+    "force-expression": lambda p, q: (
+        ["check", "m.yaml"],
+        {"m.yaml": TERM1 + ("loads:\n  push: {type: force, body: coupler, at: C, expression: [" + q + ", '0']}\n")},
+    ),
     "synth-function": lambda p, q: ([*FN[:2], "--f", p, *FN[2:]], {}),
-    "quantity-in-mechanism": lambda p, q: (["check", "m.yaml"], {"m.yaml": sub(FOUR_BAR, "at: [11.0, 2.0]",
-                                                                               "at: [11.0, " + q + "]")}),
-    "quantity-in-cam": lambda p, q: (["cam", "m.yaml", "-o", "{out}", "--no-plots"],
-                                     {"m.yaml": sub(ROLLER, "speed: 60 rpm", "speed: " + q)}),
-    "quantity-in-gears": lambda p, q: (["gears", "m.yaml", "-o", "{out}"],
-                                       {"m.yaml": sub(PAIR, "module: 3, shift: 0.6", "module: " + q + ", shift: 0.6")}),
-    "quantity-in-arm": lambda p, q: (["arm", "m.yaml", "-o", "{out}", "--steps", "5"],
-                                     {"m.yaml": sub(ARM, "mass: 10 kg", "mass: " + q)}),
-    "quantity-in-sweep": lambda p, q: (["sweep", "m.yaml", "-o", "{out}", "-j", "1"],
-                                       {"m.yaml": sub(SWEEP, "{min: 15, max: 35}", "{min: " + q + ", max: 35}")}),
-    "quantity-in-synth-motion": lambda p, q: (["synth", "motion", "m.yaml", "-o", "{out}"],
-                                              {"m.yaml": sub(MOTION, "48.68677391193957", q)}),
-    "quantity-in-synth-path": lambda p, q: (["synth", "path", "m.yaml", "-o", "{out}"],
-                                            {"m.yaml": PATH + "min_transmission: " + q + "\n"}),
+    "quantity-in-mechanism": lambda p, q: (
+        ["check", "m.yaml"],
+        {"m.yaml": sub(FOUR_BAR, "at: [11.0, 2.0]", "at: [11.0, " + q + "]")},
+    ),
+    "quantity-in-cam": lambda p, q: (
+        ["cam", "m.yaml", "-o", "{out}", "--no-plots"],
+        {"m.yaml": sub(ROLLER, "speed: 60 rpm", "speed: " + q)},
+    ),
+    "quantity-in-gears": lambda p, q: (
+        ["gears", "m.yaml", "-o", "{out}"],
+        {"m.yaml": sub(PAIR, "module: 3, shift: 0.6", "module: " + q + ", shift: 0.6")},
+    ),
+    "quantity-in-arm": lambda p, q: (
+        ["arm", "m.yaml", "-o", "{out}", "--steps", "5"],
+        {"m.yaml": sub(ARM, "mass: 10 kg", "mass: " + q)},
+    ),
+    "quantity-in-sweep": lambda p, q: (
+        ["sweep", "m.yaml", "-o", "{out}", "-j", "1"],
+        {"m.yaml": sub(SWEEP, "{min: 15, max: 35}", "{min: " + q + ", max: 35}")},
+    ),
+    "quantity-in-synth-motion": lambda p, q: (
+        ["synth", "motion", "m.yaml", "-o", "{out}"],
+        {"m.yaml": sub(MOTION, "48.68677391193957", q)},
+    ),
+    "quantity-in-synth-path": lambda p, q: (
+        ["synth", "path", "m.yaml", "-o", "{out}"],
+        {"m.yaml": PATH + "min_transmission: " + q + "\n"},
+    ),
     "quantity-option-geneva": lambda p, q: (["geneva", "--steps", "16", "--speed", p, "-o", "{out}"], {}),
     "quantity-option-cam": lambda p, q: (["cam", "{ex}/cams/roller_cam.yaml", "--tolerance", p, "-o", "{out}"], {}),
-    "effort-option": lambda p, q: (["simulate", "{ex}/dynamics/four_bar_term1.yaml", "--t-end", "0.01",
-                                    "--effort", "crank=" + p, "-o", "{out}"], {}),
+    "effort-option": lambda p, q: (
+        ["simulate", "{ex}/dynamics/four_bar_term1.yaml", "--t-end", "0.01", "--effort", "crank=" + p, "-o", "{out}"],
+        {},
+    ),
 }
-INJECT_OPTION = {"synth-function": r"--f|f\(x\)|expression", "quantity-option-geneva": r"--speed",
-                 "quantity-option-cam": r"--tolerance", "effort-option": r"--effort"}
+INJECT_OPTION = {
+    "synth-function": r"--f|f\(x\)|expression",
+    "quantity-option-geneva": r"--speed",
+    "quantity-option-cam": r"--tolerance",
+    "effort-option": r"--effort",
+}
 PAYLOADS = ["sys", "open", "exec", "subclasses", "lambda"]
 for _field, _make in INJECT.items():
     for _p in PAYLOADS:
@@ -997,36 +1272,69 @@ for _field, _make in INJECT.items():
 
 HUGE = "1000000000"
 MEMORY = {
-    "analyze-steps": (["analyze", "{ex}/four_bar.yaml", "-o", "{out}", "--steps", HUGE, "--no-plots", "--no-report"],
-                      {}, r"--steps|steps"),
-    "analyze-frames": (["analyze", "{ex}/four_bar.yaml", "-o", "{out}", "--steps", "8", "--no-plots", "--frames", HUGE],
-                       {}, r"--frames|frames"),
-    "analysis-steps-in-file": (["analyze", "m.yaml", "-o", "{out}", "--no-plots", "--no-report"],
-                               {"m.yaml": sub(TERM1, "analysis: {steps: 361}", "analysis: {steps: " + HUGE + "}")},
-                               r"m\.yaml|steps"),
-    "simulate-samples": (["simulate", "{ex}/dynamics/four_bar_term1.yaml", "--t-end", "0.01", "--samples", HUGE,
-                          "-o", "{out}"], {}, r"--samples|samples"),
-    "cam-points": (["cam", "{ex}/cams/roller_cam.yaml", "--points", HUGE, "--no-plots", "-o", "{out}"], {},
-                   r"--points|points"),
-    "cam-steps-in-file": (["cam", "m.yaml", "--no-plots", "-o", "{out}"], {"m.yaml": ROLLER + "steps: " + HUGE + "\n"},
-                          r"m\.yaml|steps"),
-    "cam-export-points-in-file": (["cam", "m.yaml", "--no-plots", "-o", "{out}"],
-                                  {"m.yaml": sub(ROLLER, "export: {tolerance: 0.0005 in}", "export: {points: " + HUGE
-                                                 + "}")}, r"m\.yaml|points"),
+    "analyze-steps": (
+        ["analyze", "{ex}/four_bar.yaml", "-o", "{out}", "--steps", HUGE, "--no-plots", "--no-report"],
+        {},
+        r"--steps|steps",
+    ),
+    "analyze-frames": (
+        ["analyze", "{ex}/four_bar.yaml", "-o", "{out}", "--steps", "8", "--no-plots", "--frames", HUGE],
+        {},
+        r"--frames|frames",
+    ),
+    "analysis-steps-in-file": (
+        ["analyze", "m.yaml", "-o", "{out}", "--no-plots", "--no-report"],
+        {"m.yaml": sub(TERM1, "analysis: {steps: 361}", "analysis: {steps: " + HUGE + "}")},
+        r"m\.yaml|steps",
+    ),
+    "simulate-samples": (
+        ["simulate", "{ex}/dynamics/four_bar_term1.yaml", "--t-end", "0.01", "--samples", HUGE, "-o", "{out}"],
+        {},
+        r"--samples|samples",
+    ),
+    "cam-points": (
+        ["cam", "{ex}/cams/roller_cam.yaml", "--points", HUGE, "--no-plots", "-o", "{out}"],
+        {},
+        r"--points|points",
+    ),
+    "cam-steps-in-file": (
+        ["cam", "m.yaml", "--no-plots", "-o", "{out}"],
+        {"m.yaml": ROLLER + "steps: " + HUGE + "\n"},
+        r"m\.yaml|steps",
+    ),
+    "cam-export-points-in-file": (
+        ["cam", "m.yaml", "--no-plots", "-o", "{out}"],
+        {"m.yaml": sub(ROLLER, "export: {tolerance: 0.0005 in}", "export: {points: " + HUGE + "}")},
+        r"m\.yaml|points",
+    ),
     "geneva-steps": (["geneva", "--steps", HUGE, "-o", "{out}"], {}, r"--steps|steps"),
     "arm-steps": (["arm", "horn", "--steps", HUGE, "--no-plots", "-o", "{out}"], {}, r"--steps|steps"),
     "synth-function-points": ([*FN[:2], "--f", "log10(x)", *FN[2:], "--points", HUGE], {}, r"--points|points"),
-    "synth-path-popsize": (["synth", "path", "m.yaml", "-o", "{out}"],
-                           {"m.yaml": sub(PATH, "popsize: 5", "popsize: " + HUGE)}, r"m\.yaml|popsize"),
-    "synth-path-samples": (["synth", "path", "m.yaml", "-o", "{out}"], {"m.yaml": PATH + "samples: " + HUGE + "\n"},
-                           r"m\.yaml|samples"),
-    "sweep-samples": (["sweep", "m.yaml", "-o", "{out}", "-j", "1"],
-                      {"m.yaml": sub(SWEEP, "samples: 40", "samples: " + HUGE)}, r"m\.yaml|samples"),
-    "sweep-angles": (["sweep", "m.yaml", "-o", "{out}", "-j", "1"],
-                     {"m.yaml": sub(SWEEP, "angles: 12", "angles: " + HUGE)}, r"m\.yaml|angles"),
-    "sweep-grid": (["sweep", "m.yaml", "-o", "{out}", "-j", "1"],
-                   {"m.yaml": sub(sub(GRID, "steps: 21", "steps: 100000"), "steps: 16", "steps: 100000")},
-                   r"m\.yaml|designs|grid"),
+    "synth-path-popsize": (
+        ["synth", "path", "m.yaml", "-o", "{out}"],
+        {"m.yaml": sub(PATH, "popsize: 5", "popsize: " + HUGE)},
+        r"m\.yaml|popsize",
+    ),
+    "synth-path-samples": (
+        ["synth", "path", "m.yaml", "-o", "{out}"],
+        {"m.yaml": PATH + "samples: " + HUGE + "\n"},
+        r"m\.yaml|samples",
+    ),
+    "sweep-samples": (
+        ["sweep", "m.yaml", "-o", "{out}", "-j", "1"],
+        {"m.yaml": sub(SWEEP, "samples: 40", "samples: " + HUGE)},
+        r"m\.yaml|samples",
+    ),
+    "sweep-angles": (
+        ["sweep", "m.yaml", "-o", "{out}", "-j", "1"],
+        {"m.yaml": sub(SWEEP, "angles: 12", "angles: " + HUGE)},
+        r"m\.yaml|angles",
+    ),
+    "sweep-grid": (
+        ["sweep", "m.yaml", "-o", "{out}", "-j", "1"],
+        {"m.yaml": sub(sub(GRID, "steps: 21", "steps: 100000"), "steps: 16", "steps: 100000")},
+        r"m\.yaml|designs|grid",
+    ),
 }
 for _id, (_args, _files, _pat) in MEMORY.items():
     add(Case(f"memory-{_id}", _args, 2, (_pat,), files=_files, proc=True, timeout=60, max_rss=GIB))
@@ -1035,27 +1343,89 @@ MEMORY_IDS = {f"memory-{_id}" for _id in MEMORY}
 # time: an end time or a formula that would never finish
 add(
     Case("simulate-t-end-inf", [*SIM, "--t-end", "inf"], 2, (r"--t-end",), proc=True, timeout=60, old_out=True),
-    Case("synth-function-power-tower", [*FN[:2], "--f", "9**9**9", *FN[2:]], 2, (r"\*\*|exponent|power",), proc=True,
-         timeout=30, old_out=True),
-    Case("driver-expression-power-tower", ["check", "m.yaml"], 2, (AT_LINE, r"\*\*|exponent|power"), proc=True,
-         timeout=30, files={"m.yaml": sub(FOUR_BAR, "motion: {type: constant_speed, speed: 3.141592653589793 rad/s}",
-                                          "motion: {type: expression, value: '9**9**9*t'}")}),
-    Case("load-expression-power-tower", ["check", "m.yaml"], 2, (AT_LINE, r"\*\*|exponent|power"), proc=True,
-         timeout=30, files={"m.yaml": TERM1 + "loads:\n  motor: {type: torque, body: crank, expression: '9**9**9*t'}\n"}),
-    Case("arm-urdf-closed-loop", ["arm", "m.urdf", "-o", "{out}", "--steps", "5"], 2, (AT_URDF, r"loop|cycle|branch|forearm|column"),
-         proc=True, timeout=30, files={"m.urdf": sub(URDF, '<parent link="base"/><child link="column"/>',
-                                                     '<parent link="forearm"/><child link="column"/>')}),
-    Case("sweep-scheduler-unreachable", [*SW, "--scheduler", "tcp://127.0.0.1:9", "--timeout", "1"],
-         frozenset({2, 3}), (r"127\.0\.0\.1:9|scheduler",), files={"m.yaml": SWEEP}, proc=True, timeout=60),
-    Case("arm-urdf-entity-bomb", ["arm", "m.urdf", "-o", "{out}"], 2, (AT_URDF,), proc=True, timeout=30,
-         files={"m.urdf": '<?xml version="1.0"?>\n<!DOCTYPE r [<!ENTITY a "aaaaaaaaaa">'
-                + "".join(f'<!ENTITY {c} "{("&" + p + ";") * 10}">' for p, c in zip("abcdefgh", "bcdefghi"))
-                + ']>\n<robot name="&i;"><link name="base"/></robot>\n'}),
-    Case("mechanism-alias-bomb", ["check", "m.yaml"], 2, (r"m\.yaml",), proc=True, timeout=20,
-         files={"m.yaml": 'a: &a ["x","x","x","x","x","x","x","x","x"]\n'
-                + "".join(f"{c}: &{c} [" + ",".join([f"*{p}"] * 9) + "]\n" for p, c in zip("abcdefgh", "bcdefghi"))
-                + "name: *i\n"}),
+    Case(
+        "synth-function-power-tower",
+        [*FN[:2], "--f", "9**9**9", *FN[2:]],
+        2,
+        (r"\*\*|exponent|power",),
+        proc=True,
+        timeout=30,
+        old_out=True,
+    ),
+    Case(
+        "driver-expression-power-tower",
+        ["check", "m.yaml"],
+        2,
+        (AT_LINE, r"\*\*|exponent|power"),
+        proc=True,
+        timeout=30,
+        files={
+            "m.yaml": sub(
+                FOUR_BAR,
+                "motion: {type: constant_speed, speed: 3.141592653589793 rad/s}",
+                "motion: {type: expression, value: '9**9**9*t'}",
+            )
+        },
+    ),
+    Case(
+        "load-expression-power-tower",
+        ["check", "m.yaml"],
+        2,
+        (AT_LINE, r"\*\*|exponent|power"),
+        proc=True,
+        timeout=30,
+        files={"m.yaml": TERM1 + "loads:\n  motor: {type: torque, body: crank, expression: '9**9**9*t'}\n"},
+    ),
+    Case(
+        "arm-urdf-closed-loop",
+        ["arm", "m.urdf", "-o", "{out}", "--steps", "5"],
+        2,
+        (AT_URDF, r"loop|cycle|branch|forearm|column"),
+        proc=True,
+        timeout=30,
+        files={
+            "m.urdf": sub(
+                URDF, '<parent link="base"/><child link="column"/>', '<parent link="forearm"/><child link="column"/>'
+            )
+        },
+    ),
+    Case(
+        "sweep-scheduler-unreachable",
+        [*SW, "--scheduler", "tcp://127.0.0.1:9", "--timeout", "1"],
+        frozenset({2, 3}),
+        (r"127\.0\.0\.1:9|scheduler",),
+        files={"m.yaml": SWEEP},
+        proc=True,
+        timeout=60,
+    ),
+    Case(
+        "arm-urdf-entity-bomb",
+        ["arm", "m.urdf", "-o", "{out}"],
+        2,
+        (AT_URDF,),
+        proc=True,
+        timeout=30,
+        files={
+            "m.urdf": '<?xml version="1.0"?>\n<!DOCTYPE r [<!ENTITY a "aaaaaaaaaa">'
+            + "".join(f'<!ENTITY {c} "{("&" + p + ";") * 10}">' for p, c in zip("abcdefgh", "bcdefghi"))
+            + ']>\n<robot name="&i;"><link name="base"/></robot>\n'
+        },
+    ),
+    Case(
+        "mechanism-alias-bomb",
+        ["check", "m.yaml"],
+        2,
+        (r"m\.yaml",),
+        proc=True,
+        timeout=20,
+        files={
+            "m.yaml": 'a: &a ["x","x","x","x","x","x","x","x","x"]\n'
+            + "".join(f"{c}: &{c} [" + ",".join([f"*{p}"] * 9) + "]\n" for p, c in zip("abcdefgh", "bcdefghi"))
+            + "name: *i\n"
+        },
+    ),
 )
+
 
 def _pending() -> dict:
     """The ids of the cases waiting for their fix (pending_bad_input.PENDING: id -> what it gets now)."""
@@ -1095,22 +1465,40 @@ def test_case_ids_are_unique():
 # --------------------------------------------------------------------------------------------- stale results
 
 STALE = {
-    "analyze-no-report": (["analyze", "{ex}/four_bar.yaml", "-o", "{out}", "--steps", "9", "--frames", "2", "-q"],
-                          ["analyze", "{ex}/four_bar.yaml", "-o", "{out}", "--steps", "9", "--no-plots",
-                           "--no-report", "-q"], None),
-    "analyze-no-forces": (["analyze", "{ex}/dynamics/four_bar_term1.yaml", "-o", "{out}", "--steps", "9",
-                           "--no-report", "-q"],
-                          ["analyze", "{ex}/four_bar.yaml", "-o", "{out}", "--steps", "9", "--no-report", "-q"], None),
-    "cam-no-plots": (["cam", "{ex}/cams/roller_cam.yaml", "-o", "{out}", "--points", "64", "-q"],
-                     ["cam", "{ex}/cams/roller_cam.yaml", "-o", "{out}", "--points", "64", "--no-plots", "-q"], None),
-    "gears-fewer-gears": (["gears", "{ex}/gears/shifted_pair.yaml", "-o", "{out}", "-q"],
-                          ["gears", "m.yaml", "-o", "{out}", "-q"],
-                          {"m.yaml": PAIR.replace("  standard_40: {teeth: 40, module: 3}\n", "").replace(
-                              "  standard: {gears: [standard_20, standard_40]}\n", "")}),
-    "arm-no-plots": (["arm", "horn", "-o", "{out}", "--steps", "5"],
-                     ["arm", "horn", "-o", "{out}", "--steps", "5", "--no-plots"], None),
-    "synth-motion-after-path": (["synth", "path", "p.yaml", "-o", "{out}", "-q"],
-                                ["synth", "motion", "m.yaml", "-o", "{out}", "-q"], {"p.yaml": PATH, "m.yaml": MOTION}),
+    "analyze-no-report": (
+        ["analyze", "{ex}/four_bar.yaml", "-o", "{out}", "--steps", "9", "--frames", "2", "-q"],
+        ["analyze", "{ex}/four_bar.yaml", "-o", "{out}", "--steps", "9", "--no-plots", "--no-report", "-q"],
+        None,
+    ),
+    "analyze-no-forces": (
+        ["analyze", "{ex}/dynamics/four_bar_term1.yaml", "-o", "{out}", "--steps", "9", "--no-report", "-q"],
+        ["analyze", "{ex}/four_bar.yaml", "-o", "{out}", "--steps", "9", "--no-report", "-q"],
+        None,
+    ),
+    "cam-no-plots": (
+        ["cam", "{ex}/cams/roller_cam.yaml", "-o", "{out}", "--points", "64", "-q"],
+        ["cam", "{ex}/cams/roller_cam.yaml", "-o", "{out}", "--points", "64", "--no-plots", "-q"],
+        None,
+    ),
+    "gears-fewer-gears": (
+        ["gears", "{ex}/gears/shifted_pair.yaml", "-o", "{out}", "-q"],
+        ["gears", "m.yaml", "-o", "{out}", "-q"],
+        {
+            "m.yaml": PAIR.replace("  standard_40: {teeth: 40, module: 3}\n", "").replace(
+                "  standard: {gears: [standard_20, standard_40]}\n", ""
+            )
+        },
+    ),
+    "arm-no-plots": (
+        ["arm", "horn", "-o", "{out}", "--steps", "5"],
+        ["arm", "horn", "-o", "{out}", "--steps", "5", "--no-plots"],
+        None,
+    ),
+    "synth-motion-after-path": (
+        ["synth", "path", "p.yaml", "-o", "{out}", "-q"],
+        ["synth", "motion", "m.yaml", "-o", "{out}", "-q"],
+        {"p.yaml": PATH, "m.yaml": MOTION},
+    ),
 }
 
 

@@ -45,13 +45,19 @@ EX = _examples()
 #: file kind -> (source file, the command run on the mutant m.<suffix> (with -o out where it writes), weight)
 KINDS = {
     "mechanism": (EX / "four_bar.yaml", ["check", "m.yaml"], 120),
-    "mechanism-analyze": (EX / "dynamics/slider_crank_term2.yaml",
-                          ["analyze", "m.yaml", "-o", "out", "--steps", "8", "--no-plots", "--no-report", "-q"], 80),
+    "mechanism-analyze": (
+        EX / "dynamics/slider_crank_term2.yaml",
+        ["analyze", "m.yaml", "-o", "out", "--steps", "8", "--no-plots", "--no-report", "-q"],
+        80,
+    ),
     "mechanism-json": (BAD / "four_bar.json", ["check", "m.json"], 50),
     "mechanism-masses": (EX / "dynamics/four_bar_term1.yaml", ["check", "m.yaml"], 50),
     "cam": (EX / "cams/roller_cam.yaml", ["cam", "m.yaml", "-o", "out", "--points", "64", "--no-plots", "-q"], 100),
-    "cam-rocker": (EX / "cams/rocker_cam.yaml", ["cam", "m.yaml", "-o", "out", "--points", "64", "--no-plots", "-q"],
-                   50),
+    "cam-rocker": (
+        EX / "cams/rocker_cam.yaml",
+        ["cam", "m.yaml", "-o", "out", "--points", "64", "--no-plots", "-q"],
+        50,
+    ),
     "gears": (EX / "gears/shifted_pair.yaml", ["gears", "m.yaml", "-o", "out", "-q"], 80),
     "gear-trains": (EX / "gears/trains.yaml", ["gears", "m.yaml", "-q"], 80),
     "arm": (EX / "arms/horn_chain.yaml", ["arm", "m.yaml", "-o", "out", "--steps", "5", "--no-plots"], 80),
@@ -72,11 +78,63 @@ def examples_for(kind: str) -> int:
 
 
 #: replacement values: every type and every awkward number
-WEIRD = [None, True, False, "", " ", "abc", "nan", "inf", "-inf", "1e999", "1e308", "-1e308", float("nan"),
-         float("inf"), -float("inf"), 1e308, -1e308, 1e-308, 0, 0.0, -1, -1.5, 1, 2, 3, 7, 10**9, 2**63, 10**400,
-         0.5, [], {}, [1, 2], [1, 2, 3, 4], {"a": 1}, "5 kg", "3 rpm", "2 deg", "-5 mm", "0 mm", "1e308 m",
-         "nan m", "../../x", "/etc/passwd", "x" * 300, "__import__('os').getcwd()", "9**9**9", "t", "sin(t)",
-         "1/0", "ground", "crank", "O2", "rise", "dwell"]
+WEIRD = [
+    None,
+    True,
+    False,
+    "",
+    " ",
+    "abc",
+    "nan",
+    "inf",
+    "-inf",
+    "1e999",
+    "1e308",
+    "-1e308",
+    float("nan"),
+    float("inf"),
+    -float("inf"),
+    1e308,
+    -1e308,
+    1e-308,
+    0,
+    0.0,
+    -1,
+    -1.5,
+    1,
+    2,
+    3,
+    7,
+    10**9,
+    2**63,
+    10**400,
+    0.5,
+    [],
+    {},
+    [1, 2],
+    [1, 2, 3, 4],
+    {"a": 1},
+    "5 kg",
+    "3 rpm",
+    "2 deg",
+    "-5 mm",
+    "0 mm",
+    "1e308 m",
+    "nan m",
+    "../../x",
+    "/etc/passwd",
+    "x" * 300,
+    "__import__('os').getcwd()",
+    "9**9**9",
+    "t",
+    "sin(t)",
+    "1/0",
+    "ground",
+    "crank",
+    "O2",
+    "rise",
+    "dwell",
+]
 DOC_EXTRA = ["zzz", "ground", "coupler", "A", "B", "O4"]
 
 
@@ -121,24 +179,31 @@ def mutate_data(data, draw):
     path = draw(st.sampled_from(paths))
     parent = _get(data, path[:-1])
     key = path[-1]
-    op = draw(st.sampled_from(["delete", "replace", "replace", "replace", "rename-key", "reference", "swap-type",
-                               "scale", "duplicate"]))
+    op = draw(
+        st.sampled_from(
+            ["delete", "replace", "replace", "replace", "rename-key", "reference", "swap-type", "scale", "duplicate"]
+        )
+    )
     value = parent[key]
     if op == "delete":
         del parent[key]
     elif op == "replace":
         parent[key] = copy.deepcopy(draw(st.sampled_from(WEIRD)))
     elif op == "rename-key" and isinstance(parent, dict):
-        new = draw(st.sampled_from([str(key) + "x", str(key)[:-1] or "k", str(key).upper(), "", "../" + str(key),
-                                    "a" * 200]))
+        new = draw(
+            st.sampled_from([str(key) + "x", str(key)[:-1] or "k", str(key).upper(), "", "../" + str(key), "a" * 200])
+        )
         parent[new] = parent.pop(key)
         return f"rename {path} -> {new!r}"
     elif op == "reference":
         names = sorted(set(_strings(data)) | set(DOC_EXTRA))
         parent[key] = draw(st.sampled_from(names))
     elif op == "swap-type":
-        parent[key] = ([value] if not isinstance(value, list) else (value[0] if value else {})) \
-            if draw(st.booleans()) else str(value)
+        parent[key] = (
+            ([value] if not isinstance(value, list) else (value[0] if value else {}))
+            if draw(st.booleans())
+            else str(value)
+        )
     elif op == "scale" and isinstance(value, (int, float)) and not isinstance(value, bool):
         f = draw(st.sampled_from([-1, 0, 1e-12, 1e12, 1e300, 1.5]))
         parent[key] = value * f
@@ -148,7 +213,8 @@ def mutate_data(data, draw):
         parent[key] = copy.deepcopy(draw(st.sampled_from(WEIRD)))
         op = "replace"
     shown = op in ("replace", "reference", "swap-type", "scale") and (
-        key in parent if isinstance(parent, dict) else key < len(parent))
+        key in parent if isinstance(parent, dict) else key < len(parent)
+    )
     return f"{op} {path}" + (f" = {parent[key]!r}"[:120] if shown else "")
 
 
@@ -174,17 +240,37 @@ def mutate_xml(text: str, draw) -> tuple[str, str]:
     if op in ("delete-line", "duplicate-line"):
         i = draw(st.integers(0, len(lines) - 1))
         if op == "delete-line":
-            return "".join(lines[:i] + lines[i + 1:]), f"delete line {i + 1}: {lines[i].strip()[:80]}"
-        return "".join(lines[:i + 1] + lines[i:]), f"duplicate line {i + 1}: {lines[i].strip()[:80]}"
+            return "".join(lines[:i] + lines[i + 1 :]), f"delete line {i + 1}: {lines[i].strip()[:80]}"
+        return "".join(lines[: i + 1] + lines[i:]), f"duplicate line {i + 1}: {lines[i].strip()[:80]}"
     attrs = list(_ATTR.finditer(text))
     m = draw(st.sampled_from(attrs))
     if op == "reference":
         names = sorted({a.group(2) for a in attrs if a.group(1) in ("link", "name")} | {"nowhere"})
         new = draw(st.sampled_from(names))
     else:
-        new = draw(st.sampled_from(["", "nan", "inf", "-1", "0", "1e308", "-1e308", "abc", "1 2", "1 2 3 4",
-                                    "nan nan nan", "1e308 0 0", "0 0 0", "&amp;", "x" * 300, "1e999"]))
-    return text[:m.start(2)] + new + text[m.end(2):], f"{m.group(1)}={m.group(2)!r} -> {new!r}"
+        new = draw(
+            st.sampled_from(
+                [
+                    "",
+                    "nan",
+                    "inf",
+                    "-1",
+                    "0",
+                    "1e308",
+                    "-1e308",
+                    "abc",
+                    "1 2",
+                    "1 2 3 4",
+                    "nan nan nan",
+                    "1e308 0 0",
+                    "0 0 0",
+                    "&amp;",
+                    "x" * 300,
+                    "1e999",
+                ]
+            )
+        )
+    return text[: m.start(2)] + new + text[m.end(2) :], f"{m.group(1)}={m.group(2)!r} -> {new!r}"
 
 
 def make_mutant(kind: str, draw) -> tuple[str, list]:
@@ -254,8 +340,11 @@ def run_mutant(kind: str, text: str, ops: list) -> str | None:
         problems.append("traceback")
     if "internal error" in err.lower():
         problems.append("internal error")
-    outside = sorted(p for p in set(before) | set(after)
-                     if before.get(p) != after.get(p) and not p.startswith("w/out/") and p != "w/out")
+    outside = sorted(
+        p
+        for p in set(before) | set(after)
+        if before.get(p) != after.get(p) and not p.startswith("w/out/") and p != "w/out"
+    )
     if outside:
         problems.append(f"written outside -o: {outside}")
     if not problems:
@@ -272,8 +361,14 @@ def _record(kind, text, ops, why):
 def fuzz_kind(kind: str):
     """The hypothesis test body for one file kind."""
 
-    @settings(max_examples=examples_for(kind), deadline=None, derandomize=SEED is None, database=None,
-              suppress_health_check=list(HealthCheck), print_blob=False)
+    @settings(
+        max_examples=examples_for(kind),
+        deadline=None,
+        derandomize=SEED is None,
+        database=None,
+        suppress_health_check=list(HealthCheck),
+        print_blob=False,
+    )
     @given(st.data())
     def run(data):
         text, ops = make_mutant(kind, data.draw)
