@@ -60,7 +60,7 @@ def sweep_size(plan, chunk_size: int, workers: int) -> dict:
     """The size of a sweep before it runs: designs, chunks, bytes of results, memory, estimated seconds."""
     columns = len(plan.parameters) + len(plan.metrics) + 3  # + design, passes, pareto_candidate
     result_bytes = 8.0 * plan.n_designs * columns
-    per_task = 8.0 * 20 * chunk_size * plan.angles  # (designs, angles) working arrays
+    per_task = 8.0 * 20 * min(chunk_size, plan.n_designs) * plan.angles  # (designs, angles) working arrays
     lhs = 8.0 * plan.n_base * len(plan.parameters) if plan.method == "lhs" else 0.0
     front = result_bytes if plan.objectives else 0.0  # worst case: every design a candidate
     rate = NOMINAL_RATE * 72.0 / max(plan.angles, 1) * max(workers, 1)
