@@ -12,7 +12,9 @@ Problems
 
 Solvers
 -------
-* kinematica ``simulate`` (augmented DAE + projection, DOP853), ``simulate_one_dof``
+* kinematica ``simulate``, the public entry as a user calls it (its automatic choice: minimal
+  coordinates, compiled, on the four-bar; the DAE on Andrews' file, which has no driver), and
+  ``simulate(method="dae")`` (augmented DAE + projection, DOP853: the old default), ``simulate_one_dof``
   (Eksergian, DOP853 via solve_ivp), ``sim_fast.simulate_four_bar_fast`` (compiled
   closed-form four-bar kernel + compiled DOP853; four-bars only) and
   ``sim_fast.simulate_tabulated`` (Eksergian coefficients as Fourier series over one turn of
@@ -350,9 +352,21 @@ def main(argv=None):
     for rtol in (1e-10,) if quick else (1e-8, 1e-10):
         w, r = timed(lambda rtol=rtol: simulate_one_dof(fb, 2.0, effort=1.0, rtol=rtol, atol=rtol * 1e-2))
         row(P, f"kinematica simulate_one_dof rtol={rtol:g}", w, abs(r.theta[-1] - ref))
+    simulate(fb, 0.01, efforts={"crank": 1.0})  # compile (cached on disk)
+    for rtol in (1e-10,) if quick else (1e-8, 1e-10, 1e-12):
+        w, r = timed(lambda rtol=rtol: simulate(fb, 2.0, efforts={"crank": 1.0}, rtol=rtol, atol=rtol * 1e-2), repeat=5)
+        row(P, f"kinematica simulate rtol={rtol:g}", w, abs(r.body_state("crank")["angle"][-1] - ref), r.formulation)
     for rtol in (1e-8,) if quick else (1e-8, 1e-10):
-        w, r = timed(lambda rtol=rtol: simulate(fb, 2.0, efforts={"crank": 1.0}, rtol=rtol, atol=rtol * 1e-2))
-        row(P, f"kinematica simulate rtol={rtol:g}", w, abs(r.body_state("crank")["angle"][-1] - ref))
+        w, r = timed(
+            lambda rtol=rtol: simulate(fb, 2.0, efforts={"crank": 1.0}, rtol=rtol, atol=rtol * 1e-2, method="dae")
+        )
+        row(
+            P,
+            f"kinematica simulate method=dae rtol={rtol:g}",
+            w,
+            abs(r.body_state("crank")["angle"][-1] - ref),
+            "the old default",
+        )
     model = describe(fb, {"crank": 1.0})
     try:
         for h in (1e-3,) if quick else (1e-3, 1e-4):
@@ -379,7 +393,7 @@ def main(argv=None):
     P = "Andrews 0.03 s"
     for rtol in (1e-7,) if quick else (1e-7, 1e-9):
         w, r = timed(lambda rtol=rtol: simulate(an, 0.03, rtol=rtol, atol=1e-13))
-        row(P, f"kinematica simulate rtol={rtol:g}", w, aerr(r.q[-1, 2::3]))
+        row(P, f"kinematica simulate rtol={rtol:g}", w, aerr(r.q[-1, 2::3]), f"{r.formulation} (no driver)")
     # the minimal-coordinate paths need the coordinate: a driver at O (beta), its effort 0
     spec = an.spec.model_dump(mode="json")
     spec["drivers"] = {
@@ -390,6 +404,15 @@ def main(argv=None):
     def one_dof_err(theta):
         return aerr(pose(md, theta)[2::3])
 
+    for rtol in (1e-10,) if quick else (1e-8, 1e-10, 1e-12):
+        w, r = timed(lambda rtol=rtol: simulate(md, 0.03, rtol=rtol, atol=rtol * 1e-2, t_eval=[0.0, 0.03]))
+        row(
+            P,
+            f"kinematica simulate rtol={rtol:g} (+ driver beta)",
+            w,
+            aerr(r.q[-1, 2::3]),
+            f"{r.formulation}, tabulates per call",
+        )
     for rtol in (1e-9,) if quick else (1e-9, 1e-11):
         w, r = timed(lambda rtol=rtol: simulate_one_dof(md, 0.03, rtol=rtol, atol=1e-13))
         row(P, f"kinematica simulate_one_dof rtol={rtol:g}", w, one_dof_err(r.theta[-1]), "driver beta added")

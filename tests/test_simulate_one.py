@@ -183,6 +183,18 @@ def test_auto_falls_back_to_the_dae_and_says_why():
     assert r.formulation == "dae" and "function" in r.message
     r = simulate(seeds_four_bar(), 0.01, efforts={"crank": 1.0})  # a change-point four-bar
     assert r.formulation == "dae" and "change point" in r.message
+    two = {
+        "name": "double pendulum, one driver",
+        "bodies": {"upper": {"mass": 1.0, "inertia": 0.1, "cg": [0.5, 0.0]}, "lower": {"mass": 1.0, "inertia": 0.1}},
+        "joints": {
+            "O": {"type": "revolute", "links": ["ground", "upper"], "at": [0, 0]},
+            "P": {"type": "revolute", "links": ["upper", "lower"], "at": [1, 0]},
+        },
+        "drivers": {"d": {"type": "angle", "joint": "O", "motion": {"type": "constant_speed", "speed": 1.0}}},
+        "gravity": ["0 m/s^2", "-9.81 m/s^2"],
+    }
+    r = simulate(compile_mechanism(spec_from_data(two)), 0.05, efforts={"d": 0.5})
+    assert r.success and r.formulation == "dae" and "degrees of freedom" in r.message
     r = simulate(m, 0.01, method="RK45")  # legacy: an integrator name means the DAE with it
     assert r.formulation == "dae" and r.method == "RK45"
     with pytest.raises(SimulationError, match="unknown integrator"):

@@ -686,9 +686,9 @@ def _minimal_unsupported(mech, efforts, q0, qd0, prescribed, events, stabilisati
     try:
         v = float(e)
     except (TypeError, ValueError):
-        return None  # the DAE path says what is wrong with it
+        return f"the effort of {d.name!r} is not a number"  # the DAE path says what is wrong with it
     if not math.isfinite(v):
-        return None
+        return f"the effort of {d.name!r} is not finite"
     return None
 
 
@@ -731,7 +731,10 @@ def _check_one_turn(mech: Mechanism):
     from ..kinematics.sweep import solve_positions
 
     th0 = float(mech.sketch_driver_values()[0])
-    kin = solve_positions(mech, th0 + 2 * math.pi * np.arange(257) / 256)
+    try:
+        kin = solve_positions(mech, th0 + 2 * math.pi * np.arange(257) / 256)
+    except KinematicaError as e:  # e.g. more degrees of freedom than drivers
+        raise UnsupportedError(f"its driver does not fix its pose ({e})") from None
     if not (np.all(np.isfinite(kin.q)) and np.all(np.isfinite(kin.qd)) and np.all(np.isfinite(kin.qdd))):
         raise UnsupportedError("the mechanism cannot be assembled over the whole turn of its driver")
     if kin.passages:
