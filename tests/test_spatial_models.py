@@ -152,4 +152,4 @@ def test_arm_file_errors_have_lines(tmp_path):
     )
     with pytest.raises(MechanismFileError) as e:
         load_urdf(u)
-    assert "branches" in str(e.value) and "'floating' is not supported" in str(e.value)
+    assert "'floating' is not supported" in str(e.value) and "j2" in str(e.value)  # trees load; floating does not

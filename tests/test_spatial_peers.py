@@ -10,7 +10,6 @@ import pinocchio as pin
 import pytest
 import roboticstoolbox as rtb
 
-from kinematica.errors import MechanismFileError
 from kinematica.spatial import (
     forward_dynamics,
     frame_placement,
@@ -267,14 +266,123 @@ def test_unknown_frame_names_the_choices(ur5_path):
     assert ch.with_gravity((0, 0, -1.62)).frame_names == ch.frame_names == ch.with_payload(1.0).frame_names
 
 
-def test_moving_joints_that_branch_are_still_refused_naming_the_link(tmp_path):
-    links = [("a", _inertial(1.0, I=(1, 1, 1, 0, 0, 0))), ("b", _inertial(1.0, I=(1, 1, 1, 0, 0, 0)))]
-    links.append(("c", _inertial(1.0, I=(1, 1, 1, 0, 0, 0))))
-    joints = [
-        ("j1", "revolute", "a", "b", (0, 0, 0), (0, 0, 0), (0, 0, 1)),
-        ("j2", "prismatic", "a", "c", (0, 0, 0), (0, 0, 0), (0, 0, 1)),
-    ]
-    path = tmp_path / "fork.urdf"
-    path.write_text(_urdf("fork", links, joints))
-    with pytest.raises(MechanismFileError, match=r"link\.a: the chain branches here \(moving joints j1, j2\)"):
-        load_urdf(path)
+PANDA_LINKS = [  # franka_description's Panda; masses, centres and inertias identified by Gaz et al. (2019)
+    ("panda_link0", _inertial(2.9, (-0.025566, -2.88e-05, 0.057332), I=(0.00782, 0.0109, 0.0102, 0, 0, 0))),
+    (
+        "panda_link1",
+        _inertial(
+            4.970684, (0.003875, 0.002081, -0.04762), I=(0.70337, 0.70661, 0.0091170, -0.000139, 0.019169, 0.0067720)
+        ),
+    ),
+    (
+        "panda_link2",
+        _inertial(
+            0.646926, (-0.003141, -0.02872, 0.003495), I=(0.0079620, 0.028110, 0.025995, -0.003925, 0.000704, 0.010254)
+        ),
+    ),
+    (
+        "panda_link3",
+        _inertial(
+            3.228604, (0.027518, 0.039252, -0.066502), I=(0.037242, 0.036155, 0.010830, -0.004761, -0.012805, -0.011396)
+        ),
+    ),
+    (
+        "panda_link4",
+        _inertial(
+            3.587895, (-0.05317, 0.104419, 0.027454), I=(0.025853, 0.019552, 0.028323, 0.007796, 0.008641, -0.001332)
+        ),
+    ),
+    (
+        "panda_link5",
+        _inertial(
+            1.225946, (-0.011953, 0.041065, -0.038437), I=(0.035549, 0.029474, 0.008627, -0.002117, 0.000229, -0.004037)
+        ),
+    ),
+    (
+        "panda_link6",
+        _inertial(
+            1.666555,
+            (0.060149, -0.014117, -0.010517),
+            I=(0.0019640, 0.0043540, 0.0054330, 0.000109, 0.000341, -0.001158),
+        ),
+    ),
+    (
+        "panda_link7",
+        _inertial(
+            0.735522,
+            (0.010517, -0.004252, 0.061597),
+            I=(0.012516, 0.010027, 0.0048150, -0.000428, -0.000741, -0.001196),
+        ),
+    ),
+    ("panda_link8", None),
+    ("panda_hand", _inertial(0.73, (-0.01, 0.0, 0.03), I=(0.001, 0.0025, 0.0017, 0, 0, 0))),
+    ("panda_leftfinger", _inertial(0.015, (0.0, 0.01, 0.02), I=(2.375e-6, 2.375e-6, 7.5e-7, 0, 0, 0))),
+    ("panda_rightfinger", _inertial(0.015, (0.0, -0.01, 0.02), I=(2.375e-6, 2.375e-6, 7.5e-7, 0, 0, 0))),
+    ("panda_hand_tcp", None),
+]
+_P = 1.5707963267948966
+PANDA_JOINTS = [
+    ("panda_joint1", "revolute", "panda_link0", "panda_link1", (0, 0, 0.333), (0, 0, 0), (0, 0, 1)),
+    ("panda_joint2", "revolute", "panda_link1", "panda_link2", (0, 0, 0), (-_P, 0, 0), (0, 0, 1)),
+    ("panda_joint3", "revolute", "panda_link2", "panda_link3", (0, -0.316, 0), (_P, 0, 0), (0, 0, 1)),
+    ("panda_joint4", "revolute", "panda_link3", "panda_link4", (0.0825, 0, 0), (_P, 0, 0), (0, 0, 1)),
+    ("panda_joint5", "revolute", "panda_link4", "panda_link5", (-0.0825, 0.384, 0), (-_P, 0, 0), (0, 0, 1)),
+    ("panda_joint6", "revolute", "panda_link5", "panda_link6", (0, 0, 0), (_P, 0, 0), (0, 0, 1)),
+    ("panda_joint7", "revolute", "panda_link6", "panda_link7", (0.088, 0, 0), (_P, 0, 0), (0, 0, 1)),
+    ("panda_joint8", "fixed", "panda_link7", "panda_link8", (0, 0, 0.107), (0, 0, 0), None),
+    ("panda_hand_joint", "fixed", "panda_link8", "panda_hand", (0, 0, 0), (0, 0, -0.7853981633974483), None),
+    ("panda_finger_joint1", "prismatic", "panda_hand", "panda_leftfinger", (0, 0, 0.0584), (0, 0, 0), (0, 1, 0)),
+    ("panda_finger_joint2", "prismatic", "panda_hand", "panda_rightfinger", (0, 0, 0.0584), (0, 0, 0), (0, -1, 0)),
+    ("panda_hand_tcp_joint", "fixed", "panda_hand", "panda_hand_tcp", (0, 0, 0.1034), (0, 0, 0), None),
+]
+
+
+def test_panda_with_two_fingers_is_a_tree_and_matches_pinocchio(tmp_path):
+    """Seven revolute joints and two prismatic fingers on the hand: RNEA, CRBA, ABA against Pinocchio's parser."""
+    path = tmp_path / "panda.urdf"
+    path.write_text(_urdf("panda", PANDA_LINKS, PANDA_JOINTS))
+    ch, model = _against_pinocchio(path)
+    assert ch.n == 9 and not ch.is_chain and ch.parents == (-1, 0, 1, 2, 3, 4, 5, 6, 6)
+    assert ch.joint_names[7:] == ("panda_finger_joint1", "panda_finger_joint2")
+    q = rng.uniform(-1, 1, (12, 9))
+    M = mass_matrix(ch, q)
+    assert np.abs(M[:, 7, 8]).max() == 0.0  # the fingers are on different branches: no coupling
+    assert np.all(np.linalg.eigvalsh(M) > 0)
+    # every link's and frame's placement and Jacobian: a finger's moves with joints 1-7 and its own only
+    data = model.createData()
+    qp = _pin_q(model, ch, q)
+    perm = [model.joints[model.getJointId(nm)].idx_v for nm in ch.joint_names]
+    for name in ("panda_leftfinger", "panda_rightfinger", "panda_hand_tcp", "panda_link4"):
+        T, J = frame_placement(ch, q, name), jacobian(ch, q, name)
+        fid = model.getFrameId(name)
+        for k in range(len(q)):
+            pin.framesForwardKinematics(model, data, qp[k])
+            assert np.abs(T[k] - data.oMf[fid].homogeneous).max() < 1e-12, name
+            Jp = pin.computeFrameJacobian(model, data, qp[k], fid, pin.LOCAL_WORLD_ALIGNED)[:, perm]
+            assert np.abs(J[k] - Jp).max() < 1e-12, name
+    assert np.abs(jacobian(ch, q, "panda_leftfinger")[..., 8]).max() == 0.0
+    # the tree through the same identities as the chains: RNEA = M qdd + C qd + g, ABA inverts RNEA
+    qd, qdd = rng.normal(size=(2, 12, 9))
+    tau = inverse_dynamics(ch, q, qd, qdd)
+    b = inverse_dynamics(ch, q, qd, np.zeros_like(qdd))
+    assert _rel(tau, b + np.einsum("nij,nj->ni", M, qdd)) < 1e-12
+    assert _rel(forward_dynamics(ch, q, qd, tau), qdd) < 1e-9
+    assert _rel(forward_dynamics(ch, q, qd, tau, method="mass_matrix"), qdd) < 1e-9
+    # a large batch goes through the parallel kernels and agrees with the small one
+    qb = rng.uniform(-1, 1, (25_000, 9))
+    big = inverse_dynamics(ch, qb, qb, qb)
+    assert _rel(big[:50], inverse_dynamics(ch, qb[:50], qb[:50], qb[:50])) < 1e-13
+
+
+def test_a_tree_from_parents_and_bad_parents_are_named():
+    from kinematica.spatial import ArmModelError, build_chain
+    from kinematica.spatial.model import Joint, _ro
+
+    def j(name, z):
+        return Joint(name, "revolute", _ro(trans(0.1, 0.0, z)), _ro([0.0, 1.0, 0.0]), _ro(np.eye(4)))
+
+    lk = [link(f"l{i}", [rigid_body(1.0, (0.2, 0, 0), (0.01, 0.02, 0.03))]) for i in range(3)]
+    tree = build_chain([j("a", 0.0), j("b", 0.1), j("c", -0.1)], lk, parents=[-1, 0, 0])
+    assert tree.parents == (-1, 0, 0) and tree.with_payload(1.0).parents == (-1, 0, 0)
+    with pytest.raises(ArmModelError, match=r"joints\.c\.parent: expected a link index in -1\.\.1"):
+        build_chain([j("a", 0.0), j("b", 0.1), j("c", -0.1)], lk, parents=[-1, 0, 2])

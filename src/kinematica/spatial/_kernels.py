@@ -5,8 +5,10 @@ and flat state arrays of shape ``(N, n)``; it loops over the states inside numba
 chunks, each with its own workspace), so no Python runs per state.
 
 Conventions (Featherstone, *Rigid Body Dynamics Algorithms*, 2008): every body has a frame at
-its joint, the *joint frame*; ``Rp[i]``, ``pp[i]`` place joint i's frame at q = 0 in its parent's
-joint frame (orientation, m; origin, m); the joint moves about or along the unit ``axis[i]`` of
+its joint, the *joint frame*; ``parent[i]`` is the body that joint i is mounted on (``-1``: the
+base; always ``parent[i] < i``, so a chain has ``parent[i] = i - 1`` and a tree any earlier body);
+``Rp[i]``, ``pp[i]`` place joint i's frame at q = 0 in its parent's joint frame (orientation, m;
+origin, m); the joint moves about or along the unit ``axis[i]`` of
 its own frame (``kind`` 0: revolute, 1: prismatic).  Spatial motion vectors are ``[ω; v]`` and
 force vectors ``[n; f]``, both in body coordinates; the body's inertia about its frame origin is
 ``mass[i]`` (kg), ``h[i] = m c`` (kg m) and ``Io[i]`` (kg m², about the origin).  Gravity enters
@@ -85,12 +87,13 @@ def _force_to_parent(R, r, n, f, acc_n, acc_f):
 
 
 @njit(cache=True)
-def _rnea_one(Rp, pp, axis, kind, mass, h, Io, grav, q, qd, qdd, tau, R, r, w, v, aw, av, fn, ff):
+def _rnea_one(Rp, pp, axis, kind, mass, h, Io, parent, grav, q, qd, qdd, tau, R, r, w, v, aw, av, fn, ff):
     n = q.shape[0]
     # forward pass: velocities and accelerations of every body, in its own frame
     for i in range(n):
         _joint_transform(Rp[i], pp[i], axis[i], kind[i], q[i], R[i], r[i])
-        if i == 0:
+        p = parent[i]
+        if p < 0:
             for a in range(3):
                 w[i, a] = 0.0
                 v[i, a] = 0.0
@@ -99,8 +102,8 @@ def _rnea_one(Rp, pp, axis, kind, mass, h, Io, grav, q, qd, qdd, tau, R, r, w, v
                 aw[i, a] = 0.0
                 av[i, a] = -(R[i, 0, a] * grav[0] + R[i, 1, a] * grav[1] + R[i, 2, a] * grav[2])
         else:
-            _motion_to_child(R[i], r[i], w[i - 1], v[i - 1], w[i], v[i])
-            _motion_to_child(R[i], r[i], aw[i - 1], av[i - 1], aw[i], av[i])
+            _motion_to_child(R[i], r[i], w[p], v[p], w[i], v[i])
+            _motion_to_child(R[i], r[i], aw[p], av[p], aw[i], av[i])
         ax0, ax1, ax2 = axis[i, 0], axis[i, 1], axis[i, 2]
         qdi = qd[i]
         if kind[i] == 0:
@@ -164,13 +167,12 @@ def _rnea_one(Rp, pp, axis, kind, mass, h, Io, grav, q, qd, qdd, tau, R, r, w, v
             tau[i] = axis[i, 0] * fn[i, 0] + axis[i, 1] * fn[i, 1] + axis[i, 2] * fn[i, 2]
         else:
             tau[i] = axis[i, 0] * ff[i, 0] + axis[i, 1] * ff[i, 1] + axis[i, 2] * ff[i, 2]
-        if i > 0:
-            _force_to_parent(R[i], r[i], fn[i], ff[i], fn[i - 1], ff[i - 1])
+        if parent[i] >= 0:
+            _force_to_parent(R[i], r[i], fn[i], ff[i], fn[parent[i]], ff[parent[i]])
 
 
-@njit(cache=True, parallel=True)
-def rnea_batch(Rp, pp, axis, kind, mass, h, Io, grav, q, qd, qdd, tau):
-    """Inverse dynamics (recursive Newton–Euler) of N states: fills tau, shape (N, n)."""
+def _rnea_batch_loop(Rp, pp, axis, kind, mass, h, Io, parent, grav, q, qd, qdd, tau):
+    """Inverse dynamics (recursive Newton–Euler) of N states, chains and trees: fills tau, shape (N, n)."""
     N, n = q.shape
     nchunk = (N + _CHUNK - 1) // _CHUNK
     for c in prange(nchunk):
@@ -183,11 +185,17 @@ def rnea_batch(Rp, pp, axis, kind, mass, h, Io, grav, q, qd, qdd, tau):
         fn = np.empty((n, 3), dtype=q.dtype)
         ff = np.empty((n, 3), dtype=q.dtype)
         for k in range(c * _CHUNK, min(N, (c + 1) * _CHUNK)):
-            _rnea_one(Rp, pp, axis, kind, mass, h, Io, grav, q[k], qd[k], qdd[k], tau[k], R, r, w, v, aw, av, fn, ff)
+            _rnea_one(
+                Rp, pp, axis, kind, mass, h, Io, parent, grav, q[k], qd[k], qdd[k], tau[k], R, r, w, v, aw, av, fn, ff
+            )
+
+
+rnea_batch = njit(cache=True, parallel=True)(_rnea_batch_loop)
+rnea_serial = njit(cache=True)(_rnea_batch_loop)  # inverse dynamics (generic RNEA), small batches
 
 
 @njit(cache=True)
-def _crba_one(Rp, pp, axis, kind, mass, h, Io, q, M, R, r, cm, ch, cI, Fn, Ff, hr):
+def _crba_one(Rp, pp, axis, kind, mass, h, Io, parent, q, M, R, r, cm, ch, cI, Fn, Ff, hr):
     n = q.shape[0]
     for i in range(n):
         _joint_transform(Rp[i], pp[i], axis[i], kind[i], q[i], R[i], r[i])
@@ -196,8 +204,14 @@ def _crba_one(Rp, pp, axis, kind, mass, h, Io, q, M, R, r, cm, ch, cI, Fn, Ff, h
             ch[i, a] = h[i, a]
             for b in range(3):
                 cI[i, a, b] = Io[i, a, b]
+    for i in range(n):
+        for j in range(n):
+            M[i, j] = 0.0 * q[0]  # bodies on other branches do not couple
     # composite inertias, leaf to root: I_parent += X^T I_child X
-    for i in range(n - 1, 0, -1):
+    for i in range(n - 1, -1, -1):
+        p = parent[i]
+        if p < 0:
+            continue
         Ri = R[i]
         ri = r[i]
         m = cm[i]
@@ -210,7 +224,7 @@ def _crba_one(Rp, pp, axis, kind, mass, h, Io, q, M, R, r, cm, ch, cI, Fn, Ff, h
                 for c in range(3):
                     for d in range(3):
                         s += Ri[a, c] * cI[i, c, d] * Ri[b, d]
-                cI[i - 1, a, b] += s
+                cI[p, a, b] += s
         # - [hr]x [r]x - [r]x [hr]x - m [r]x^2 ; [x]x[y]x = y x^T - (x.y) 1
         hdr = hr[0] * ri[0] + hr[1] * ri[1] + hr[2] * ri[2]
         rr = ri[0] * ri[0] + ri[1] * ri[1] + ri[2] * ri[2]
@@ -219,10 +233,10 @@ def _crba_one(Rp, pp, axis, kind, mass, h, Io, q, M, R, r, cm, ch, cI, Fn, Ff, h
                 val = -(ri[a] * hr[b] + hr[a] * ri[b]) - m * ri[a] * ri[b]
                 if a == b:
                     val += 2.0 * hdr + m * rr
-                cI[i - 1, a, b] += val
-        cm[i - 1] += m
+                cI[p, a, b] += val
+        cm[p] += m
         for a in range(3):
-            ch[i - 1, a] += hr[a] + m * ri[a]
+            ch[p, a] += hr[a] + m * ri[a]
     # columns: F = Ic S, passed down the chain
     for i in range(n):
         ax0, ax1, ax2 = axis[i, 0], axis[i, 1], axis[i, 2]
@@ -250,7 +264,7 @@ def _crba_one(Rp, pp, axis, kind, mass, h, Io, q, M, R, r, cm, ch, cI, Fn, Ff, h
                 val = axis[j, 0] * Ff[0] + axis[j, 1] * Ff[1] + axis[j, 2] * Ff[2]
             M[i, j] = val
             M[j, i] = val
-            if j == 0:
+            if parent[j] < 0:
                 break
             tn0, tn1, tn2 = Fn[0], Fn[1], Fn[2]
             tf0, tf1, tf2 = Ff[0], Ff[1], Ff[2]
@@ -266,10 +280,10 @@ def _crba_one(Rp, pp, axis, kind, mass, h, Io, q, M, R, r, cm, ch, cI, Fn, Ff, h
             Ff[0] = Rf0
             Ff[1] = Rf1
             Ff[2] = Rf2
-            j -= 1
+            j = parent[j]
 
 
-def _crba_batch_loop(Rp, pp, axis, kind, mass, h, Io, q, M):
+def _crba_batch_loop(Rp, pp, axis, kind, mass, h, Io, parent, q, M):
     """Joint-space mass matrices (composite rigid body algorithm): fills M, shape (N, n, n)."""
     N, n = q.shape
     nchunk = (N + _CHUNK - 1) // _CHUNK
@@ -283,7 +297,7 @@ def _crba_batch_loop(Rp, pp, axis, kind, mass, h, Io, q, M):
         Ff = np.empty(3, dtype=q.dtype)
         hr = np.empty(3, dtype=q.dtype)
         for k in range(c * _CHUNK, min(N, (c + 1) * _CHUNK)):
-            _crba_one(Rp, pp, axis, kind, mass, h, Io, q[k], M[k], R, r, cm, ch, cI, Fn, Ff, hr)
+            _crba_one(Rp, pp, axis, kind, mass, h, Io, parent, q[k], M[k], R, r, cm, ch, cI, Fn, Ff, hr)
 
 
 crba_batch = njit(cache=True, parallel=True)(_crba_batch_loop)
@@ -311,7 +325,34 @@ def _xmat(R, r, X):
 
 @njit(cache=True)
 def _aba_one(
-    Rp, pp, axis, kind, mass, h, Io, grav, q, qd, tau, qdd, R, r, X, S, V, Cb, IA, pA, U, D, u, A, tmp6, tmp66, Ia
+    Rp,
+    pp,
+    axis,
+    kind,
+    mass,
+    h,
+    Io,
+    parent,
+    grav,
+    q,
+    qd,
+    tau,
+    qdd,
+    R,
+    r,
+    X,
+    S,
+    V,
+    Cb,
+    IA,
+    pA,
+    U,
+    D,
+    u,
+    A,
+    tmp6,
+    tmp66,
+    Ia,
 ):
     n = q.shape[0]
     for i in range(n):
@@ -344,9 +385,9 @@ def _aba_one(
         # velocity
         for a in range(6):
             s = 0.0 * q[0]
-            if i > 0:
+            if parent[i] >= 0:
                 for b in range(6):
-                    s += X[i, a, b] * V[i - 1, b]
+                    s += X[i, a, b] * V[parent[i], b]
             V[i, a] = s + S[i, a] * qd[i]
         # Cb = v x (S qd)
         w0, w1, w2 = V[i, 0], V[i, 1], V[i, 2]
@@ -382,7 +423,8 @@ def _aba_one(
             sp += S[i, a] * pA[i, a]
         D[i] = d
         u[i] = tau[i] - sp
-        if i > 0:
+        p = parent[i]
+        if p >= 0:
             for a in range(6):
                 for b in range(6):
                     Ia[a, b] = IA[i, a, b] - U[i, a] * U[i, b] / d
@@ -403,17 +445,17 @@ def _aba_one(
                     s = 0.0 * q[0]
                     for c in range(6):
                         s += X[i, c, a] * tmp66[c, b]
-                    IA[i - 1, a, b] += s
+                    IA[p, a, b] += s
                 s = 0.0 * q[0]
                 for c in range(6):
                     s += X[i, c, a] * tmp6[c]
-                pA[i - 1, a] += s
+                pA[p, a] += s
     for i in range(n):
         for a in range(6):
             s = Cb[i, a]
-            if i > 0:
+            if parent[i] >= 0:
                 for b in range(6):
-                    s += X[i, a, b] * A[i - 1, b]
+                    s += X[i, a, b] * A[parent[i], b]
             else:
                 # base acceleration [0; -g] in frame 0
                 if a >= 3:
@@ -427,7 +469,7 @@ def _aba_one(
             A[i, a] = tmp6[a] + S[i, a] * qdd[i]
 
 
-def _aba_batch_loop(Rp, pp, axis, kind, mass, h, Io, grav, q, qd, tau, qdd):
+def _aba_batch_loop(Rp, pp, axis, kind, mass, h, Io, parent, grav, q, qd, tau, qdd):
     """Forward dynamics (articulated body algorithm) of N states: fills qdd, shape (N, n)."""
     N, n = q.shape
     nchunk = (N + _CHUNK - 1) // _CHUNK
@@ -456,6 +498,7 @@ def _aba_batch_loop(Rp, pp, axis, kind, mass, h, Io, grav, q, qd, tau, qdd):
                 mass,
                 h,
                 Io,
+                parent,
                 grav,
                 q[k],
                 qd[k],

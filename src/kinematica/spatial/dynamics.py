@@ -50,9 +50,16 @@ def _gravity(chain, gravity):
 
 def _rnea(chain, q, qd, qdd, grav):
     tau = np.empty_like(q)
-    kernel = K.rnea_z_batch if len(q) >= K.PARALLEL_MIN else K.rnea_z_serial
+    big = len(q) >= K.PARALLEL_MIN
     # the chain's private writeable copies and a writeable gravity: read-only arrays compile slower
-    kernel(*chain.arrays.rnea_args(), np.array(grav, dtype=float), q, qd, qdd, tau)
+    if chain.arrays.is_chain:
+        (K.rnea_z_batch if big else K.rnea_z_serial)(
+            *chain.arrays.rnea_args(), np.array(grav, dtype=float), q, qd, qdd, tau
+        )
+    else:  # a tree: the generic kernel follows the parents
+        (K.rnea_batch if big else K.rnea_serial)(
+            *chain.arrays.kernel_args(), np.array(grav, dtype=float), q, qd, qdd, tau
+        )
     return tau
 
 

@@ -50,9 +50,11 @@ def _frames(chain, q):
     N, n = q.shape
     J = np.empty((N, n, 4, 4))
     L = np.empty((N, n, 4, 4))
-    R = np.broadcast_to(np.eye(3), (N, 3, 3))
-    p = np.zeros((N, 3))
+    R0 = np.broadcast_to(np.eye(3), (N, 3, 3))
+    p0 = np.zeros((N, 3))
     for i in range(n):
+        par = a.parent[i]
+        R, p = (R0, p0) if par < 0 else (J[:, par, :3, :3], J[:, par, :3, 3])
         if a.kind[i] == 0:
             Ri = np.einsum("ab,nbc->nac", a.Rp[i], _rodrigues(a.axis[i], q[:, i]))
             ri = np.broadcast_to(a.pp[i], (N, 3))
@@ -178,7 +180,7 @@ def _jac(chain, Jf, L, k, p):
     if k < 0:
         return Jm  # fixed on the base
     P = np.einsum("nab,b->na", L[:, k, :3, :3], p) + L[:, k, :3, 3]
-    for j in range(k + 1):
+    for j in chain.ancestors(k):  # the joints that move link k
         z = Jf[:, j, :3, :3] @ chain.arrays.axis[j]
         if chain.arrays.kind[j] == 0:
             Jm[:, :3, j] = np.cross(z, P - Jf[:, j, :3, 3])
@@ -275,7 +277,7 @@ def point_kinematics(chain: SerialChain, q, qd, qdd=None, link=-1, point=(0.0, 0
     vo = np.zeros((N, 3))
     ao = np.zeros((N, 3))
     o_prev = np.zeros((N, 3))
-    for i in range(k + 1):
+    for i in chain.ancestors(k) if k >= 0 else ():
         o = Jf[:, i, :3, 3]
         z = Jf[:, i, :3, :3] @ a.axis[i]
         d = o - o_prev

@@ -333,7 +333,8 @@ class ChainArrays:
     every joint frame is turned so that its z axis is the joint axis, so ``axis`` (n, 3) is all
     ``(0, 0, 1)``; ``kind`` (n,) 0 revolute / 1 prismatic; ``mass`` (n,) kg; ``h`` (n, 3) first
     moments m c, kg m; ``Io`` (n, 3, 3) inertia about the joint-frame origin, kg m²;
-    ``B`` (n, 4, 4) link frame in joint frame; ``gravity`` (3,) m/s², world.
+    ``B`` (n, 4, 4) link frame in joint frame; ``gravity`` (3,) m/s², world; ``parent`` (n,) the
+    link each joint is mounted on (−1: the base; ``parent[i] < i``; ``i − 1`` along a chain).
 
     The public fields are read-only.  The compiled kernels get private *writeable*, C-contiguous
     copies of the same arrays, made once when the chain is built (:meth:`kernel_args`): numba
@@ -350,29 +351,40 @@ class ChainArrays:
     Io: np.ndarray
     B: np.ndarray
     gravity: np.ndarray
+    parent: np.ndarray = None
     _kernel: tuple = field(default=(), repr=False, compare=False)
 
     def __post_init__(self):
+        if self.parent is None:
+            object.__setattr__(self, "parent", _ro_int(np.arange(len(self.kind)) - 1))
         if not self._kernel:
             fast = tuple(
                 np.array(x, dtype=x.dtype, order="C", copy=True)
-                for x in (self.Rp, self.pp, self.axis, self.kind, self.mass, self.h, self.Io)
+                for x in (self.Rp, self.pp, self.axis, self.kind, self.mass, self.h, self.Io, self.parent)
             )
             object.__setattr__(self, "_kernel", fast)
 
+    @property
+    def is_chain(self) -> bool:
+        """Every joint is mounted on the link before it (no branches)."""
+        return bool(np.array_equal(self.parent, np.arange(len(self.parent)) - 1))
+
     def kernel_args(self):
-        """``(Rp, pp, axis, kind, mass, h, Io)`` for the kernels: private writeable contiguous copies."""
+        """``(Rp, pp, axis, kind, mass, h, Io, parent)`` for the kernels: private writeable contiguous copies."""
         return self._kernel
 
     def rnea_args(self):
-        """``(Rp, pp, kind, mass, h, Io)`` for the z-axis RNEA kernel (the same private copies)."""
-        Rp, pp, _, kind, mass, h, Io = self._kernel
+        """``(Rp, pp, kind, mass, h, Io)`` for the z-axis RNEA kernel of chains (the same private copies)."""
+        Rp, pp, _, kind, mass, h, Io, _ = self._kernel
         return Rp, pp, kind, mass, h, Io
 
 
 @dataclass(frozen=True)
 class SerialChain:
-    """A frozen serial chain of revolute and prismatic joints.
+    """A frozen serial chain — or a kinematic tree — of revolute and prismatic joints.
+
+    In a tree every link has one parent (:attr:`parents`); a chain is the tree whose joint i is
+    mounted on link i − 1.
 
     Attributes
     ----------
@@ -415,6 +427,24 @@ class SerialChain:
     @property
     def link_names(self) -> tuple:
         return tuple(lk.name for lk in self.links)
+
+    @property
+    def parents(self) -> tuple:
+        """The link each joint is mounted on (−1: the base), ``parents[i] < i``."""
+        return tuple(int(p) for p in self.arrays.parent)
+
+    @property
+    def is_chain(self) -> bool:
+        """No branches: joint i is mounted on link i − 1."""
+        return self.arrays.is_chain
+
+    def ancestors(self, k: int) -> tuple:
+        """Joints between the base and link k (k included), base first."""
+        out = []
+        while k >= 0:
+            out.append(k)
+            k = int(self.arrays.parent[k])
+        return tuple(reversed(out))
 
     @property
     def frame_names(self) -> tuple:
@@ -478,6 +508,7 @@ class SerialChain:
             name=self.name,
             description=self.description,
             frames=self.frames,
+            parents=self.parents,
         )
 
     def with_payload(self, mass, at=(0.0, 0.0, 0.0)) -> SerialChain:
@@ -492,6 +523,7 @@ class SerialChain:
             name=self.name,
             description=self.description,
             frames=self.frames,
+            parents=self.parents,
         )
 
 
@@ -531,6 +563,7 @@ def build_chain(
     description: str = "",
     source: str | None = None,
     frames: Sequence[Frame] = (),
+    parents: Sequence[int] | None = None,
 ) -> SerialChain:
     """Validate joints and links and compile them into a frozen :class:`SerialChain`.
 
@@ -544,6 +577,9 @@ def build_chain(
         Base placement in the world (identity by default).
     frames : sequence of Frame, optional
         Named frames fixed on links (index 0..n−1) or on the base (−1).
+    parents : sequence of int, length n, optional
+        The link each joint is mounted on (−1: the base), each before the joint (``parents[i] < i``):
+        a kinematic tree.  Default: a chain, ``(−1, 0, 1, ..., n − 2)``.
 
     Raises
     ------
@@ -598,6 +634,17 @@ def build_chain(
                     )
                 )
             _check_vec(p.com, (3,), (*loc, "parts", k, "com"), "centre of mass", problems)
+    if parents is None:
+        parents = tuple(range(-1, len(joints) - 1))
+    parents = tuple(parents)
+    if len(parents) != len(joints):
+        problems.append(Problem(("parents",), f"expected one parent per joint ({len(joints)}), got {len(parents)}"))
+    for i, p in enumerate(parents):
+        if not isinstance(p, (int, np.integer)) or not -1 <= p < i:
+            key = (joints[i].name if i < len(joints) else None) or i
+            problems.append(
+                Problem(("joints", key, "parent"), f"expected a link index in -1..{i - 1} (an earlier link), got {p!r}")
+            )
     frames = tuple(frames)
     link_names = {lk.name for lk in links}
     frame_names: set = set()
@@ -624,8 +671,8 @@ def build_chain(
     h = np.empty((n, 3))
     Io = np.empty((n, 3, 3))
     Bs = np.empty((n, 4, 4))
-    prev_B = Tb
     for i, (j, lk) in enumerate(zip(joints, links)):
+        prev_B = Tb if parents[i] < 0 else Bs[parents[i]]
         # turn the joint frame so that its z axis is the joint axis: A Rot_a(q) B = (A Q) Rot_z(q) (Q^T B)
         Q = np.eye(4)
         Q[:3, :3] = _z_to(np.asarray(j.axis, float))
@@ -640,8 +687,9 @@ def build_chain(
         mass[i] = lk.mass
         h[i] = lk.mass * c
         Io[i] = Ic + lk.mass * (c @ c * np.eye(3) - np.outer(c, c))
-        prev_B = B
-    arrays = ChainArrays(*(_ro(x) for x in (Rp, pp, axis)), _ro_int(kind), *(_ro(x) for x in (mass, h, Io, Bs, g)))
+    arrays = ChainArrays(
+        *(_ro(x) for x in (Rp, pp, axis)), _ro_int(kind), *(_ro(x) for x in (mass, h, Io, Bs, g)), _ro_int(parents)
+    )
     return SerialChain(name, joints, links, _ro(g), _ro(Tb), arrays, description, frames)
 
 

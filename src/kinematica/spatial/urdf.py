@@ -4,8 +4,9 @@ Revolute, continuous and prismatic joints become chain joints; fixed joints are 
 moving link above them: their inertias are transported into its frame and added, and their
 frames stay addressable by name (``chain.frames``: a ``tool0``, a ``base``, any merged link),
 for :func:`~kinematica.spatial.kinematics.frame_placement` and the Jacobians.  Links without
-``<inertial>`` are massless.  Fixed frames may branch anywhere; the moving joints must form one
-chain.  Link frames are the URDF link frames.
+``<inertial>`` are massless.  The file may be a tree (a gripper's two fingers): every link has
+one parent; the joints are numbered breadth-first from the root, so each joint comes after the
+one it is mounted on.  Link frames are the URDF link frames.
 """
 
 from __future__ import annotations
@@ -253,7 +254,7 @@ def load_urdf(path: str | os.PathLike, *, gravity=(0.0, 0.0, -9.81)) -> SerialCh
     ------
     MechanismFileError
         The file cannot be read or parsed (strictly: :func:`check_urdf_structure`), names a
-        missing link, has a closed loop, has moving joints that do not form one chain, or has a joint type
+        missing link, has a closed loop (a link with two parents), or has a joint type
         other than revolute, continuous, prismatic and fixed (naming the joint).
     """
     import yourdfpy
@@ -319,19 +320,6 @@ def load_urdf(path: str | os.PathLike, *, gravity=(0.0, 0.0, -9.81)) -> SerialCh
         raise MechanismFileError(
             [Problem(("joint",), "the URDF has no revolute, continuous or prismatic joint")], source
         )
-    by_parent: dict[int, list] = {}
-    for k, b in enumerate(parent_body):
-        by_parent.setdefault(b, []).append(moving[k].name)
-    for b, names in by_parent.items():
-        if len(names) > 1:
-            where = root if b < 0 else moving[b].child
-            problems.append(
-                Problem(
-                    ("link", where),
-                    "the chain branches here (moving joints " + ", ".join(names) + "); only serial chains are "
-                    "supported (fixed frames may branch)",
-                )
-            )
     if problems:
         raise MechanismFileError(problems, source)
 
@@ -381,6 +369,7 @@ def load_urdf(path: str | os.PathLike, *, gravity=(0.0, 0.0, -9.81)) -> SerialCh
             name=robot.name or path.stem,
             source=source,
             frames=frames,
+            parents=parent_body,
         )
     except MechanismFileError:
         raise
