@@ -1,12 +1,13 @@
 """Serial-arm dynamics through kinematica's public API, beside Pinocchio and the Robotics Toolbox.
 
 One run, same machine, same models, 100 000 random states (``--quick``: 2 000), for Horn's chain
-with a payload (3 joints) and the PUMA 560 (6 joints):
+with a payload (3 joints), the PUMA 560 (6 joints, DH), a UR5 (6 joints, ``examples/arms/ur5.urdf``)
+and a Panda with two fingers (a tree of 9 joints, ``examples/arms/panda.urdf``):
 
 * inverse dynamics (RNEA): kinematica ``inverse_dynamics(chain, q, qd, qdd)`` — the public
   function a user calls, batched (reference row of each block); Pinocchio ``rnea`` per state from
   Python and ``rneaInParallel(threads, ModelPool(model), q, v, a, tau)`` over the batch; the
-  Robotics Toolbox ``DHRobot.rne(q, qd, qdd)`` on the (N, n) batch;
+  Robotics Toolbox ``DHRobot.rne(q, qd, qdd)`` on the (N, n) batch (DH chains only);
 * forward dynamics (ABA): kinematica ``forward_dynamics(chain, q, qd, tau)``; Pinocchio ``aba``
   per state and ``abaInParallel``.
 
@@ -32,6 +33,9 @@ from pathlib import Path
 import numpy as np
 
 from kinematica.spatial import forward_dynamics, horn_chain, inverse_dynamics, puma560  # noqa: E402
+from kinematica.spatial.urdf import load_urdf  # noqa: E402
+
+ARMS = Path(__file__).resolve().parents[1] / "examples" / "arms"
 
 #: inverse dynamics of Horn's chain through the public API, ns/state
 GOAL_NS = 150.0
@@ -106,6 +110,8 @@ def _bench_model(chain, N, repeat, rng, row):
                 _best(par, repeat),
                 _dev(res.T, ref),
             )
+    if chain.dh_table is None:
+        return
     try:
         from kinematica.spatial.peers import to_rtb
 
@@ -148,7 +154,7 @@ def main(argv=None):
             }
         )
 
-    chains = [horn_chain(payload=2.0), puma560()]
+    chains = [horn_chain(payload=2.0), puma560(), load_urdf(ARMS / "ur5.urdf"), load_urdf(ARMS / "panda.urdf")]
     for chain in chains:
         _bench_model(chain, N, args.repeat, rng, row)
     base = {(r["model"], r["algorithm"]): r["ns_per_state"] for r in rows if r["solver"].startswith("kinematica")}
@@ -161,7 +167,8 @@ def main(argv=None):
     )
     for chain in chains:
         for alg, what in (("rnea", "inverse dynamics (RNEA)"), ("aba", "forward dynamics (ABA)")):
-            print(f"\n{chain.name} ({chain.n} joints): {what}")
+            shape = "chain" if chain.is_chain else "tree"
+            print(f"\n{chain.name} ({chain.n} joints, {shape}): {what}")
             print(f"{'solver':45s} {'ns/state':>10s} {'ratio':>8s} {'rel dev':>10s}  status")
             for r in rows:
                 if r["model"] != chain.name or r["algorithm"] != alg:

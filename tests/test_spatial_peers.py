@@ -386,3 +386,16 @@ def test_a_tree_from_parents_and_bad_parents_are_named():
     assert tree.parents == (-1, 0, 0) and tree.with_payload(1.0).parents == (-1, 0, 0)
     with pytest.raises(ArmModelError, match=r"joints\.c\.parent: expected a link index in -1\.\.1"):
         build_chain([j("a", 0.0), j("b", 0.1), j("c", -0.1)], lk, parents=[-1, 0, 2])
+
+
+@pytest.mark.parametrize("name", ["ur5", "panda"])
+def test_example_urdfs_are_the_tested_ones_and_match_pinocchio(name):
+    """examples/arms/{ur5,panda}.urdf (the benchmark's models) are the documents written above."""
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "examples" / "arms" / f"{name}.urdf"
+    links, joints = (UR5_LINKS, UR5_JOINTS) if name == "ur5" else (PANDA_LINKS, PANDA_JOINTS)
+    text = path.read_text()
+    body = [ln for ln in text.splitlines() if not ln.startswith("<!--")]
+    assert body == _urdf(name, links, joints).splitlines()
+    _against_pinocchio(path, N=5)

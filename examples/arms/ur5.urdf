@@ -1,0 +1,29 @@
+<?xml version="1.0"?>
+<!-- UR5 as in ur_description (published masses and cylinder inertias) with massless world, base, ee_link, tool0 frames, a fixed camera and a fixed gripper. Written by tests/test_spatial_peers.py (UR5_LINKS, UR5_JOINTS). -->
+<robot name="ur5">
+  <link name="world"></link>
+  <link name="base_link"><inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="4.0"/><inertia ixx="0.00443333156" ixy="0" ixz="0" iyy="0.00443333156" iyz="0" izz="0.0072"/></inertial></link>
+  <link name="base"></link>
+  <link name="shoulder_link"><inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="3.7"/><inertia ixx="0.010267495893" ixy="0" ixz="0" iyy="0.010267495893" iyz="0" izz="0.00666"/></inertial></link>
+  <link name="upper_arm_link"><inertial><origin xyz="0 0 0.28" rpy="0 0 0"/><mass value="8.393"/><inertia ixx="0.22689067591" ixy="0" ixz="0" iyy="0.22689067591" iyz="0" izz="0.0151074"/></inertial></link>
+  <link name="forearm_link"><inertial><origin xyz="0 0 0.25" rpy="0 0 0"/><mass value="2.275"/><inertia ixx="0.049443313556" ixy="0" ixz="0" iyy="0.049443313556" iyz="0" izz="0.004095"/></inertial></link>
+  <link name="camera"><inertial><origin xyz="0.02 -0.01 0.03" rpy="0.4 0.2 -0.1"/><mass value="0.35"/><inertia ixx="0.0004" ixy="1e-05" ixz="-2e-05" iyy="0.0003" iyz="0" izz="0.0002"/></inertial></link>
+  <link name="wrist_1_link"><inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="1.219"/><inertia ixx="0.111172755531" ixy="0" ixz="0" iyy="0.111172755531" iyz="0" izz="0.21942"/></inertial></link>
+  <link name="wrist_2_link"><inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="1.219"/><inertia ixx="0.111172755531" ixy="0" ixz="0" iyy="0.111172755531" iyz="0" izz="0.21942"/></inertial></link>
+  <link name="wrist_3_link"><inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.1879"/><inertia ixx="0.0171364731454" ixy="0" ixz="0" iyy="0.0171364731454" iyz="0" izz="0.033822"/></inertial></link>
+  <link name="ee_link"></link>
+  <link name="tool0"></link>
+  <link name="gripper"><inertial><origin xyz="0.0 0.0 0.06" rpy="0 0 0.3"/><mass value="0.8"/><inertia ixx="0.002" ixy="0" ixz="0" iyy="0.0025" iyz="0" izz="0.001"/></inertial></link>
+  <joint name="world_joint" type="fixed"><parent link="world"/><child link="base_link"/><origin xyz="0 0 0" rpy="0 0 0"/></joint>
+  <joint name="base_link-base_fixed_joint" type="fixed"><parent link="base_link"/><child link="base"/><origin xyz="0 0 0" rpy="0 0 -3.14159265"/></joint>
+  <joint name="shoulder_pan_joint" type="revolute"><parent link="base_link"/><child link="shoulder_link"/><origin xyz="0 0 0.089159" rpy="0 0 0"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="100" velocity="3"/></joint>
+  <joint name="shoulder_lift_joint" type="revolute"><parent link="shoulder_link"/><child link="upper_arm_link"/><origin xyz="0 0.13585 0" rpy="0 1.570796325 0"/><axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="100" velocity="3"/></joint>
+  <joint name="elbow_joint" type="revolute"><parent link="upper_arm_link"/><child link="forearm_link"/><origin xyz="0 -0.1197 0.425" rpy="0 0 0"/><axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="100" velocity="3"/></joint>
+  <joint name="camera_mount" type="fixed"><parent link="forearm_link"/><child link="camera"/><origin xyz="0.05 0.04 0.2" rpy="0.1 -0.3 0.7"/></joint>
+  <joint name="wrist_1_joint" type="revolute"><parent link="forearm_link"/><child link="wrist_1_link"/><origin xyz="0 0 0.39225" rpy="0 1.570796325 0"/><axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="100" velocity="3"/></joint>
+  <joint name="wrist_2_joint" type="revolute"><parent link="wrist_1_link"/><child link="wrist_2_link"/><origin xyz="0 0.093 0" rpy="0 0 0"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="100" velocity="3"/></joint>
+  <joint name="wrist_3_joint" type="revolute"><parent link="wrist_2_link"/><child link="wrist_3_link"/><origin xyz="0 0 0.09465" rpy="0 0 0"/><axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="100" velocity="3"/></joint>
+  <joint name="ee_fixed_joint" type="fixed"><parent link="wrist_3_link"/><child link="ee_link"/><origin xyz="0 0.0823 0" rpy="0 0 1.570796325"/></joint>
+  <joint name="wrist_3_link-tool0_fixed_joint" type="fixed"><parent link="wrist_3_link"/><child link="tool0"/><origin xyz="0 0.0823 0" rpy="-1.570796325 0 0"/></joint>
+  <joint name="gripper_mount" type="fixed"><parent link="tool0"/><child link="gripper"/><origin xyz="0 0 0.01" rpy="0 0 0.5"/></joint>
+</robot>
