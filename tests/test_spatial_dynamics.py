@@ -203,8 +203,14 @@ def test_agrees_with_robotics_toolbox(name):
         )
 
 
-def test_generic_and_z_axis_kernels_agree():
-    ch = CHAINS["prismatic"]
+@pytest.mark.parametrize("name", ["prismatic", "tree"])
+def test_generic_and_z_axis_kernels_agree(name):
+    from pathlib import Path
+
+    from kinematica.spatial.urdf import load_urdf
+
+    ch = CHAINS.get(name) or load_urdf(Path(__file__).resolve().parents[1] / "examples" / "arms" / "panda.urdf")
+    assert ch.is_chain == (name != "tree")
     q, qd, qdd = _states(ch.n)
     a = ch.arrays
     t1 = np.empty_like(q)

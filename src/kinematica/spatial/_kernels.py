@@ -527,8 +527,13 @@ aba_serial = njit(cache=True)(_aba_batch_loop)  # forward dynamics (ABA), small 
 
 
 @njit(cache=True, fastmath=True, inline="always")
-def _rnea_z(Rp, pp, kind, mass, h, Io, g0, g1, g2, q, qd, qdd, tau, Rw, rw, F):
-    """RNEA of one state for chains whose joint axes are all the frame z axes (see build_chain)."""
+def _rnea_z(Rp, pp, kind, mass, h, Io, parent, g0, g1, g2, q, qd, qdd, tau, Rw, rw, F, Sv):
+    """RNEA of one state of a chain or a tree whose joint axes are all the frame z axes (see build_chain).
+
+    Every body's motion is kept (``Sv``: w, v, dw, dv in its own frame) for its children, and its
+    force is gathered at its parent, so chains and trees run the same code (as fast on chains as
+    the running-sum form it replaced).
+    """
     n = q.shape[0]
     # parent quantities (the base: at rest, accelerating at -g), in parent coordinates
     w0 = w1 = w2 = 0.0
@@ -536,6 +541,15 @@ def _rnea_z(Rp, pp, kind, mass, h, Io, g0, g1, g2, q, qd, qdd, tau, Rw, rw, F):
     b0 = b1 = b2 = 0.0
     a0, a1, a2 = -g0, -g1, -g2
     for i in range(n):
+        p = parent[i]
+        if p < 0:
+            w0 = w1 = w2 = 0.0
+            v0 = v1 = v2 = 0.0
+            b0 = b1 = b2 = 0.0
+            a0, a1, a2 = -g0, -g1, -g2
+        else:
+            w0, w1, w2, v0, v1, v2 = Sv[p, 0], Sv[p, 1], Sv[p, 2], Sv[p, 3], Sv[p, 4], Sv[p, 5]
+            b0, b1, b2, a0, a1, a2 = Sv[p, 6], Sv[p, 7], Sv[p, 8], Sv[p, 9], Sv[p, 10], Sv[p, 11]
         P = Rp[i]
         if kind[i] == 0:
             c = np.cos(q[i])
@@ -590,6 +604,8 @@ def _rnea_z(Rp, pp, kind, mass, h, Io, g0, g1, g2, q, qd, qdd, tau, Rw, rw, F):
             V2 += qdi
         w0, w1, w2, v0, v1, v2 = W0, W1, W2, V0, V1, V2
         b0, b1, b2, a0, a1, a2 = B0, B1, B2, A0, A1, A2
+        Sv[i, 0], Sv[i, 1], Sv[i, 2], Sv[i, 3], Sv[i, 4], Sv[i, 5] = w0, w1, w2, v0, v1, v2
+        Sv[i, 6], Sv[i, 7], Sv[i, 8], Sv[i, 9], Sv[i, 10], Sv[i, 11] = b0, b1, b2, a0, a1, a2
         # f = I a + v x* I v, with I = (m, h, Io about the origin)
         m = mass[i]
         h0, h1, h2 = h[i, 0], h[i, 1], h[i, 2]
@@ -613,27 +629,27 @@ def _rnea_z(Rp, pp, kind, mass, h, Io, g0, g1, g2, q, qd, qdd, tau, Rw, rw, F):
         F[i, 3] = m * a0 - y0 + e0
         F[i, 4] = m * a1 - y1 + e1
         F[i, 5] = m * a2 - y2 + e2
-    n0 = n1 = n2 = f0 = f1 = f2 = 0.0
-    for i in range(n - 1, -1, -1):
-        n0 += F[i, 0]
-        n1 += F[i, 1]
-        n2 += F[i, 2]
-        f0 += F[i, 3]
-        f1 += F[i, 4]
-        f2 += F[i, 5]
+    for i in range(n - 1, -1, -1):  # children come after their parents: F[i] is complete here
+        n0, n1, n2 = F[i, 0], F[i, 1], F[i, 2]
+        f0, f1, f2 = F[i, 3], F[i, 4], F[i, 5]
         tau[i] = n2 if kind[i] == 0 else f2
+        p = parent[i]
+        if p < 0:
+            continue
         # to the parent: [R n + r x (R f); R f]
         Rf0 = Rw[i, 0] * f0 + Rw[i, 1] * f1 + Rw[i, 2] * f2
         Rf1 = Rw[i, 3] * f0 + Rw[i, 4] * f1 + Rw[i, 5] * f2
         Rf2 = Rw[i, 6] * f0 + Rw[i, 7] * f1 + Rw[i, 8] * f2
         x0, x1, x2 = _cross(rw[i, 0], rw[i, 1], rw[i, 2], Rf0, Rf1, Rf2)
-        Rn0 = Rw[i, 0] * n0 + Rw[i, 1] * n1 + Rw[i, 2] * n2 + x0
-        Rn1 = Rw[i, 3] * n0 + Rw[i, 4] * n1 + Rw[i, 5] * n2 + x1
-        Rn2 = Rw[i, 6] * n0 + Rw[i, 7] * n1 + Rw[i, 8] * n2 + x2
-        n0, n1, n2, f0, f1, f2 = Rn0, Rn1, Rn2, Rf0, Rf1, Rf2
+        F[p, 0] += Rw[i, 0] * n0 + Rw[i, 1] * n1 + Rw[i, 2] * n2 + x0
+        F[p, 1] += Rw[i, 3] * n0 + Rw[i, 4] * n1 + Rw[i, 5] * n2 + x1
+        F[p, 2] += Rw[i, 6] * n0 + Rw[i, 7] * n1 + Rw[i, 8] * n2 + x2
+        F[p, 3] += Rf0
+        F[p, 4] += Rf1
+        F[p, 5] += Rf2
 
 
-def _rnea_z_loop(Rp, pp, kind, mass, h, Io, grav, q, qd, qdd, tau):
+def _rnea_z_loop(Rp, pp, kind, mass, h, Io, parent, grav, q, qd, qdd, tau):
     N, n = q.shape
     nchunk = (N + _CHUNK - 1) // _CHUNK
     g0, g1, g2 = grav[0], grav[1], grav[2]
@@ -641,12 +657,15 @@ def _rnea_z_loop(Rp, pp, kind, mass, h, Io, grav, q, qd, qdd, tau):
         Rw = np.empty((n, 9))
         rw = np.empty((n, 3))
         F = np.empty((n, 6))
+        Sv = np.empty((n, 12))
         for k in range(c * _CHUNK, min(N, (c + 1) * _CHUNK)):
-            _rnea_z(Rp, pp, kind, mass, h, Io, g0, g1, g2, q[k], qd[k], qdd[k], tau[k], Rw, rw, F)
+            _rnea_z(Rp, pp, kind, mass, h, Io, parent, g0, g1, g2, q[k], qd[k], qdd[k], tau[k], Rw, rw, F, Sv)
 
 
-#: inverse dynamics of N states (RNEA) for z-axis joint frames: fills tau, shape (N, n);
+#: inverse dynamics of N states (RNEA) of chains and trees with z-axis joint frames: fills tau, shape (N, n);
 #: the parallel version for large batches, the serial one for small batches and single states
 rnea_z_batch = njit(cache=True, fastmath=True, parallel=True)(_rnea_z_loop)
 rnea_z_serial = njit(cache=True, fastmath=True)(_rnea_z_loop)
+
+
 PARALLEL_MIN = 20_000

@@ -52,14 +52,9 @@ def _rnea(chain, q, qd, qdd, grav):
     tau = np.empty_like(q)
     big = len(q) >= K.PARALLEL_MIN
     # the chain's private writeable copies and a writeable gravity: read-only arrays compile slower
-    if chain.arrays.is_chain:
-        (K.rnea_z_batch if big else K.rnea_z_serial)(
-            *chain.arrays.rnea_args(), np.array(grav, dtype=float), q, qd, qdd, tau
-        )
-    else:  # a tree: the generic kernel follows the parents
-        (K.rnea_batch if big else K.rnea_serial)(
-            *chain.arrays.kernel_args(), np.array(grav, dtype=float), q, qd, qdd, tau
-        )
+    (K.rnea_z_batch if big else K.rnea_z_serial)(
+        *chain.arrays.rnea_args(), np.array(grav, dtype=float), q, qd, qdd, tau
+    )
     return tau
 
 

@@ -374,9 +374,9 @@ class ChainArrays:
         return self._kernel
 
     def rnea_args(self):
-        """``(Rp, pp, kind, mass, h, Io)`` for the z-axis RNEA kernel of chains (the same private copies)."""
-        Rp, pp, _, kind, mass, h, Io, _ = self._kernel
-        return Rp, pp, kind, mass, h, Io
+        """``(Rp, pp, kind, mass, h, Io, parent)`` for the z-axis RNEA kernel (the same private copies)."""
+        Rp, pp, _, kind, mass, h, Io, parent = self._kernel
+        return Rp, pp, kind, mass, h, Io, parent
 
 
 @dataclass(frozen=True)
