@@ -41,9 +41,9 @@ def parse_efforts(items: list[str]) -> dict:
                     continue
             if value is None:
                 raise bad_input(f"--effort {k}: {v!r} is neither a torque (N*m) nor a force (N)") from None
-        efforts[k] = value
-        if not math.isfinite(efforts[k]):
+        if value is None or not math.isfinite(value):
             raise bad_input(f"--effort {k}: must be finite, got {v!r}")
+        efforts[k] = value
     return efforts
 
 

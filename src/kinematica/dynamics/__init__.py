@@ -1,10 +1,20 @@
 """Layer 3: mass properties in use, forces, inverse and direct dynamics of planar mechanisms."""
 
 from .inverse import ForceResult, force_summary, has_mass_properties, inverse_dynamics
-from .simulate import SimulationResult, equivalent_inertia, flywheel, simulate, simulate_one_dof
+from .simulate import (
+    FORMULATIONS,
+    SimulationError,
+    SimulationResult,
+    equivalent_inertia,
+    flywheel,
+    simulate,
+    simulate_one_dof,
+)
 from .system import applied_forces, check_masses, energies, energy_rates, mass_matrix, quadratic_velocity_forces
 
 __all__ = [
+    "FORMULATIONS",
+    "SimulationError",
     "SimulationResult",
     "equivalent_inertia",
     "flywheel",

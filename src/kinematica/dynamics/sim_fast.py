@@ -58,8 +58,8 @@ class FastResult:
     t: np.ndarray
     theta: np.ndarray
     theta_d: np.ndarray
-    q: np.ndarray
-    qd: np.ndarray
+    q: np.ndarray | None
+    qd: np.ndarray | None
     n_steps: int
     n_rejected: int
     nfev: int
@@ -311,7 +311,7 @@ def _states(theta, theta_d, P):
 # --------------------------------------------------------------------- mapping a Mechanism
 
 
-def _parameters(mech: Mechanism, effort: float) -> np.ndarray:
+def _parameters(mech: Mechanism, effort: float) -> tuple[np.ndarray, np.ndarray]:
     """The kernel's parameter vector from a compiled four-bar; UnsupportedError where it is not one."""
     if mech.n_bodies != 3 or len(mech.drivers) != 1 or not isinstance(mech.drivers[0], AngleDriver):
         raise UnsupportedError("the fast path takes a four-bar (3 bodies) with one angle driver")
@@ -328,7 +328,7 @@ def _parameters(mech: Mechanism, effort: float) -> np.ndarray:
     sign = 1.0 if d.i == GROUND else -1.0
     if sign < 0:
         raise UnsupportedError("the driver must be given as ground -> crank")
-    pins = {}
+    pins: dict = {}
     for j in mech.joints:
         pins.setdefault(frozenset((j.i, j.j)), j)
     ground_pins = [j for j in mech.joints if GROUND in (j.i, j.j)]
