@@ -257,3 +257,18 @@ def test_kernels_get_writeable_copies_while_the_public_arrays_stay_read_only():
     inverse_dynamics(ch, q, qd, qdd), mass_matrix(ch, q), forward_dynamics(ch, q, qd, qdd)
     assert all(np.array_equal(x, y) for x, y in zip(fast, before))  # the kernels never write them
     assert ch.with_gravity((0, 0, -1.0)).arrays.kernel_args()[0].flags.writeable
+
+
+def test_block_inertia_transform_equals_the_dense_product():
+    """ABA's X^T Ia X by 3x3 blocks equals the dense 6x6 product for random transforms and inertias."""
+    for _ in range(20):
+        A = rng.normal(size=(6, 6))
+        Ia = A @ A.T
+        Q, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+        R = Q * np.sign(np.linalg.det(Q))
+        r = rng.normal(size=3)
+        X = np.empty((6, 6))
+        K._xmat(R, r, X)
+        out = np.full((6, 6), 0.5)
+        K._inertia_to_parent(R, r, Ia, out, np.empty((6, 6)))
+        assert np.abs(out - 0.5 - X.T @ Ia @ X).max() < 1e-12 * np.abs(Ia).max()

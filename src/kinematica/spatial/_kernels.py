@@ -324,6 +324,67 @@ def _xmat(R, r, X):
 
 
 @njit(cache=True, fastmath=True, inline="always")
+def _inertia_to_parent(R, r, Ia, out, T):
+    """out += X^T Ia X for X = [[E, 0], [-E [r]x, E]], E = R^T, by 3x3 blocks.
+
+    With Ia = [[A, B], [B^T, C]] and A', B', C' = R A R^T, R B R^T, R C R^T (in ``T``):
+    X^T Ia X = [[A' - (G + G^T) - [r]x C' [r]x, B' + [r]x C'], [(B' + [r]x C')^T, C']], G = B' [r]x
+    (about a third of the products of the dense 6x6 form).
+    """
+    for ro, co in ((0, 0), (0, 3), (3, 3)):
+        for a in range(3):  # scratch (the bottom-left block, unused): R times the block
+            for b in range(3):
+                T[3 + a, b] = R[a, 0] * Ia[ro, co + b] + R[a, 1] * Ia[ro + 1, co + b] + R[a, 2] * Ia[ro + 2, co + b]
+        for a in range(3):
+            for b in range(3):
+                T[ro + a, co + b] = T[3 + a, 0] * R[b, 0] + T[3 + a, 1] * R[b, 1] + T[3 + a, 2] * R[b, 2]
+    r0, r1, r2 = r[0], r[1], r[2]
+    for a in range(3):
+        # top-right P = B' + [r]x C': column a of [r]x C' is r x (column a of C')
+        d0, d1, d2 = _cross(r0, r1, r2, T[3, 3 + a], T[4, 3 + a], T[5, 3 + a])
+        T[0, 3 + a] += d0
+        T[1, 3 + a] += d1
+        T[2, 3 + a] += d2
+    # top-left: A' - B'[r]x + [r]x B'^T - [r]x C'[r]x = A' - P[r]x + [r]x P^T + [r]x C'[r]x
+    # (P[r]x = B'[r]x + [r]x C'[r]x and [r]x P^T = [r]x B'^T - [r]x C'[r]x, C' symmetric)
+    for a in range(3):
+        # row a of P [r]x is (row a of P) x r
+        pa0, pa1, pa2 = T[a, 3], T[a, 4], T[a, 5]
+        g0, g1, g2 = _cross(pa0, pa1, pa2, r0, r1, r2)  # row a of P [r]x
+        T[a, 0] -= g0
+        T[a, 1] -= g1
+        T[a, 2] -= g2
+    for b in range(3):
+        # column b of [r]x P^T = r x (row b of P)
+        pb0, pb1, pb2 = T[b, 3], T[b, 4], T[b, 5]
+        h0, h1, h2 = _cross(r0, r1, r2, pb0, pb1, pb2)
+        T[0, b] += h0
+        T[1, b] += h1
+        T[2, b] += h2
+    for b in range(3):
+        # column b of [r]x C' [r]x is r x (C' (r x e_b))
+        if b == 0:
+            e = (0.0, r2, -r1)  # r x e_x
+        elif b == 1:
+            e = (-r2, 0.0, r0)  # r x e_y
+        else:
+            e = (r1, -r0, 0.0)  # r x e_z
+        k0 = T[3, 3] * e[0] + T[3, 4] * e[1] + T[3, 5] * e[2]
+        k1 = T[4, 3] * e[0] + T[4, 4] * e[1] + T[4, 5] * e[2]
+        k2 = T[5, 3] * e[0] + T[5, 4] * e[1] + T[5, 5] * e[2]
+        m0, m1, m2 = _cross(r0, r1, r2, k0, k1, k2)
+        T[0, b] += m0
+        T[1, b] += m1
+        T[2, b] += m2
+    for a in range(3):
+        for b in range(3):
+            out[a, b] += T[a, b]
+            out[a, 3 + b] += T[a, 3 + b]
+            out[3 + b, a] += T[a, 3 + b]
+            out[3 + a, 3 + b] += T[3 + a, 3 + b]
+
+
+@njit(cache=True, fastmath=True, inline="always")
 def _aba_one(
     Rp,
     pp,
@@ -433,19 +494,9 @@ def _aba_one(
                 for b in range(6):
                     s += Ia[a, b] * Cb[i, b]
                 tmp6[a] = s
-            # IA_p += X^T Ia X ; pA_p += X^T pa
+            # IA_p += X^T Ia X (by blocks, _inertia_to_parent) ; pA_p += X^T pa
+            _inertia_to_parent(R[i], r[i], Ia, IA[p], tmp66)
             for a in range(6):
-                for b in range(6):
-                    s = 0.0 * q[0]
-                    for c in range(6):
-                        s += Ia[a, c] * X[i, c, b]
-                    tmp66[a, b] = s
-            for a in range(6):
-                for b in range(6):
-                    s = 0.0 * q[0]
-                    for c in range(6):
-                        s += X[i, c, a] * tmp66[c, b]
-                    IA[p, a, b] += s
                 s = 0.0 * q[0]
                 for c in range(6):
                     s += X[i, c, a] * tmp6[c]
