@@ -52,9 +52,12 @@ def _rnea(chain, q, qd, qdd, grav):
     tau = np.empty_like(q)
     big = len(q) >= K.PARALLEL_MIN
     # the chain's private writeable copies and a writeable gravity: read-only arrays compile slower
-    (K.rnea_z_batch if big else K.rnea_z_serial)(
-        *chain.arrays.rnea_args(), np.array(grav, dtype=float), q, qd, qdd, tau
-    )
+    Rp, pp, kind, mass, h, Io, parent = chain.arrays.rnea_args()
+    g = np.array(grav, dtype=float)
+    if chain.arrays.is_chain:  # running sums in registers: ~3.5x faster than the tree form
+        (K.rnea_z_batch if big else K.rnea_z_serial)(Rp, pp, kind, mass, h, Io, g, q, qd, qdd, tau)
+    else:
+        (K.rnea_zt_batch if big else K.rnea_zt_serial)(Rp, pp, kind, mass, h, Io, parent, g, q, qd, qdd, tau)
     return tau
 
 
@@ -75,8 +78,9 @@ def inverse_dynamics(chain: SerialChain, q, qd, qdd, *, gravity=None) -> np.ndar
         N m (revolute) or N (prismatic): ``M qdd + C qd + g``.
     """
     shape, s = _as_states(chain, q=q, qd=qd, qdd=qdd)
-    N = int(np.prod(shape, dtype=int))
-    q_, qd_, qdd_ = (np.ascontiguousarray(np.broadcast_to(s[k], (N, chain.n))) for k in ("q", "qd", "qdd"))
+    # as_states gives writeable C-contiguous (N, n) arrays; a broadcast view would be read-only,
+    # which numba compiles as a slower type
+    q_, qd_, qdd_ = (s[k] for k in ("q", "qd", "qdd"))
     return _rnea(chain, q_, qd_, qdd_, _gravity(chain, gravity)).reshape(*shape, chain.n)
 
 
@@ -112,8 +116,9 @@ def gravity_torques(chain: SerialChain, q, *, gravity=None) -> np.ndarray:
 def coriolis_vector(chain: SerialChain, q, qd) -> np.ndarray:
     """Coriolis and centrifugal efforts C(q, qd) qd, shape (..., n), N m or N."""
     shape, s = _as_states(chain, q=q, qd=qd)
-    N = int(np.prod(shape, dtype=int))
-    q_, qd_ = (np.ascontiguousarray(np.broadcast_to(s[k], (N, chain.n))) for k in ("q", "qd"))
+    # as_states gives writeable C-contiguous (N, n) arrays; a broadcast view would be read-only,
+    # which numba compiles as a slower type
+    q_, qd_ = (s[k] for k in ("q", "qd"))
     return _rnea(chain, q_, qd_, np.zeros_like(q_), np.zeros(3)).reshape(*shape, chain.n)
 
 
@@ -220,8 +225,9 @@ class TorqueComponents:
 def torque_components(chain: SerialChain, q, qd, qdd) -> TorqueComponents:
     """Inverse dynamics split into inertial, Coriolis–centrifugal and gravity parts (shape (..., n))."""
     shape, s = _as_states(chain, q=q, qd=qd, qdd=qdd)
-    N = int(np.prod(shape, dtype=int))
-    q_, qd_, qdd_ = (np.ascontiguousarray(np.broadcast_to(s[k], (N, chain.n))) for k in ("q", "qd", "qdd"))
+    # as_states gives writeable C-contiguous (N, n) arrays; a broadcast view would be read-only,
+    # which numba compiles as a slower type
+    q_, qd_, qdd_ = (s[k] for k in ("q", "qd", "qdd"))
     z = np.zeros_like(q_)
     M = _crba(chain, q_)
     inertial = np.einsum("bij,bj->bi", M, qdd_)
@@ -251,8 +257,9 @@ def forward_dynamics(chain: SerialChain, q, qd, tau, *, method: str = "aba", gra
     if method not in _FD_METHODS:
         raise StateError(f"method must be one of {', '.join(map(repr, _FD_METHODS))}, got {method!r}")
     shape, s = _as_states(chain, q=q, qd=qd, tau=tau)
-    N = int(np.prod(shape, dtype=int))
-    q_, qd_, tau_ = (np.ascontiguousarray(np.broadcast_to(s[k], (N, chain.n))) for k in ("q", "qd", "tau"))
+    # as_states gives writeable C-contiguous (N, n) arrays; a broadcast view would be read-only,
+    # which numba compiles as a slower type
+    q_, qd_, tau_ = (s[k] for k in ("q", "qd", "tau"))
     return _FD_METHODS[method](chain, q_, qd_, tau_, _gravity(chain, gravity)).reshape(*shape, chain.n)
 
 
@@ -278,8 +285,9 @@ _FD_METHODS = {"aba": _fd_aba, "mass_matrix": _fd_mass_matrix}
 def kinetic_energy(chain: SerialChain, q, qd) -> np.ndarray:
     """Kinetic energy ½ qdᵀ M(q) qd, J; shape (...)."""
     shape, s = _as_states(chain, q=q, qd=qd)
-    N = int(np.prod(shape, dtype=int))
-    q_, qd_ = (np.ascontiguousarray(np.broadcast_to(s[k], (N, chain.n))) for k in ("q", "qd"))
+    # as_states gives writeable C-contiguous (N, n) arrays; a broadcast view would be read-only,
+    # which numba compiles as a slower type
+    q_, qd_ = (s[k] for k in ("q", "qd"))
     M = _crba(chain, q_)
     return 0.5 * np.einsum("bi,bij,bj->b", qd_, M, qd_).reshape(shape)
 
