@@ -52,12 +52,8 @@ def _rnea(chain, q, qd, qdd, grav):
     tau = np.empty_like(q)
     big = len(q) >= K.PARALLEL_MIN
     # the chain's private writeable copies and a writeable gravity: read-only arrays compile slower
-    Rp, pp, kind, mass, h, Io, parent = chain.arrays.rnea_args()
     g = np.array(grav, dtype=float)
-    if chain.arrays.is_chain:  # running sums in registers: ~3.5x faster than the tree form
-        (K.rnea_z_batch if big else K.rnea_z_serial)(Rp, pp, kind, mass, h, Io, g, q, qd, qdd, tau)
-    else:
-        (K.rnea_zt_batch if big else K.rnea_zt_serial)(Rp, pp, kind, mass, h, Io, parent, g, q, qd, qdd, tau)
+    (K.rnea_z_batch if big else K.rnea_z_serial)(*chain.arrays.rnea_args(), g, q, qd, qdd, tau)
     return tau
 
 
