@@ -20,10 +20,26 @@ derivatives of the mass matrix reuse :func:`crba_batch` unchanged.
 
 from __future__ import annotations
 
+import types
+
 import numpy as np
 from numba import njit, prange
 
 _CHUNK = 256
+
+
+def _twin(f, name):
+    """The same Python function under another name, for a second dispatcher (serial beside parallel).
+
+    numba names a cache entry by the function's qualified name and first line, not by the compile
+    flags: two dispatchers of one function share a cache entry, and a process would load the
+    other's machine code (measured: the public ABA of Horn's chain 910 ns/state instead of 255
+    after a small batch had compiled the serial kernel first).  A twin has its own entry.
+    """
+    g = types.FunctionType(f.__code__, f.__globals__, name, f.__defaults__, f.__closure__)
+    g.__qualname__ = name
+    g.__doc__ = f.__doc__
+    return g
 
 
 @njit(cache=True, inline="always")
@@ -191,7 +207,9 @@ def _rnea_batch_loop(Rp, pp, axis, kind, mass, h, Io, parent, grav, q, qd, qdd, 
 
 
 rnea_batch = njit(cache=True, parallel=True)(_rnea_batch_loop)
-rnea_serial = njit(cache=True)(_rnea_batch_loop)  # inverse dynamics (generic RNEA), small batches
+rnea_serial = njit(cache=True)(
+    _twin(_rnea_batch_loop, "_rnea_serial_loop")
+)  # inverse dynamics (generic RNEA), small batches
 
 
 @njit(cache=True)
@@ -301,7 +319,7 @@ def _crba_batch_loop(Rp, pp, axis, kind, mass, h, Io, parent, q, M):
 
 
 crba_batch = njit(cache=True, parallel=True)(_crba_batch_loop)
-crba_serial = njit(cache=True)(_crba_batch_loop)  # mass matrices (CRBA), small batches
+crba_serial = njit(cache=True)(_twin(_crba_batch_loop, "_crba_serial_loop"))  # mass matrices (CRBA), small batches
 
 
 @njit(cache=True, fastmath=True, inline="always")
@@ -574,7 +592,9 @@ def _aba_batch_loop(Rp, pp, axis, kind, mass, h, Io, parent, grav, q, qd, tau, q
 
 
 aba_batch = njit(cache=True, fastmath=True, parallel=True)(_aba_batch_loop)
-aba_serial = njit(cache=True, fastmath=True)(_aba_batch_loop)  # forward dynamics (ABA), small batches
+aba_serial = njit(cache=True, fastmath=True)(
+    _twin(_aba_batch_loop, "_aba_serial_loop")
+)  # forward dynamics (ABA), small batches
 # (fastmath: ~1.5x faster, agrees with the strict version to ~1e-14 relative; ABA runs on float q only)
 
 
@@ -717,7 +737,7 @@ def _rnea_z_loop(Rp, pp, kind, mass, h, Io, parent, grav, q, qd, qdd, tau):
 #: inverse dynamics of N states (RNEA) of chains and trees with z-axis joint frames: fills tau, shape (N, n);
 #: the parallel version for large batches, the serial one for small batches and single states
 rnea_z_batch = njit(cache=True, fastmath=True, parallel=True)(_rnea_z_loop)
-rnea_z_serial = njit(cache=True, fastmath=True)(_rnea_z_loop)
+rnea_z_serial = njit(cache=True, fastmath=True)(_twin(_rnea_z_loop, "_rnea_z_serial_loop"))
 
 
 PARALLEL_MIN = 20_000
