@@ -126,7 +126,7 @@ def main():
 
     _, t1 = timed("1 core (this process)", root / "serial", workers=1)
     ref = digest(root / "serial")
-    print(f"    -> {n / t1:,.0f} design-cycles/s per core (goal 100,000)")
+    print(f"    -> {n / t1:,.0f} design-cycles/s per core (goal 150,000, issue 12)")
     _, t2 = timed("2 local processes", root / "proc2", workers=2)
     print(f"    -> speed-up 1 -> 2 processes: {t1 / t2:.2f}x")
     same = digest(root / "proc2") == ref
