@@ -7,6 +7,7 @@ motions at times and calls it.  Every method follows the one branch policy of :m
 
 from __future__ import annotations
 
+import abc
 import dataclasses
 
 import numpy as np
@@ -62,7 +63,7 @@ def sweep_times(mech: Mechanism, steps: int | None = None) -> np.ndarray:
 # ----------------------------------------------------------------------------------- solvers
 
 
-class _Solver:
+class _Solver(abc.ABC):
     """A kinematic solver of the :data:`METHODS` registry.
 
     ``unavailable(mech)`` says why it cannot solve *mech* (None when it can); ``keys(mech)`` names the
@@ -74,8 +75,9 @@ class _Solver:
     name = ""
     tracks = True  # closed-form: the branch policy of branches.track applies
 
-    def unavailable(self, mech):  # pragma: no cover - interface
-        raise NotImplementedError
+    @abc.abstractmethod
+    def unavailable(self, mech):
+        """Why this solver cannot solve *mech*, or None when it can."""
 
     def solve_first(self, mech, drv, signs):
         """``solve_fixed`` and the reductions a sweep decides on: ``q, qd, qdd, measures`` and the
